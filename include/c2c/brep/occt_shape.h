@@ -1,0 +1,16 @@
+// The inside of c2c::Shape, for brep/ and export/ sources only: this header includes OCCT.
+#pragma once
+
+#include <TopoDS_Shape.hxx>
+
+#include "c2c/brep/shape.h"
+
+namespace c2c {
+
+struct Shape::Impl {
+  TopoDS_Shape shape;
+};
+
+Shape make_shape(const TopoDS_Shape& s);
+
+}  // namespace c2c

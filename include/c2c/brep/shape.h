@@ -1,0 +1,45 @@
+// Shape: an OpenCASCADE B-rep (solid, shell or compound) behind a pimpl, so OCCT types stay
+// inside brep/ and export/; with the topology counts and checks the report and tests need.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+namespace c2c {
+
+struct ShapeSummary {
+  int solids = 0;
+  int shells = 0;
+  int faces = 0;
+  int edges = 0;
+  int vertices = 0;
+  bool closed = false;  // every shell is closed
+  bool valid = false;   // BRepCheck_Analyzer accepts it
+  double area = 0;
+  double volume = 0;    // of the solids (0 for open shells)
+};
+
+class Shape {
+ public:
+  Shape();
+  ~Shape();
+  Shape(const Shape&);
+  Shape& operator=(const Shape&);
+  Shape(Shape&&) noexcept;
+  Shape& operator=(Shape&&) noexcept;
+
+  bool is_null() const;
+  ShapeSummary summary() const;
+
+  struct Impl;  // holds the TopoDS_Shape; defined in brep/occt_shape.h
+  Impl& impl() { return *impl_; }
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+// Reads a STEP, IGES or BREP model (by extension). Throws c2c::Error naming the file on failure.
+Shape read_cad(const std::filesystem::path& path);
+
+}  // namespace c2c

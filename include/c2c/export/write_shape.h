@@ -1,0 +1,26 @@
+// Writes a Shape as STEP AP214 (.step/.stp), IGES (.iges/.igs), BREP (.brep) or STL (.stl),
+// chosen by the extension, through a temporary file so that no partial file is ever left.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "c2c/brep/shape.h"
+
+namespace c2c {
+
+enum class CadFormat { kStep, kIges, kBrep, kStl };
+
+// Throws c2c::Error(kUsage) for an extension that names no supported format.
+CadFormat cad_format_from_extension(const std::filesystem::path& path);
+
+struct WriteShapeOptions {
+  // Length unit the coordinates are in, written into STEP/IGES headers ("MM", "M", "INCH", ...).
+  std::string unit = "MM";
+  double stl_deflection = 0;  // STL tessellation tolerance; 0 means 0.1% of the diagonal
+};
+
+void write_shape(const std::filesystem::path& path, const Shape& shape,
+                 const WriteShapeOptions& options = {});
+
+}  // namespace c2c

@@ -1,0 +1,40 @@
+// KnnIndex: k-nearest-neighbour and radius queries over a point set (a nanoflann k-d tree behind
+// a small facade, so that no third-party type appears in the interface).
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "c2c/core/point_cloud.h"
+
+namespace c2c {
+
+struct Neighbor {
+  PointId id;
+  double squared_distance;
+};
+
+class KnnIndex {
+ public:
+  // Keeps a reference to `points`: they must outlive the index and stay unchanged.
+  explicit KnnIndex(const std::vector<Eigen::Vector3d>& points);
+  ~KnnIndex();
+  KnnIndex(KnnIndex&&) noexcept;
+  KnnIndex& operator=(KnnIndex&&) noexcept;
+
+  std::size_t size() const;
+  // The min(k, size()) nearest points to q, nearest first (q itself included when it is a point).
+  // Ties are broken by id, so results do not depend on the tree's construction.
+  std::vector<Neighbor> nearest(const Eigen::Vector3d& q, int k) const;
+  // Into `out`, reusing its storage (the hot-path form).
+  void nearest(const Eigen::Vector3d& q, int k, std::vector<Neighbor>& out) const;
+  // All points within `radius` of q, nearest first.
+  std::vector<Neighbor> within(const Eigen::Vector3d& q, double radius) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace c2c

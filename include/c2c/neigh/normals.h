@@ -1,0 +1,33 @@
+// Normal estimation (PCA of each neighbourhood) and consistent orientation, by minimum spanning
+// tree propagation (Hoppe et al. 1992, "Surface reconstruction from unorganized points") or
+// toward a viewpoint (the scanner origin of a range scan).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "c2c/core/progress.h"
+#include "c2c/neigh/neighborhoods.h"
+
+namespace c2c {
+
+// One unit normal per point: the eigenvector of the smallest eigenvalue of the covariance of the
+// point and its neighbours in `graph`. Orientation is arbitrary (see orient_*). Also returns, per
+// point, the surface variation lambda0 / (lambda0 + lambda1 + lambda2) when `variation` is given.
+std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
+                                              const Neighborhoods& graph,
+                                              std::vector<float>* variation = nullptr,
+                                              const ProgressFn& progress = {});
+
+// Flips normals so that neighbours agree, propagating along a minimum spanning tree of the graph
+// weighted by 1 - |n_i . n_j|. Each connected component starts from its point of largest z,
+// whose normal is made to point to +z (outward for a part resting on a table seen from above).
+void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
+                        std::vector<Eigen::Vector3d>& normals, const ProgressFn& progress = {});
+
+// Flips each normal to face `viewpoint`.
+void orient_normals_toward(const std::vector<Eigen::Vector3d>& points,
+                           const Eigen::Vector3d& viewpoint, std::vector<Eigen::Vector3d>& normals);
+
+}  // namespace c2c

@@ -1,0 +1,30 @@
+c2c_module(core
+  SOURCES core/error.cpp core/point_cloud.cpp
+  PUBLIC_DEPS Eigen3::Eigen)
+
+c2c_module(io
+  SOURCES io/file_buffer.cpp io/cloud_edit.cpp io/read_scan.cpp io/ply_reader.cpp
+          io/pcd_reader.cpp io/xyz_reader.cpp io/off_reader.cpp io/obj_reader.cpp
+          io/stl_reader.cpp io/write_ply.cpp io/atomic_file.cpp
+  PUBLIC_DEPS c2c::core
+  PRIVATE_DEPS liblzf::liblzf)
+
+c2c_module(neigh
+  SOURCES neigh/knn_index.cpp neigh/neighborhoods.cpp neigh/normals.cpp neigh/scan_stats.cpp
+  PUBLIC_DEPS c2c::core
+  PRIVATE_DEPS TBB::tbb nanoflann::nanoflann)
+target_sources(c2c_neigh PRIVATE neigh/grid_mesh.cpp)
+
+set(C2C_OCCT_LIBS TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKPrim TKBO TKBool TKMesh
+    TKShHealing TKXSBase TKSTEP TKIGES TKSTL TKGeomAlgo TKFillet TKOffset TKLCAF TKXCAF TKXDESTEP)
+
+c2c_module(brep
+  SOURCES brep/shape.cpp brep/faceted.cpp
+  PUBLIC_DEPS c2c::core
+  PRIVATE_DEPS ${C2C_OCCT_LIBS})
+target_include_directories(c2c_brep SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})
+
+c2c_module(export
+  SOURCES export/write_shape.cpp
+  PUBLIC_DEPS c2c::brep
+  PRIVATE_DEPS c2c::io ${C2C_OCCT_LIBS})

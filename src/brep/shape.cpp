@@ -1,0 +1,108 @@
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <BRepTools.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <GProp_GProps.hxx>
+#include <IFSelect_ReturnStatus.hxx>
+#include <IGESControl_Reader.hxx>
+#include <STEPControl_Reader.hxx>
+#include <Standard_Failure.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS.hxx>
+
+#include "c2c/brep/occt_shape.h"
+#include "c2c/core/error.h"
+
+namespace c2c {
+
+Shape::Shape() : impl_(std::make_unique<Impl>()) {}
+Shape::~Shape() = default;
+Shape::Shape(const Shape& o) : impl_(std::make_unique<Impl>(*o.impl_)) {}
+Shape& Shape::operator=(const Shape& o) {
+  *impl_ = *o.impl_;
+  return *this;
+}
+Shape::Shape(Shape&&) noexcept = default;
+Shape& Shape::operator=(Shape&&) noexcept = default;
+
+bool Shape::is_null() const { return impl_->shape.IsNull(); }
+
+Shape make_shape(const TopoDS_Shape& s) {
+  Shape out;
+  out.impl().shape = s;
+  return out;
+}
+
+ShapeSummary Shape::summary() const {
+  ShapeSummary s;
+  const TopoDS_Shape& sh = impl_->shape;
+  if (sh.IsNull()) return s;
+  auto count = [&sh](TopAbs_ShapeEnum t) {
+    TopTools_IndexedMapOfShape m;
+    TopExp::MapShapes(sh, t, m);
+    return m.Extent();
+  };
+  s.solids = count(TopAbs_SOLID);
+  s.shells = count(TopAbs_SHELL);
+  s.faces = count(TopAbs_FACE);
+  s.edges = count(TopAbs_EDGE);
+  s.vertices = count(TopAbs_VERTEX);
+  s.closed = s.shells > 0;
+  for (TopExp_Explorer e(sh, TopAbs_SHELL); e.More(); e.Next())
+    s.closed = s.closed && BRep_Tool::IsClosed(e.Current());
+  try {
+    s.valid = BRepCheck_Analyzer(sh).IsValid();
+    GProp_GProps area;
+    BRepGProp::SurfaceProperties(sh, area);
+    s.area = area.Mass();
+    if (s.solids > 0) {
+      GProp_GProps vol;
+      BRepGProp::VolumeProperties(sh, vol);
+      s.volume = vol.Mass();
+    }
+  } catch (const Standard_Failure& f) {
+    s.valid = false;
+  }
+  return s;
+}
+
+Shape read_cad(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec))
+    throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  TopoDS_Shape shape;
+  try {
+    if (ext == ".step" || ext == ".stp") {
+      STEPControl_Reader reader;
+      if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone)
+        throw Error(ErrorCode::kFormat, path.string() + ": not a readable STEP file");
+      reader.TransferRoots();
+      shape = reader.OneShape();
+    } else if (ext == ".iges" || ext == ".igs") {
+      IGESControl_Reader reader;
+      if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone)
+        throw Error(ErrorCode::kFormat, path.string() + ": not a readable IGES file");
+      reader.TransferRoots();
+      shape = reader.OneShape();
+    } else if (ext == ".brep") {
+      BRep_Builder builder;
+      if (!BRepTools::Read(shape, path.string().c_str(), builder))
+        throw Error(ErrorCode::kFormat, path.string() + ": not a readable BREP file");
+    } else {
+      throw Error(ErrorCode::kFormat, path.string() + ": unknown CAD format (expected .step, "
+                                                      ".stp, .iges, .igs or .brep)");
+    }
+  } catch (const Standard_Failure& f) {
+    throw Error(ErrorCode::kFormat, path.string() + ": OpenCASCADE failed to read it: " +
+                                        f.GetMessageString());
+  }
+  if (shape.IsNull()) throw Error(ErrorCode::kFormat, path.string() + ": the file holds no shape");
+  return make_shape(shape);
+}
+
+}  // namespace c2c

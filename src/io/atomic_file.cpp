@@ -1,0 +1,49 @@
+#include "c2c/io/atomic_file.h"
+
+#include <cerrno>
+#include <cstring>
+#include <unistd.h>
+
+#include "c2c/core/error.h"
+
+namespace c2c::io {
+
+AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
+  // The temporary file sits beside the target (same file system, so the rename is atomic) and
+  // carries the process id so that concurrent runs do not collide.
+  temp_ = target_;
+  temp_ += ".c2c-tmp-" + std::to_string(::getpid()) + target_.extension().string();
+}
+
+AtomicFile::~AtomicFile() {
+  if (committed_) return;
+  if (out_.is_open()) out_.close();
+  std::error_code ec;
+  std::filesystem::remove(temp_, ec);
+}
+
+std::ofstream& AtomicFile::stream() {
+  if (!out_.is_open()) {
+    out_.open(temp_, std::ios::binary | std::ios::trunc);
+    if (!out_)
+      throw Error(ErrorCode::kIo, target_.string() + ": cannot write: " + std::strerror(errno));
+  }
+  return out_;
+}
+
+void AtomicFile::commit() {
+  if (out_.is_open()) {
+    out_.flush();
+    const bool ok = static_cast<bool>(out_);
+    out_.close();
+    if (!ok) throw Error(ErrorCode::kIo, target_.string() + ": write failed (disk full?)");
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(temp_, ec))
+    throw Error(ErrorCode::kIo, target_.string() + ": nothing was written");
+  std::filesystem::rename(temp_, target_, ec);
+  if (ec) throw Error(ErrorCode::kIo, target_.string() + ": cannot rename into place: " + ec.message());
+  committed_ = true;
+}
+
+}  // namespace c2c::io

@@ -1,0 +1,184 @@
+#include "c2c/neigh/normals.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <atomic>
+#include <limits>
+
+#include "c2c/core/error.h"
+
+namespace c2c {
+
+std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
+                                              const Neighborhoods& graph,
+                                              std::vector<float>* variation,
+                                              const ProgressFn& progress) {
+  const std::size_t n = points.size();
+  if (graph.size() != n) throw Error(ErrorCode::kInternal, "normals: graph and points differ in size");
+  std::vector<Eigen::Vector3d> normals(n);
+  if (variation) variation->assign(n, 0.f);
+  std::atomic<std::size_t> done{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      const auto nb = graph.of(i);
+      const Eigen::Vector3d& p0 = points[i];
+      // Covariance about the mean, accumulated relative to p0 for numerical safety.
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      Eigen::Matrix3d sq = Eigen::Matrix3d::Zero();
+      for (PointId j : nb) {
+        const Eigen::Vector3d d = points[j] - p0;
+        sum += d;
+        sq.noalias() += d * d.transpose();
+      }
+      const double m = static_cast<double>(nb.size()) + 1.0;  // p0 contributes a zero vector
+      const Eigen::Vector3d mean = sum / m;
+      const Eigen::Matrix3d cov = sq / m - mean * mean.transpose();
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+      es.computeDirect(cov);
+      Eigen::Vector3d nrm = es.eigenvectors().col(0);
+      if (!nrm.allFinite() || nrm.squaredNorm() < 0.5) {
+        es.compute(cov);  // the iterative solver copes with (near) repeated eigenvalues
+        nrm = es.eigenvectors().col(0);
+      }
+      normals[i] = nrm.normalized();
+      if (variation) {
+        const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0.0);
+        const double total = ev.sum();
+        (*variation)[i] = total > 0 ? static_cast<float>(ev[0] / total) : 0.f;
+      }
+    }
+    const std::size_t d = done.fetch_add(r.size()) + r.size();
+    if (progress && (d * 20 / n) != ((d - r.size()) * 20 / n)) progress("normals", double(d) / n);
+  });
+  return normals;
+}
+
+namespace {
+
+// A binary min-heap over point ids keyed by float, with decrease-key (Prim's algorithm).
+class IndexedHeap {
+ public:
+  explicit IndexedHeap(std::size_t n) : pos_(n, -1) {}
+  bool empty() const { return heap_.empty(); }
+  bool contains(PointId v) const { return pos_[v] >= 0; }
+  void push_or_decrease(PointId v, float key) {
+    if (pos_[v] < 0) {
+      pos_[v] = static_cast<std::int32_t>(heap_.size());
+      heap_.push_back({key, v});
+      up(heap_.size() - 1);
+    } else if (key < heap_[pos_[v]].key) {
+      heap_[pos_[v]].key = key;
+      up(static_cast<std::size_t>(pos_[v]));
+    }
+  }
+  PointId pop() {
+    const PointId top = heap_.front().id;
+    pos_[top] = -1;
+    if (heap_.size() > 1) {
+      heap_.front() = heap_.back();
+      pos_[heap_.front().id] = 0;
+      heap_.pop_back();
+      down(0);
+    } else {
+      heap_.pop_back();
+    }
+    return top;
+  }
+
+ private:
+  struct Entry {
+    float key;
+    PointId id;
+  };
+  static bool less(const Entry& a, const Entry& b) {
+    return a.key < b.key || (a.key == b.key && a.id < b.id);
+  }
+  void place(std::size_t i) { pos_[heap_[i].id] = static_cast<std::int32_t>(i); }
+  void up(std::size_t i) {
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 2;
+      if (!less(heap_[i], heap_[p])) break;
+      std::swap(heap_[i], heap_[p]);
+      place(i);
+      place(p);
+      i = p;
+    }
+  }
+  void down(std::size_t i) {
+    for (;;) {
+      std::size_t best = i;
+      const std::size_t l = 2 * i + 1, r = l + 1;
+      if (l < heap_.size() && less(heap_[l], heap_[best])) best = l;
+      if (r < heap_.size() && less(heap_[r], heap_[best])) best = r;
+      if (best == i) return;
+      std::swap(heap_[i], heap_[best]);
+      place(i);
+      place(best);
+      i = best;
+    }
+  }
+  std::vector<Entry> heap_;
+  std::vector<std::int32_t> pos_;
+};
+
+}  // namespace
+
+void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
+                        std::vector<Eigen::Vector3d>& normals, const ProgressFn& progress) {
+  const std::size_t n = points.size();
+  if (graph.size() != n || normals.size() != n)
+    throw Error(ErrorCode::kInternal, "orient normals: graph, points and normals differ in size");
+  // Roots in order of decreasing z, so every component starts at its highest point. Points are
+  // visited once; a point first reached as a root whose own neighbours are already oriented
+  // (reachable only against the direction of a kNN edge) takes their orientation instead.
+  std::vector<PointId> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<PointId>(i);
+  std::sort(order.begin(), order.end(), [&](PointId a, PointId b) {
+    return points[a].z() > points[b].z() || (points[a].z() == points[b].z() && a < b);
+  });
+  std::vector<char> done(n, 0);
+  std::vector<PointId> parent(n, -1);
+  std::vector<float> key(n, std::numeric_limits<float>::infinity());
+  IndexedHeap heap(n);
+  std::size_t visited = 0;
+  for (PointId root : order) {
+    if (done[root]) continue;
+    // Orient the root from its best-aligned oriented neighbour, or to +z.
+    PointId best = -1;
+    double best_dot = -1;
+    for (PointId j : graph.of(root))
+      if (done[j] && std::abs(normals[j].dot(normals[root])) > best_dot) {
+        best = j;
+        best_dot = std::abs(normals[j].dot(normals[root]));
+      }
+    if (best >= 0 ? normals[best].dot(normals[root]) < 0 : normals[root].z() < 0)
+      normals[root] = -normals[root];
+    heap.push_or_decrease(root, 0.f);
+    key[root] = 0.f;
+    while (!heap.empty()) {
+      const PointId v = heap.pop();
+      if (parent[v] >= 0 && normals[parent[v]].dot(normals[v]) < 0) normals[v] = -normals[v];
+      done[v] = 1;
+      if (progress && ++visited % (n / 20 + 1) == 0) progress("orientation", double(visited) / n);
+      for (PointId j : graph.of(v)) {
+        if (done[j]) continue;
+        const float w = static_cast<float>(1.0 - std::abs(normals[v].dot(normals[j])));
+        if (w < key[j]) {
+          key[j] = w;
+          parent[j] = v;
+          heap.push_or_decrease(j, w);
+        }
+      }
+    }
+  }
+}
+
+void orient_normals_toward(const std::vector<Eigen::Vector3d>& points,
+                           const Eigen::Vector3d& viewpoint, std::vector<Eigen::Vector3d>& normals) {
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (normals[i].dot(viewpoint - points[i]) < 0) normals[i] = -normals[i];
+}
+
+}  // namespace c2c
