@@ -1,1 +1,34 @@
+include(GoogleTest)
 
+# c2c_test(NAME SOURCES ... LIBS ... [LABEL unit|integration|long])
+function(c2c_test name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    C2C_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+    C2C_CLI="$<TARGET_FILE:cloud2cad>")
+  c2c_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+c2c_test(io_test
+  SOURCES io/ply_test.cpp io/xyz_test.cpp io/pcd_test.cpp io/mesh_formats_test.cpp
+          io/read_scan_test.cpp io/malformed_input_test.cpp io/real_scans_test.cpp
+  LIBS c2c::io c2c::neigh liblzf::liblzf)
+c2c_test(neigh_test
+  SOURCES neigh/knn_test.cpp neigh/normals_test.cpp neigh/scan_stats_test.cpp
+          neigh/grid_test.cpp
+  LIBS c2c::neigh c2c::io)
+c2c_test(brep_test
+  SOURCES brep/faceted_test.cpp
+  LIBS c2c::brep c2c::export c2c::neigh)
+c2c_test(cli_test
+  SOURCES cli/cli_test.cpp
+  LIBS c2c::brep c2c::io nlohmann_json::nlohmann_json
+  LABEL integration)
+add_dependencies(cli_test cloud2cad)

@@ -1,0 +1,4 @@
+add_executable(cloud2cad main.cpp cli_support.cpp info_command.cpp convert_command.cpp)
+target_link_libraries(cloud2cad PRIVATE c2c::io c2c::neigh c2c::brep c2c::export
+                      CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+c2c_warnings(cloud2cad)

@@ -14,6 +14,8 @@
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
 #include <gp_Pnt.hxx>
+
+#include <Eigen/Geometry>
 #include <unordered_map>
 
 #include "c2c/brep/occt_shape.h"

@@ -12,6 +12,10 @@
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_Printer.hxx>
+#include <mutex>
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
@@ -29,6 +33,15 @@ Shape::Shape(Shape&&) noexcept = default;
 Shape& Shape::operator=(Shape&&) noexcept = default;
 
 bool Shape::is_null() const { return impl_->shape.IsNull(); }
+
+void silence_occt_messages() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const Handle(Message_Messenger)& m = Message::DefaultMessenger();
+    for (Message_SequenceOfPrinters::Iterator it(m->Printers()); it.More(); it.Next())
+      it.Value()->SetTraceLevel(Message_Fail);
+  });
+}
 
 Shape make_shape(const TopoDS_Shape& s) {
   Shape out;
@@ -75,6 +88,7 @@ Shape read_cad(const std::filesystem::path& path) {
     throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  silence_occt_messages();
   TopoDS_Shape shape;
   try {
     if (ext == ".step" || ext == ".stp") {

@@ -35,6 +35,7 @@ void write_shape(const std::filesystem::path& path, const Shape& shape,
   const CadFormat format = cad_format_from_extension(path);
   if (shape.is_null()) throw Error(ErrorCode::kInternal, path.string() + ": nothing to write");
   const TopoDS_Shape& s = shape.impl().shape;
+  silence_occt_messages();
   io::AtomicFile file(path);
   const std::string tmp = file.temp_path().string();
   bool ok = false;

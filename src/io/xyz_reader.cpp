@@ -166,8 +166,11 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
       ncols = row.size();
       first_data_line = lines.line();
     } else if (row.size() != ncols) {
+      const bool last = lines.offset() >= data.size();
       reject("expected " + std::to_string(ncols) + " columns as on line " +
-             std::to_string(first_data_line) + ", found " + std::to_string(row.size()));
+             std::to_string(first_data_line) + ", found " + std::to_string(row.size()) +
+             (last && row.size() < ncols ? " (the last line is cut off; --skip-bad-lines skips it)"
+                                         : ""));
       continue;
     }
     for (double v : row)

@@ -100,37 +100,41 @@ Neighborhoods grid_graph(const PointCloud& cloud, const GridGraphOptions& option
   const std::size_t n = cloud.size();
   std::vector<PointId> at(static_cast<std::size_t>(grid.width) * grid.height, -1);
   for (std::size_t i = 0; i < n; ++i) at[grid.pixel[i]] = static_cast<PointId>(i);
-  static constexpr int kDx[] = {1, 0, 1, -1};
-  static constexpr int kDy[] = {0, 1, 1, 1};
-  const int dirs = options.diagonals ? 4 : 2;
+  // Forward directions first (each edge is made once from them), then their opposites.
+  static constexpr int kDx[] = {1, 0, 1, -1, -1, 0, -1, 1};
+  static constexpr int kDy[] = {0, 1, 1, 1, 0, -1, -1, -1};
+  const int forward = options.diagonals ? 4 : 2;
   auto neighbour = [&](PointId i, int d) -> PointId {
     const int x = grid.pixel[i] % grid.width + kDx[d], y = grid.pixel[i] / grid.width + kDy[d];
-    if (x < 0 || x >= grid.width || y >= grid.height) return -1;
+    if (x < 0 || x >= grid.width || y < 0 || y >= grid.height) return -1;
     return at[static_cast<std::size_t>(y) * grid.width + x];
   };
-  // Typical edge length around each point: the median of its forward edges' lengths.
+  auto step_length = [&](PointId i, PointId j, int d) {
+    return (cloud.positions[i] - cloud.positions[j]).norm() / (kDx[d] && kDy[d] ? std::sqrt(2.0) : 1.0);
+  };
+  // Typical edge length around each point: the lower median of its edges' lengths per grid step.
   std::vector<float> typical(n, 0.f);
   tbb::parallel_for(std::size_t{0}, n, [&](std::size_t i) {
-    float len[4];
+    float len[8];
     int m = 0;
-    for (int d = 0; d < dirs; ++d) {
+    for (int d = 0; d < 8; ++d) {
+      if (!options.diagonals && kDx[d] && kDy[d]) continue;
       const PointId j = neighbour(static_cast<PointId>(i), d);
-      if (j >= 0) len[m++] = static_cast<float>((cloud.positions[i] - cloud.positions[j]).norm() /
-                                                (d >= 2 ? std::sqrt(2.0) : 1.0));
+      if (j >= 0) len[m++] = static_cast<float>(step_length(static_cast<PointId>(i), j, d));
     }
-    for (int a = 1; a < m; ++a)  // insertion sort of at most four lengths
+    for (int a = 1; a < m; ++a)  // insertion sort of at most eight lengths
       for (int b = a; b > 0 && len[b] < len[b - 1]; --b) std::swap(len[b], len[b - 1]);
-    typical[i] = m ? len[m / 2] : 0.f;
+    typical[i] = m ? len[(m - 1) / 2] : 0.f;
   });
   Neighborhoods directed;
   directed.offsets.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < dirs; ++d) {
+    for (int d = 0; d < forward; ++d) {
       const PointId j = neighbour(static_cast<PointId>(i), d);
       if (j < 0) continue;
-      const double len = (cloud.positions[i] - cloud.positions[j]).norm() / (d >= 2 ? std::sqrt(2.0) : 1.0);
       const double ref = std::min(typical[i], typical[j]);
-      if (len <= options.jump_factor * ref) directed.ids.push_back(j);
+      if (step_length(static_cast<PointId>(i), j, d) <= options.jump_factor * ref)
+        directed.ids.push_back(j);
     }
     directed.offsets[i + 1] = static_cast<std::int64_t>(directed.ids.size());
   }

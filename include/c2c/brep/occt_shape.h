@@ -13,4 +13,8 @@ struct Shape::Impl {
 
 Shape make_shape(const TopoDS_Shape& s);
 
+// OCCT's translators print statistics to stdout; cloud2cad's output is its own. Keeps only
+// failures (idempotent, thread-safe). Called by every brep/export entry point.
+void silence_occt_messages();
+
 }  // namespace c2c

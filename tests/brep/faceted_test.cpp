@@ -1,0 +1,119 @@
+#include <gtest/gtest.h>
+
+#include "c2c/brep/faceted.h"
+#include "c2c/core/error.h"
+#include "c2c/export/write_shape.h"
+#include "c2c/neigh/grid_mesh.h"
+#include "test_util.h"
+
+namespace c2c {
+namespace {
+
+// A closed cube mesh 2 x 3 x 4 with outward triangles.
+PointCloud cube() {
+  PointCloud c;
+  for (int i = 0; i < 8; ++i) c.positions.emplace_back(2.0 * (i & 1), 3.0 * ((i >> 1) & 1), 4.0 * (i >> 2));
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    c.triangles.push_back({q[0], q[1], q[2]});
+    c.triangles.push_back({q[0], q[2], q[3]});
+  }
+  return c;
+}
+
+TEST(Faceted, ClosedMeshBecomesSolidWithItsVolume) {
+  const FacetedResult r = build_faceted(cube());
+  EXPECT_TRUE(r.solid);
+  EXPECT_EQ(r.faces, 12u);
+  const ShapeSummary s = r.shape.summary();
+  EXPECT_TRUE(s.valid);
+  EXPECT_TRUE(s.closed);
+  EXPECT_EQ(s.solids, 1);
+  EXPECT_EQ(s.faces, 12);
+  EXPECT_EQ(s.edges, 18);
+  EXPECT_EQ(s.vertices, 8);
+  EXPECT_NEAR(s.volume, 24.0, 1e-9);
+  EXPECT_NEAR(s.area, 2 * (6 + 8 + 12), 1e-9);
+}
+
+TEST(Faceted, InwardMeshIsTurnedOutward) {
+  PointCloud c = cube();
+  for (Triangle& t : c.triangles) std::swap(t[1], t[2]);
+  const FacetedResult r = build_faceted(c);
+  ASSERT_TRUE(r.solid);
+  EXPECT_NEAR(r.shape.summary().volume, 24.0, 1e-9);
+}
+
+TEST(Faceted, OpenMeshIsAShell) {
+  PointCloud c = cube();
+  c.triangles.pop_back();
+  const FacetedResult r = build_faceted(c);
+  EXPECT_FALSE(r.solid);
+  const ShapeSummary s = r.shape.summary();
+  EXPECT_EQ(s.faces, 11);
+  EXPECT_EQ(s.solids, 0);
+  EXPECT_FALSE(s.closed);
+}
+
+TEST(Faceted, DegenerateTrianglesAreSkippedAndCounted) {
+  PointCloud c = cube();
+  c.positions.emplace_back(1.0, 0.0, 0.0);  // on the edge 0-1: a zero-area triangle with 0 and 1
+  c.triangles.push_back({0, 8, 1});
+  const FacetedResult r = build_faceted(c);
+  EXPECT_EQ(r.skipped_degenerate, 1u);
+  EXPECT_EQ(r.faces, 12u);
+}
+
+TEST(Faceted, BareCloudIsRejected) {
+  PointCloud c;
+  c.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  EXPECT_THROW(build_faceted(c), Error);
+}
+
+class CadRoundTrip : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CadRoundTrip, SameTopologyAndVolume) {
+  test::TempDir dir;
+  const FacetedResult r = build_faceted(cube());
+  const auto path = dir / ("cube" + GetParam());
+  write_shape(path, r.shape);
+  const ShapeSummary s = read_cad(path).summary();
+  EXPECT_EQ(s.faces, 12);
+  EXPECT_EQ(s.edges, 18);
+  EXPECT_EQ(s.solids, 1);
+  EXPECT_TRUE(s.valid);
+  EXPECT_NEAR(s.volume, 24.0, 1e-6);
+  // Only the committed file is left: no temporary beside it.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, CadRoundTrip, ::testing::Values(".step", ".iges", ".brep"),
+                         [](const auto& info) { return info.param.substr(1); });
+
+TEST(WriteShape, StlAndUnknownExtension) {
+  test::TempDir dir;
+  const FacetedResult r = build_faceted(cube());
+  write_shape(dir / "cube.stl", r.shape);
+  EXPECT_GT(std::filesystem::file_size(dir / "cube.stl"), 84u + 12u * 50u - 1);
+  EXPECT_THROW(write_shape(dir / "cube.dwg", r.shape), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "cube.dwg"));
+}
+
+TEST(Faceted, GridTriangulationToShellRoundTripsThroughStep) {
+  test::TempDir dir;
+  PointCloud c;
+  c.grid = GridShape{20, 15, {}};
+  for (int y = 0; y < 15; ++y)
+    for (int x = 0; x < 20; ++x) {
+      c.positions.emplace_back(0.1 * x, 0.1 * y, 0.01 * std::sin(x + y));
+      c.grid->pixel.push_back(y * 20 + x);
+    }
+  c.triangles = triangulate_grid(c, grid_graph(c));
+  ASSERT_EQ(c.triangles.size(), 19u * 14u * 2u);
+  const FacetedResult r = build_faceted(c);
+  write_shape(dir / "grid.step", r.shape);
+  EXPECT_EQ(read_cad(dir / "grid.step").summary().faces, static_cast<int>(c.triangles.size()));
+}
+
+}  // namespace
+}  // namespace c2c

@@ -1,0 +1,141 @@
+// End-to-end tests of the cloud2cad command line: outputs, exit codes, and no partial files.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "c2c/brep/shape.h"
+#include "c2c/io/read_scan.h"
+#include "test_util.h"
+
+namespace c2c {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out;
+  std::string err;
+};
+
+CliRun run(const std::string& args, const test::TempDir& dir) {
+  const auto err_file = dir / "stderr.txt";
+  const std::string cmd = std::string(C2C_CLI) + " " + args + " 2>" + err_file.string();
+  CliRun r{};
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  std::filesystem::remove(err_file);
+  return r;
+}
+
+std::string cube_off() {
+  return "OFF\n8 12 0\n0 0 0\n2 0 0\n0 3 0\n2 3 0\n0 0 4\n2 0 4\n0 3 4\n2 3 4\n"
+         "3 0 2 3\n3 0 3 1\n3 4 5 7\n3 4 7 6\n3 0 1 5\n3 0 5 4\n3 2 6 7\n3 2 7 3\n"
+         "3 0 4 6\n3 0 6 2\n3 1 3 7\n3 1 7 5\n";
+}
+
+TEST(Cli, InfoJson) {
+  test::TempDir dir;
+  std::string xyz;
+  for (int i = 0; i < 30; ++i)
+    for (int j = 0; j < 30; ++j) xyz += std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " 1\n";
+  const auto f = test::write_file(dir / "plane.xyz", xyz);
+  const CliRun r = run("info --json " + f.string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points"], 900);
+  EXPECT_NEAR(j["spacing"].get<double>(), 0.1, 1e-6);
+  EXPECT_LT(j["noise"].get<double>(), 1e-6);
+  EXPECT_NEAR(j["diagonal"].get<double>(), std::sqrt(2.0) * 2.9, 1e-6);
+}
+
+TEST(Cli, ConvertFacetedClosedMeshToStepSolid) {
+  test::TempDir dir;
+  const auto in = test::write_file(dir / "cube.off", cube_off());
+  const auto out = dir / "cube.step";
+  const CliRun r = run("convert " + in.string() + " --faceted -o " + out.string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("closed solid"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;  // OCCT's own chatter stays silent
+  const ShapeSummary s = read_cad(out).summary();
+  EXPECT_EQ(s.faces, 12);
+  EXPECT_EQ(s.solids, 1);
+  EXPECT_NEAR(s.volume, 24.0, 1e-6);
+}
+
+TEST(Cli, ConvertFacetedOrganisedExampleKeepsTriangleCount) {
+  test::TempDir dir;
+  const auto scan = std::filesystem::path(__FILE__).parent_path() / "../../examples/boxes_kinect.ply";
+  const auto out = dir / "boxes.brep";
+  const CliRun r = run("convert " + scan.string() + " --faceted -v -o " + out.string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  // "triangulated the 78 x 90 grid: N triangles" then "wrote ...: N faces"
+  const auto t = r.err.find("grid: ");
+  ASSERT_NE(t, std::string::npos) << r.err;
+  const long triangles = std::stol(r.err.substr(t + 6));
+  EXPECT_GT(triangles, 10000);
+  EXPECT_EQ(read_cad(out).summary().faces, triangles);
+}
+
+TEST(Cli, ErrorsHaveExitCodesAndLeaveNoOutput) {
+  test::TempDir dir;
+  const auto out = dir / "o.step";
+  CliRun r = run("convert " + (dir / "absent.ply").string() + " --faceted -o " + out.string(), dir);
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("absent.ply: no such file"), std::string::npos) << r.err;
+
+  const auto bad = test::write_file(dir / "bad.xyz", "1 2 3\n4 x 6\n");
+  r = run("info " + bad.string(), dir);
+  EXPECT_EQ(r.code, 4);
+  EXPECT_NE(r.err.find("bad.xyz: line 2"), std::string::npos) << r.err;
+
+  const auto cloud = test::write_file(dir / "cloud.xyz", "0 0 0\n1 0 0\n0 1 0\n1 1 1\n");
+  r = run("convert " + cloud.string() + " --faceted -o " + out.string(), dir);
+  EXPECT_EQ(r.code, 5) << r.err;  // a bare cloud has no triangles
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  r = run("convert " + cloud.string() + " -o " + (dir / "o.dwg").string() + " --faceted", dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = run("info", dir);
+  EXPECT_NE(r.code, 0);
+  // Nothing but the inputs is left in the folder.
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_TRUE(e.path().extension() == ".xyz") << e.path();
+}
+
+TEST(Cli, NeverOverwritesWithoutForceNorAnInput) {
+  test::TempDir dir;
+  const auto in = test::write_file(dir / "cube.off", cube_off());
+  const auto out = test::write_file(dir / "keep.step", "precious");
+  CliRun r = run("convert " + in.string() + " --faceted -o " + out.string(), dir);
+  EXPECT_EQ(r.code, 6);
+  EXPECT_NE(r.err.find("--force"), std::string::npos) << r.err;
+  std::ifstream f(out);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "precious");
+  r = run("convert " + in.string() + " --faceted -f -o " + out.string(), dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_cad(out).summary().faces, 12);
+  // The input itself is never an output, even with --force.
+  const auto self = test::write_file(dir / "self.stl", "solid x\nendsolid x\n");
+  r = run("convert " + self.string() + " --faceted -f -o " + self.string(), dir);
+  EXPECT_EQ(r.code, 6) << r.err;
+}
+
+TEST(Cli, QuietIsQuietAndGlobalFlagsWorkAfterTheSubcommand) {
+  test::TempDir dir;
+  const auto in = test::write_file(dir / "cube.off", cube_off());
+  const CliRun r = run("convert " + in.string() + " --faceted -o " + (dir / "c.stl").string() +
+                        " --quiet --threads 1", dir);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "c.stl"));
+}
+
+}  // namespace
+}  // namespace c2c

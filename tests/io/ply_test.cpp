@@ -1,0 +1,143 @@
+#include <gtest/gtest.h>
+
+#include "c2c/core/error.h"
+#include "c2c/io/read_scan.h"
+#include "c2c/io/write_ply.h"
+#include "test_util.h"
+
+namespace c2c {
+namespace {
+
+using test::TempDir;
+using test::write_file;
+
+PointCloud sample_cloud() {
+  PointCloud c;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-5, 5);
+  for (int i = 0; i < 50; ++i) {
+    c.positions.emplace_back(u(rng), u(rng), u(rng));
+    c.normals.push_back(test::random_unit(rng));
+    c.colors.push_back(Rgb{static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(2 * i), 200});
+    c.intensities.push_back(static_cast<float>(i) * 0.5f);
+    c.attributes["face"].push_back(i % 3 - 1);
+    c.attributes["residual"].push_back(0.001 * i);
+  }
+  for (int i = 0; i + 2 < 50; i += 3) c.triangles.push_back({i, i + 1, i + 2});
+  return c;
+}
+
+void expect_same(const PointCloud& a, const PointCloud& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a.positions[i], b.positions[i]) << i;  // doubles are written exactly
+    EXPECT_NEAR((a.normals[i] - b.normals[i]).norm(), 0, 1e-6);
+    EXPECT_EQ(a.colors[i], b.colors[i]);
+    EXPECT_FLOAT_EQ(a.intensities[i], b.intensities[i]);
+  }
+  EXPECT_EQ(a.attributes, b.attributes);
+  EXPECT_EQ(a.triangles, b.triangles);
+}
+
+class PlyRoundTrip : public ::testing::TestWithParam<io::PlyEncoding> {};
+
+TEST_P(PlyRoundTrip, KeepsEveryPerPointArrayAndTriangles) {
+  TempDir dir;
+  const PointCloud c = sample_cloud();
+  io::write_ply(dir / "c.ply", c, GetParam());
+  io::ReadReport report;
+  const PointCloud back = io::read_scan(dir / "c.ply", {}, &report);
+  EXPECT_EQ(report.format, "ply");
+  expect_same(c, back);
+}
+
+TEST_P(PlyRoundTrip, KeepsRangeGrid) {
+  TempDir dir;
+  PointCloud c;
+  c.grid = GridShape{4, 3, {}};
+  for (int px : {0, 1, 2, 5, 6, 11}) {  // the other cells are missing returns
+    c.positions.emplace_back(px % 4, px / 4, 1.0 + 0.01 * px);
+    c.grid->pixel.push_back(px);
+  }
+  io::write_ply(dir / "g.ply", c, GetParam());
+  const PointCloud back = io::read_scan(dir / "g.ply");
+  ASSERT_TRUE(back.grid);
+  EXPECT_EQ(back.grid->width, 4);
+  EXPECT_EQ(back.grid->height, 3);
+  EXPECT_EQ(back.grid->pixel, c.grid->pixel);
+  EXPECT_EQ(back.positions, c.positions);
+}
+
+INSTANTIATE_TEST_SUITE_P(Encodings, PlyRoundTrip,
+                         ::testing::Values(io::PlyEncoding::kBinaryLittleEndian,
+                                           io::PlyEncoding::kBinaryBigEndian,
+                                           io::PlyEncoding::kAscii));
+
+TEST(PlyReader, FloatColoursAndUnknownPropertiesOfEveryType) {
+  TempDir dir;
+  // A vertex with float colours in [0, 1], a list property and scalars of odd types in between.
+  std::string body;
+  auto put = [&body](auto v) { body += test::bytes_of(v); };
+  for (int i = 0; i < 2; ++i) {
+    put(std::int16_t{-3});
+    put(float(i));
+    put(float(2 * i));
+    put(std::uint8_t{2});
+    put(std::int32_t{7});
+    put(std::int32_t{8});  // list of two ints, skipped
+    put(float(3 * i));
+    put(1.0f);
+    put(0.5f);
+    put(0.0f);
+    put(double(i + 0.25));
+  }
+  const std::string ply =
+      "ply\nformat binary_little_endian 1.0\ncomment test\nelement vertex 2\n"
+      "property short weird\nproperty float x\nproperty float y\n"
+      "property list uchar int skipme\nproperty float z\n"
+      "property float red\nproperty float green\nproperty float blue\nproperty double quality\n"
+      "end_header\n" + body;
+  const PointCloud c = io::read_scan(write_file(dir / "a.ply", ply));
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.positions[1], Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(c.colors[0], (Rgb{255, 128, 0}));
+  EXPECT_EQ(c.attributes.at("weird"), (std::vector<double>{-3, -3}));
+  EXPECT_EQ(c.attributes.at("quality"), (std::vector<double>{0.25, 1.25}));
+  EXPECT_EQ(c.attributes.count("skipme"), 0u);
+}
+
+TEST(PlyReader, PolygonsAreFannedAndOtherElementsSkipped) {
+  TempDir dir;
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_index\n"
+      "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n"
+      "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 0.5 1\n5 0 1 2 3 4\n0 1\n";
+  const PointCloud c = io::read_scan(write_file(dir / "p.ply", ply));
+  EXPECT_EQ(c.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}, {0, 3, 4}}));
+}
+
+TEST(PlyReader, ObjInfoGridKeepsMissingReturns) {
+  TempDir dir;
+  const std::string ply =
+      "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 2\nelement vertex 4\n"
+      "property float x\nproperty float y\nproperty float z\nend_header\n"
+      "0 0 1\nnan nan nan\n0 1 1\n1 1 1\n";
+  io::ReadReport report;
+  const PointCloud c = io::read_scan(write_file(dir / "g.ply", ply), {}, &report);
+  ASSERT_TRUE(c.grid);
+  EXPECT_EQ(c.size(), 3u);
+  EXPECT_EQ(c.grid->pixel, (std::vector<std::int32_t>{0, 2, 3}));
+  EXPECT_EQ(report.missing_returns, 1u);
+}
+
+TEST(PlyWriter, FailedWriteLeavesNoFile) {
+  TempDir dir;
+  PointCloud c = sample_cloud();
+  c.normals.pop_back();  // inconsistent: the writer refuses before writing anything
+  EXPECT_THROW(io::write_ply(dir / "bad.ply", c), Error);
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
+}
+
+}  // namespace
+}  // namespace c2c

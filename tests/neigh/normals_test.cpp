@@ -1,0 +1,80 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "c2c/neigh/knn_index.h"
+#include "c2c/neigh/normals.h"
+#include "test_util.h"
+
+namespace c2c {
+namespace {
+
+double degrees(double rad) { return rad * 180.0 / std::numbers::pi; }
+
+TEST(Normals, SphereTenThousandPointsAccurateAndConsistentlyOutward) {
+  std::mt19937_64 rng(11);
+  const Eigen::Vector3d centre(3, -2, 5);
+  const double radius = 2.5;
+  std::vector<Eigen::Vector3d> pts(10000), truth(10000);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    truth[i] = test::random_unit(rng);
+    pts[i] = centre + radius * truth[i];
+  }
+  const KnnIndex index(pts);
+  const Neighborhoods g = knn_graph(pts, index, {.k = 16});
+  auto normals = estimate_normals(pts, g);
+  orient_normals_mst(pts, g, normals);
+  double sum = 0;
+  std::size_t inward = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double c = std::clamp(normals[i].dot(truth[i]), -1.0, 1.0);
+    if (c < 0) ++inward;
+    sum += degrees(std::acos(std::abs(c)));
+    EXPECT_NEAR(normals[i].norm(), 1.0, 1e-12);
+  }
+  EXPECT_LT(sum / pts.size(), 1.0);
+  EXPECT_EQ(inward, 0u);  // consistent everywhere, and outward from the top
+}
+
+TEST(Normals, TwoSeparatePlanesEachConsistent) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 2000; ++i) pts.emplace_back(u(rng), u(rng), 0.0);         // z = 0
+  for (int i = 0; i < 2000; ++i) pts.emplace_back(u(rng) + 5, 0.3, u(rng));     // y = 0.3
+  const KnnIndex index(pts);
+  const Neighborhoods g = knn_graph(pts, index, {.k = 12});
+  auto normals = estimate_normals(pts, g);
+  orient_normals_mst(pts, g, normals);
+  for (int i = 1; i < 2000; ++i) EXPECT_GT(normals[i].dot(normals[0]), 0.999) << i;
+  for (int i = 2001; i < 4000; ++i) EXPECT_GT(normals[i].dot(normals[2000]), 0.999) << i;
+  EXPECT_GT(normals[0].z(), 0.999);  // a component's highest point faces +z
+}
+
+TEST(Normals, TowardViewpoint) {
+  std::vector<Eigen::Vector3d> pts = {{0, 0, 0}, {1, 0, 0}};
+  std::vector<Eigen::Vector3d> n = {{0, 0, 1}, {0, 0, -1}};
+  orient_normals_toward(pts, Eigen::Vector3d(0, 0, -10), n);
+  EXPECT_EQ(n[0], Eigen::Vector3d(0, 0, -1));
+  EXPECT_EQ(n[1], Eigen::Vector3d(0, 0, -1));
+}
+
+TEST(Normals, SurfaceVariationSeparatesFlatFromEdge) {
+  // Points on two faces of a box meeting at x = 0: flat inside a face, high along the edge.
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j) {
+      pts.emplace_back(0.025 * i, 0.025 * j, 0.0);
+      pts.emplace_back(0.0, 0.025 * j, 0.025 * (i + 1));
+    }
+  const KnnIndex index(pts);
+  const Neighborhoods g = knn_graph(pts, index, {.k = 16});
+  std::vector<float> variation;
+  estimate_normals(pts, g, &variation);
+  EXPECT_LT(variation[2 * (20 * 40 + 20)], 1e-6);  // (0.5, 0.5, 0): inside the floor
+  EXPECT_GT(variation[2 * (0 * 40 + 20)], 0.02);   // (0, 0.5, 0): on the edge
+}
+
+}  // namespace
+}  // namespace c2c

@@ -1,0 +1,57 @@
+#include <gtest/gtest.h>
+
+#include "c2c/neigh/knn_index.h"
+#include "c2c/neigh/scan_stats.h"
+#include "test_util.h"
+
+namespace c2c {
+namespace {
+
+TEST(ScanStats, SpacingOfARegularGrid) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 60; ++i)
+    for (int j = 0; j < 60; ++j) pts.emplace_back(0.5 * i, 0.5 * j, 2.0);
+  const ScanStats s = compute_scan_stats(pts, KnnIndex(pts));
+  EXPECT_NEAR(s.spacing, 0.5, 1e-12);
+  EXPECT_LT(s.noise, 1e-9);
+  EXPECT_NEAR(s.bbox.diagonal(), std::sqrt(2.0) * 29.5, 1e-9);
+}
+
+// Noise estimates within 20% of the true sigma over several noise levels and seeds.
+class NoiseEstimate : public ::testing::TestWithParam<double> {};
+
+TEST_P(NoiseEstimate, NoisyPlane) {
+  const double sigma = GetParam();
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::normal_distribution<double> g(0, sigma);
+    const Eigen::Vector3d n = test::random_unit(rng);
+    const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
+    std::vector<Eigen::Vector3d> pts(20000);
+    for (auto& p : pts) p = Eigen::Vector3d(10, 20, 30) + u(rng) * a + u(rng) * b + g(rng) * n;
+    const ScanStats s = compute_scan_stats(pts, KnnIndex(pts));
+    EXPECT_NEAR(s.noise, sigma, 0.2 * sigma) << "seed " << seed;
+  }
+}
+
+TEST_P(NoiseEstimate, NoisySphere) {
+  const double sigma = GetParam();
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> g(0, sigma);
+    std::vector<Eigen::Vector3d> pts(20000);
+    for (auto& p : pts) {
+      const Eigen::Vector3d d = test::random_unit(rng);
+      p = (1.0 + g(rng)) * d;  // unit sphere, noise along the normal
+    }
+    const ScanStats s = compute_scan_stats(pts, KnnIndex(pts));
+    EXPECT_NEAR(s.noise, sigma, 0.2 * sigma) << "seed " << seed;
+  }
+}
+
+// Noise from 0.05% to 0.5% of the size; spacing is about 1.4% (plane) and 1.3% (sphere).
+INSTANTIATE_TEST_SUITE_P(Sigmas, NoiseEstimate, ::testing::Values(0.0005, 0.002, 0.005));
+
+}  // namespace
+}  // namespace c2c
