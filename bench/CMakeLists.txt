@@ -1,1 +1,14 @@
+# Benchmarks: Google Benchmark programs; CGAL is the peer they measure against (benchmarks only).
+find_package(CGAL QUIET)
 
+add_executable(neigh_bench neigh_bench.cpp)
+target_link_libraries(neigh_bench PRIVATE c2c::io c2c::neigh benchmark::benchmark TBB::tbb)
+c2c_warnings(neigh_bench)
+if(CGAL_FOUND)
+  target_link_libraries(neigh_bench PRIVATE CGAL::CGAL)
+  target_compile_definitions(neigh_bench PRIVATE C2C_BENCH_WITH_CGAL CGAL_LINKED_WITH_TBB)
+  # CGAL's headers trip warnings we do not own.
+  target_compile_options(neigh_bench PRIVATE -Wno-pedantic -Wno-deprecated-declarations)
+else()
+  message(STATUS "CGAL not found: benchmarks run without the peer column")
+endif()
