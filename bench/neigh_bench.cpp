@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <unistd.h>
 
@@ -53,11 +54,26 @@ void write_scan(const std::filesystem::path& path, std::size_t n) {
   c2c::io::write_ply(path, c);
 }
 
-void c2c_pipeline_after_read(const c2c::PointCloud& cloud) {
+long peak_rss_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss * 1024L;
+}
+
+// With `trace`, prints the peak resident size after each stage (bytes per point).
+void c2c_pipeline_after_read(const c2c::PointCloud& cloud, bool trace = false) {
+  auto mark = [&](const char* stage) {
+    if (trace) std::cerr << "  after " << stage << ": " << peak_rss_bytes() / double(cloud.size()) << " B/pt\n";
+  };
+  mark("read");
   const c2c::KnnIndex index(cloud.positions);
+  mark("tree");
   const c2c::Neighborhoods g = c2c::knn_graph(cloud.positions, index, {.k = kK});
+  mark("knn");
   auto normals = c2c::estimate_normals(cloud.positions, g);
+  mark("normals");
   c2c::orient_normals_mst(cloud.positions, g, normals);
+  mark("orientation");
   benchmark::DoNotOptimize(normals.data());
 }
 
@@ -65,6 +81,30 @@ void BM_Read_c2c(benchmark::State& state) {
   for (auto _ : state) {
     auto c = c2c::io::read_scan(g_file);
     benchmark::DoNotOptimize(c.positions.data());
+  }
+}
+
+// The stages one by one, to see where the time goes.
+void BM_Stage_c2c(benchmark::State& state) {
+  const c2c::PointCloud cloud = c2c::io::read_scan(g_file);
+  const int stage = static_cast<int>(state.range(0));
+  std::optional<c2c::KnnIndex> index;
+  c2c::Neighborhoods g;
+  std::vector<Eigen::Vector3d> normals;
+  if (stage > 0) index.emplace(cloud.positions);
+  if (stage > 1) g = c2c::knn_graph(cloud.positions, *index, {.k = kK});
+  if (stage > 2) normals = c2c::estimate_normals(cloud.positions, g);
+  for (auto _ : state) {
+    switch (stage) {
+      case 0: benchmark::DoNotOptimize(c2c::KnnIndex(cloud.positions).size()); break;
+      case 1: benchmark::DoNotOptimize(c2c::knn_graph(cloud.positions, *index, {.k = kK}).ids.data()); break;
+      case 2: benchmark::DoNotOptimize(c2c::estimate_normals(cloud.positions, g).data()); break;
+      case 3: {
+        auto n = normals;
+        c2c::orient_normals_mst(cloud.positions, g, n);
+        benchmark::DoNotOptimize(n.data());
+      }
+    }
   }
 }
 
@@ -111,12 +151,6 @@ void BM_KnnNormalsOrient_cgal(benchmark::State& state) {
 }
 #endif
 
-long peak_rss_bytes() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss * 1024L;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -127,7 +161,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[2], "c2c") == 0) {
       const auto cloud = c2c::io::read_scan(g_file);
       n = cloud.size();
-      c2c_pipeline_after_read(cloud);
+      c2c_pipeline_after_read(cloud, /*trace=*/true);
 #ifdef C2C_BENCH_WITH_CGAL
     } else if (std::strcmp(argv[2], "cgal") == 0) {
       auto pts = cgal_read();
@@ -159,6 +193,9 @@ int main(int argc, char** argv) {
   std::cerr << "scan: " << g_file << "\n";
   benchmark::RegisterBenchmark("read_binary_ply/c2c", BM_Read_c2c)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("knn_normals_orient/c2c", BM_KnnNormalsOrient_c2c)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("stage/c2c", BM_Stage_c2c)
+      ->ArgName("tree0_knn1_normals2_orient3")->DenseRange(0, 3)
+      ->Unit(benchmark::kMillisecond)->UseRealTime();
 #ifdef C2C_BENCH_WITH_CGAL
   benchmark::RegisterBenchmark("read_binary_ply/cgal", BM_Read_cgal)->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("knn_normals_orient/cgal", BM_KnnNormalsOrient_cgal)->Unit(benchmark::kMillisecond)->UseRealTime();

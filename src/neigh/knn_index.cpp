@@ -59,6 +59,8 @@ std::vector<Neighbor> KnnIndex::nearest(const Eigen::Vector3d& q, int k) const {
   return out;
 }
 
+std::span<const std::uint32_t> KnnIndex::spatial_order() const { return impl_->tree.vAcc; }
+
 std::vector<Neighbor> KnnIndex::within(const Eigen::Vector3d& q, double radius) const {
   std::vector<std::pair<std::uint32_t, double>> found;
   nanoflann::SearchParams params;

@@ -25,9 +25,11 @@ Neighborhoods knn_graph(const std::vector<Eigen::Vector3d>& points, const KnnInd
   for (std::size_t i = 0; i <= n; ++i) g.offsets[i] = static_cast<std::int64_t>(i) * k;
   g.ids.resize(n * k);
   std::atomic<std::size_t> done{0};
+  const auto order = index.spatial_order();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
     std::vector<Neighbor> nb;
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+    for (std::size_t s = r.begin(); s != r.end(); ++s) {
+      const std::size_t i = order[s];
       index.nearest(points[i], k + 1, nb);
       // Drop the point itself (it may not come first when other points coincide with it).
       auto self = std::find_if(nb.begin(), nb.end(),
@@ -40,7 +42,8 @@ Neighborhoods knn_graph(const std::vector<Eigen::Vector3d>& points, const KnnInd
     const std::size_t d = done.fetch_add(r.size()) + r.size();
     if (progress && (d * 20 / n) != ((d - r.size()) * 20 / n)) progress("neighbours", double(d) / n);
   });
-  return options.symmetric ? symmetrize(g) : g;
+  if (options.symmetric) return symmetrize(g);
+  return g;  // (a conditional expression here would copy g)
 }
 
 Neighborhoods symmetrize(const Neighborhoods& graph) {

@@ -138,36 +138,37 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
   std::sort(order.begin(), order.end(), [&](PointId a, PointId b) {
     return points[a].z() > points[b].z() || (points[a].z() == points[b].z() && a < b);
   });
-  std::vector<char> done(n, 0);
-  std::vector<PointId> parent(n, -1);
+  // key[i]: weight of the best tree edge reaching i so far; negative once i is in the tree.
+  // A point's normal is flipped to agree with the tree neighbour that offers the best edge as
+  // soon as it is offered, so when the point is popped it agrees with its final parent.
   std::vector<float> key(n, std::numeric_limits<float>::infinity());
+  auto done = [&key](PointId i) { return key[i] < 0; };
   IndexedHeap heap(n);
   std::size_t visited = 0;
   for (PointId root : order) {
-    if (done[root]) continue;
+    if (done(root)) continue;
     // Orient the root from its best-aligned oriented neighbour, or to +z.
     PointId best = -1;
     double best_dot = -1;
     for (PointId j : graph.of(root))
-      if (done[j] && std::abs(normals[j].dot(normals[root])) > best_dot) {
+      if (done(j) && std::abs(normals[j].dot(normals[root])) > best_dot) {
         best = j;
         best_dot = std::abs(normals[j].dot(normals[root]));
       }
     if (best >= 0 ? normals[best].dot(normals[root]) < 0 : normals[root].z() < 0)
       normals[root] = -normals[root];
     heap.push_or_decrease(root, 0.f);
-    key[root] = 0.f;
     while (!heap.empty()) {
       const PointId v = heap.pop();
-      if (parent[v] >= 0 && normals[parent[v]].dot(normals[v]) < 0) normals[v] = -normals[v];
-      done[v] = 1;
+      key[v] = -1.f;
       if (progress && ++visited % (n / 20 + 1) == 0) progress("orientation", double(visited) / n);
       for (PointId j : graph.of(v)) {
-        if (done[j]) continue;
-        const float w = static_cast<float>(1.0 - std::abs(normals[v].dot(normals[j])));
+        if (done(j)) continue;
+        const double dot = normals[v].dot(normals[j]);
+        const float w = static_cast<float>(1.0 - std::abs(dot));
         if (w < key[j]) {
           key[j] = w;
-          parent[j] = v;
+          if (dot < 0) normals[j] = -normals[j];
           heap.push_or_decrease(j, w);
         }
       }

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "c2c/core/point_cloud.h"
@@ -29,6 +30,9 @@ class KnnIndex {
   std::vector<Neighbor> nearest(const Eigen::Vector3d& q, int k) const;
   // Into `out`, reusing its storage (the hot-path form).
   void nearest(const Eigen::Vector3d& q, int k, std::vector<Neighbor>& out) const;
+  // Every point id once, in the tree's leaf order: nearby points come together, so work done in
+  // this order touches memory coherently (several times faster on randomly ordered scans).
+  std::span<const std::uint32_t> spatial_order() const;
   // All points within `radius` of q, nearest first.
   std::vector<Neighbor> within(const Eigen::Vector3d& q, double radius) const;
 
