@@ -176,6 +176,28 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
   }
 }
 
+std::vector<Eigen::Vector3d> scan_normals(const PointCloud& cloud, const Neighborhoods& graph,
+                                          const ScanNormalOptions& options,
+                                          const ProgressFn& progress) {
+  if (cloud.has_normals() && !options.reestimate) {
+    std::vector<Eigen::Vector3d> normals = cloud.normals;
+    bool valid = true;
+    for (auto& n : normals) {
+      const double len = n.norm();
+      valid = valid && std::isfinite(len) && len > 1e-6;
+      if (!valid) break;
+      n /= len;
+    }
+    if (valid) return normals;
+  }
+  std::vector<Eigen::Vector3d> normals = estimate_normals(cloud.positions, graph, nullptr, progress);
+  std::optional<Eigen::Vector3d> view = options.viewpoint;
+  if (!view && cloud.grid) view = cloud.sensor_origin.value_or(Eigen::Vector3d::Zero());
+  if (view) orient_normals_toward(cloud.positions, *view, normals);
+  else orient_normals_mst(cloud.positions, graph, normals, progress);
+  return normals;
+}
+
 void orient_normals_toward(const std::vector<Eigen::Vector3d>& points,
                            const Eigen::Vector3d& viewpoint, std::vector<Eigen::Vector3d>& normals) {
   for (std::size_t i = 0; i < points.size(); ++i)

@@ -78,3 +78,43 @@ TEST(Normals, SurfaceVariationSeparatesFlatFromEdge) {
 
 }  // namespace
 }  // namespace c2c
+
+namespace c2c {
+namespace {
+
+PointCloud noisy_hemisphere(std::size_t n) {
+  PointCloud c;
+  std::mt19937_64 rng(3);
+  while (c.size() < n) {
+    Eigen::Vector3d d = test::random_unit(rng);
+    if (d.z() < 0.2) continue;
+    c.positions.push_back(d);
+  }
+  return c;
+}
+
+TEST(ScanNormals, KeepsValidFileNormalsUnlessAskedToReestimate) {
+  PointCloud c = noisy_hemisphere(2000);
+  c.normals.assign(c.size(), Eigen::Vector3d(0, 0, 2));  // deliberately wrong but valid
+  const KnnIndex index(c.positions);
+  const Neighborhoods g = knn_graph(c.positions, index, {.k = 12});
+  EXPECT_EQ(scan_normals(c, g)[7], Eigen::Vector3d(0, 0, 1));
+  const auto fresh = scan_normals(c, g, {.reestimate = true});
+  EXPECT_GT(fresh[7].dot(c.positions[7]), 0.99);
+  c.normals[5] = Eigen::Vector3d::Zero();  // invalid: estimated instead
+  EXPECT_GT(scan_normals(c, g)[7].dot(c.positions[7]), 0.99);
+}
+
+TEST(ScanNormals, RangeGridsFaceTheScanner) {
+  PointCloud c = noisy_hemisphere(2000);
+  c.grid = GridShape{2000, 1, {}};
+  for (int i = 0; i < 2000; ++i) c.grid->pixel.push_back(i);
+  c.sensor_origin = Eigen::Vector3d(0, 0, 0);  // inside: every normal must point inward
+  const KnnIndex index(c.positions);
+  const Neighborhoods g = knn_graph(c.positions, index, {.k = 12});
+  const auto n = scan_normals(c, g);
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_LT(n[i].dot(c.positions[i]), -0.99) << i;
+}
+
+}  // namespace
+}  // namespace c2c

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "c2c/core/point_cloud.h"
 #include "c2c/core/progress.h"
 #include "c2c/neigh/neighborhoods.h"
 
@@ -29,5 +30,17 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
 // Flips each normal to face `viewpoint`.
 void orient_normals_toward(const std::vector<Eigen::Vector3d>& points,
                            const Eigen::Vector3d& viewpoint, std::vector<Eigen::Vector3d>& normals);
+
+struct ScanNormalOptions {
+  bool reestimate = false;                   // ignore normals the file carries
+  std::optional<Eigen::Vector3d> viewpoint;  // orient toward it (default: the scanner, if known)
+};
+
+// The normals a pipeline should use: the file's own (normalised) when it has valid ones, else
+// PCA normals over `graph`, oriented toward the viewpoint, or toward the scanner origin for an
+// organised range scan, or by MST propagation for anything else.
+std::vector<Eigen::Vector3d> scan_normals(const PointCloud& cloud, const Neighborhoods& graph,
+                                          const ScanNormalOptions& options = {},
+                                          const ProgressFn& progress = {});
 
 }  // namespace c2c
