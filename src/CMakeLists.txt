@@ -28,3 +28,8 @@ c2c_module(export
   SOURCES export/write_shape.cpp
   PUBLIC_DEPS c2c::brep
   PRIVATE_DEPS c2c::io ${C2C_OCCT_LIBS})
+
+c2c_module(fit
+  SOURCES fit/surface.cpp fit/fit_result.cpp fit/geometric_fit.cpp fit/quadric.cpp
+          fit/fit_primitives.cpp fit/select_surface.cpp
+  PUBLIC_DEPS c2c::core)

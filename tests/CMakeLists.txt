@@ -32,3 +32,6 @@ c2c_test(cli_test
   LIBS c2c::brep c2c::io nlohmann_json::nlohmann_json
   LABEL integration)
 add_dependencies(cli_test cloud2cad)
+c2c_test(fit_test
+  SOURCES fit/surface_test.cpp fit/geometric_fit_test.cpp fit/quadric_test.cpp fit/select_test.cpp
+  LIBS c2c::fit c2c::neigh)

@@ -1,0 +1,68 @@
+// The exact surfaces cloud2cad fits: plane, sphere, cylinder, cone and torus, each with signed
+// orthogonal distance (positive on the side the normal points to), unit normal, projection and its
+// CAD parameters (the report schema of ARCHITECTURE.md). B-spline surfaces come later.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace c2c {
+
+// Ordered by complexity: model selection prefers the lower kind.
+enum class SurfaceKind { kPlane, kSphere, kCylinder, kCone, kTorus };
+
+std::string kind_name(SurfaceKind k);  // "plane", "sphere", ...
+int parameter_count(SurfaceKind k);    // degrees of freedom: 3, 4, 5, 6, 7
+
+struct Plane {
+  Eigen::Vector3d point;   // a point on the plane (the fitted points' centroid)
+  Eigen::Vector3d normal;  // unit
+};
+
+struct Sphere {
+  Eigen::Vector3d center;
+  double radius;
+};
+
+struct Cylinder {
+  Eigen::Vector3d axis_point;  // the point of the axis closest to the fitted points' centroid
+  Eigen::Vector3d axis_dir;    // unit
+  double radius;
+};
+
+// One nappe: points at apex + t * axis_dir with t > 0, at distance t * tan(half_angle).
+struct Cone {
+  Eigen::Vector3d apex;
+  Eigen::Vector3d axis_dir;  // unit, from the apex into the cone
+  double half_angle;         // radians, in (0, pi/2)
+};
+
+struct Torus {
+  Eigen::Vector3d center;
+  Eigen::Vector3d axis_dir;  // unit
+  double major_radius;       // centre to tube centre
+  double minor_radius;       // tube radius
+};
+
+using Surface = std::variant<Plane, Sphere, Cylinder, Cone, Torus>;
+
+SurfaceKind kind_of(const Surface& s);
+
+// Signed orthogonal distance; for the cone, the distance to the nappe's generating lines (exact
+// for points whose foot lies on the nappe, the region fitting uses).
+double signed_distance(const Surface& s, const Eigen::Vector3d& p);
+Eigen::Vector3d surface_normal(const Surface& s, const Eigen::Vector3d& p);  // unit, outward
+Eigen::Vector3d project(const Surface& s, const Eigen::Vector3d& p);        // foot point
+
+// The canonical form of s for these points: plane point at the centroid's foot, cylinder axis
+// point nearest the centroid, plane / cylinder / torus directions with their largest component
+// positive (a cone's axis keeps its sense: it points into the cone). Same surface, one spelling.
+Surface canonical(const Surface& s, std::span<const Eigen::Vector3d> points);
+
+// Orthonormal u, v completing the unit vector a to a right-handed frame (u, v, a).
+void orthonormal_frame(const Eigen::Vector3d& a, Eigen::Vector3d& u, Eigen::Vector3d& v);
+
+}  // namespace c2c

@@ -1,0 +1,103 @@
+#include "c2c/fit/select_surface.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "c2c/fit/quadric.h"
+
+namespace c2c {
+
+namespace {
+
+std::vector<FitResult> algebraic_candidates(const FitInput& in, const SelectOptions& options) {
+  std::vector<FitResult> out;
+  auto wanted = [&options](SurfaceKind k) {
+    return std::find(options.kinds.begin(), options.kinds.end(), k) != options.kinds.end();
+  };
+  if (wanted(SurfaceKind::kPlane))
+    if (auto p = fit_plane(in.points)) out.push_back(std::move(*p));
+  std::optional<Quadric> q;
+  switch (options.method) {
+    case FitMethod::kSeedSvd: q = fit_quadric_seed(in.points, QuadricBasis::kPratt); break;
+    case FitMethod::kSeedSvdSimple: q = fit_quadric_seed(in.points, QuadricBasis::kSimple); break;
+    default: q = fit_quadric_taubin(in.points); break;
+  }
+  if (q) {
+    // One candidate per kind: the quadric's best reading of it.
+    std::vector<FitResult> by_kind;
+    for (const Surface& s : quadric_surfaces(*q, in.points)) {
+      if (!wanted(kind_of(s))) continue;
+      FitResult r = make_result(s, in.points);
+      auto same = std::find_if(by_kind.begin(), by_kind.end(),
+                               [&](const FitResult& x) { return kind_of(x.surface) == kind_of(s); });
+      if (same == by_kind.end()) by_kind.push_back(std::move(r));
+      else if (r.rms < same->rms) *same = std::move(r);
+    }
+    for (auto& r : by_kind) out.push_back(std::move(r));
+  }
+  std::sort(out.begin(), out.end(), [](const FitResult& a, const FitResult& b) {
+    return kind_of(a.surface) < kind_of(b.surface);
+  });
+  return out;
+}
+
+}  // namespace
+
+std::optional<Selection> select_surface(const FitInput& full, const SelectOptions& options) {
+  // The subset the kinds are compared on.
+  std::vector<Eigen::Vector3d> sub_points, sub_normals;
+  FitInput in = full;
+  const std::size_t total = full.points.size();
+  if (total > options.selection_points && options.selection_points > 0) {
+    for (std::size_t k = 0; k < options.selection_points; ++k) {
+      const std::size_t i = k * total / options.selection_points;
+      sub_points.push_back(full.points[i]);
+      if (!full.normals.empty()) sub_normals.push_back(full.normals[i]);
+    }
+    in = FitInput{sub_points, sub_normals};
+  }
+  Selection sel;
+  if (options.method == FitMethod::kGeometric) {
+    for (SurfaceKind k : options.kinds)
+      if (auto r = fit_kind(k, in, options.geometric)) sel.candidates.push_back(std::move(*r));
+  } else {
+    sel.candidates = algebraic_candidates(in, options);
+  }
+  if (sel.candidates.empty()) return std::nullopt;
+  const double n = static_cast<double>(in.points.size());
+  Eigen::Vector3d lo = in.points[0], hi = in.points[0];
+  for (const auto& p : in.points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double floor = 1e-9 * (hi - lo).norm();
+  double sigma2 = options.noise ? *options.noise * *options.noise
+                                : std::numeric_limits<double>::infinity();
+  if (!options.noise)
+    for (const FitResult& r : sel.candidates) {
+      const double p = parameter_count(kind_of(r.surface));
+      if (n > p) sigma2 = std::min(sigma2, r.rms * r.rms * n / (n - p));
+    }
+  sigma2 = std::max(sigma2, floor * floor);
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
+    const FitResult& r = sel.candidates[i];
+    const double rss = r.rms * r.rms * n;
+    sel.scores.push_back(rss / sigma2 + parameter_count(kind_of(r.surface)) * std::log(n));
+    if (sel.scores[i] < sel.scores[best]) best = i;  // strict: ties keep the lower order
+  }
+  sel.best = sel.candidates[best];
+  if (in.points.size() != total) {
+    if (options.method == FitMethod::kGeometric) {
+      // Refine the winner on every point, from where the subset left it.
+      auto refined = refine_geometric(sel.best.surface, full.points, options.geometric);
+      if (refined) sel.best = std::move(*refined);
+      else sel.best = make_result(sel.best.surface, full.points);
+    } else {
+      sel.best = make_result(sel.best.surface, full.points);
+    }
+  }
+  return sel;
+}
+
+}  // namespace c2c

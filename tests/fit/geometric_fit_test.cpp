@@ -1,0 +1,186 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "c2c/fit/fit_primitives.h"
+#include "c2c/neigh/knn_index.h"
+#include "c2c/neigh/neighborhoods.h"
+#include "c2c/neigh/normals.h"
+#include "surface_samples.h"
+
+namespace c2c {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180;
+const SurfaceKind kKinds[] = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder,
+                              SurfaceKind::kCone, SurfaceKind::kTorus};
+
+// Normals as a scan pipeline has them: PCA over 16 neighbours of the noisy points.
+std::vector<Eigen::Vector3d> pca_normals(const std::vector<Eigen::Vector3d>& pts) {
+  const KnnIndex index(pts);
+  return estimate_normals(pts, knn_graph(pts, index, {.k = 16}));
+}
+
+TEST(GeometricFit, ZeroNoiseExactInRandomPosesAndScales) {
+  std::mt19937_64 rng(2024);
+  for (double scale : {1e-3, 1e-1, 1.0, 37.0, 1e3}) {
+    for (SurfaceKind kind : kKinds) {
+      for (int trial = 0; trial < 4; ++trial) {
+        const Surface truth = test::random_surface(kind, scale, rng);
+        const test::Sample s = test::sample_surface(truth, 1.0, 500, 0.0, rng, scale);
+        const auto r = fit_kind(kind, {s.points, s.normals});
+        ASSERT_TRUE(r) << kind_name(kind) << " scale " << scale;
+        const test::ParamError e = test::compare(r->surface, truth, s.size);
+        EXPECT_LT(e.position, 1e-6) << kind_name(kind) << " scale " << scale;
+        EXPECT_LT(e.radius, 1e-6) << kind_name(kind) << " scale " << scale;
+        EXPECT_LT(e.angle, 1e-6) << kind_name(kind) << " scale " << scale;
+        EXPECT_LT(r->rms, 1e-9 * s.size) << kind_name(kind);
+      }
+    }
+  }
+}
+
+// ISO 10360-6 style reference data: points on the exact surface displaced along the normals by
+// residuals orthogonal to the Jacobian's columns, so the generating parameters are the
+// least-squares optimum; residuals reach 1% of the size.
+TEST(GeometricFit, Iso10360ReferenceDataRecoversGeneratingParameters) {
+  std::mt19937_64 rng(10360);
+  std::normal_distribution<double> g(0, 1);
+  for (SurfaceKind kind : kKinds) {
+    for (double coverage : {1.0, 0.3}) {
+      const Surface truth = test::random_surface(kind, 1.0, rng);
+      test::Sample s = test::sample_surface(truth, coverage, 600, 0.0, rng);
+      const Eigen::MatrixXd j = residual_jacobian(truth, s.points);
+      Eigen::VectorXd e(s.points.size());
+      for (auto& x : e) x = g(rng);
+      e -= j * j.colPivHouseholderQr().solve(e);  // orthogonal to the column space
+      e *= 0.01 * s.size / e.cwiseAbs().maxCoeff();
+      for (std::size_t i = 0; i < s.points.size(); ++i) s.points[i] += e[i] * s.normals[i];
+      ASSERT_LT((residual_jacobian(truth, s.points).transpose() * e).norm(), 1e-12 * s.size);
+      const auto r = fit_kind(kind, {s.points, s.normals});
+      ASSERT_TRUE(r) << kind_name(kind);
+      const test::ParamError err = test::compare(r->surface, truth, s.size);
+      EXPECT_LT(err.position, 1e-8) << kind_name(kind) << " coverage " << coverage;
+      EXPECT_LT(err.radius, 1e-8) << kind_name(kind) << " coverage " << coverage;
+      EXPECT_LT(err.angle, 1e-8) << kind_name(kind) << " coverage " << coverage;
+    }
+  }
+}
+
+struct NoiseCase {
+  double coverage;
+  double radius_tol;  // relative
+  double angle_tol;   // degrees
+};
+
+// Noise 0.1% of the object size, normals estimated from the noisy points; 20 seeded trials each.
+TEST(GeometricFit, NoiseFullAndHalfCoverage) {
+  for (const NoiseCase c : {NoiseCase{1.0, 0.002, 0.2}, NoiseCase{0.5, 0.005, 0.5}}) {
+    for (SurfaceKind kind : {SurfaceKind::kSphere, SurfaceKind::kCylinder, SurfaceKind::kCone,
+                             SurfaceKind::kTorus}) {
+      std::mt19937_64 rng(77 + static_cast<int>(kind));
+      for (int trial = 0; trial < 20; ++trial) {
+        const Surface truth = test::random_surface(kind, 1.0, rng);
+        const double size = test::sample_surface(truth, 1.0, 1, 0.0, rng).size;
+        const test::Sample s = test::sample_surface(truth, c.coverage, 2000, 0.001 * size, rng);
+        const auto r = fit_kind(kind, {s.points, pca_normals(s.points)});
+        ASSERT_TRUE(r) << kind_name(kind);
+        const test::ParamError e = test::compare(r->surface, truth, s.size);
+        // The cone's "radius" is its half-angle: the tolerance applies to it in radians / rad.
+        EXPECT_LT(e.radius, kind == SurfaceKind::kCone ? c.angle_tol * kDeg : c.radius_tol)
+            << kind_name(kind) << " coverage " << c.coverage;
+        EXPECT_LT(e.angle, c.angle_tol * kDeg) << kind_name(kind) << " coverage " << c.coverage;
+      }
+    }
+  }
+}
+
+TEST(GeometricFit, PartialViews) {
+  std::mt19937_64 rng(30);
+  // A 30-degree arc of a cylinder: radius within 2% at 0.1% noise.
+  for (int trial = 0; trial < 20; ++trial) {
+    const Surface truth = test::random_surface(SurfaceKind::kCylinder, 1.0, rng);
+    const double size = test::sample_surface(truth, 1.0, 1, 0.0, rng).size;
+    const test::Sample s = test::sample_surface(truth, 30.0 / 360, 2000, 0.001 * size, rng);
+    const auto r = fit_cylinder({s.points, pca_normals(s.points)});
+    ASSERT_TRUE(r);
+    EXPECT_LT(test::compare(r->surface, truth, s.size).radius, 0.02);
+  }
+  // A cap of 10% of a sphere, a quarter of a torus, a third of a cone band, at 0.1% noise.
+  struct Partial {
+    SurfaceKind kind;
+    double coverage;
+  };
+  for (const Partial p : {Partial{SurfaceKind::kSphere, 0.1}, Partial{SurfaceKind::kTorus, 0.25},
+                          Partial{SurfaceKind::kCone, 0.3}}) {
+    for (int trial = 0; trial < 10; ++trial) {
+      const Surface truth = test::random_surface(p.kind, 1.0, rng);
+      const double size = test::sample_surface(truth, 1.0, 1, 0.0, rng).size;
+      const test::Sample s = test::sample_surface(truth, p.coverage, 2000, 0.001 * size, rng);
+      const auto r = fit_kind(p.kind, {s.points, pca_normals(s.points)});
+      ASSERT_TRUE(r) << kind_name(p.kind);
+      const test::ParamError e = test::compare(r->surface, truth, s.size);
+      EXPECT_LT(e.radius, p.kind == SurfaceKind::kCone ? 1 * kDeg : 0.02) << kind_name(p.kind);
+      EXPECT_LT(e.angle, 1 * kDeg) << kind_name(p.kind);
+    }
+  }
+}
+
+TEST(GeometricFit, RobustLossIgnoresOutliers) {
+  std::mt19937_64 rng(5);
+  const Surface truth = Sphere{Eigen::Vector3d(1, 2, 3), 2.0};
+  test::Sample s = test::sample_surface(truth, 0.5, 2000, 0.002, rng);
+  std::uniform_real_distribution<double> u(-4, 4);
+  for (int i = 0; i < 200; ++i) s.points[i] = Eigen::Vector3d(1 + u(rng), 2 + u(rng), 3 + u(rng));
+  const auto plain = fit_sphere({s.points, {}});
+  const auto robust = fit_sphere({s.points, {}}, {.huber_scale = 0.006});
+  ASSERT_TRUE(plain && robust);
+  EXPECT_GT(test::compare(plain->surface, truth, 4).radius, 0.01);
+  EXPECT_LT(test::compare(robust->surface, truth, 4).radius, 0.002);
+}
+
+TEST(GeometricFit, StandardErrorsMatchTheScatterOfRepeatedFits) {
+  std::mt19937_64 rng(8);
+  const Surface truth = Cylinder{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 1.0};
+  std::vector<double> radii, reported;
+  for (int trial = 0; trial < 40; ++trial) {
+    const test::Sample s = test::sample_surface(truth, 0.5, 500, 0.01, rng);
+    const auto r = fit_cylinder({s.points, s.normals});
+    ASSERT_TRUE(r);
+    radii.push_back(std::get<Cylinder>(r->surface).radius);
+    for (const auto& [name, v] : r->std_errors)
+      if (name == "radius") reported.push_back(v);
+  }
+  ASSERT_EQ(reported.size(), radii.size());
+  double mean = 0, var = 0, rep = 0;
+  for (double x : radii) mean += x / radii.size();
+  for (double x : radii) var += (x - mean) * (x - mean) / (radii.size() - 1);
+  for (double x : reported) rep += x / reported.size();
+  EXPECT_NEAR(rep, std::sqrt(var), 0.35 * std::sqrt(var));
+}
+
+TEST(PlaneFit, SeedDegenerateCaseAndTinyExtent) {
+  // The scanner faces the plane x = 0: every x is exactly zero.
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) pts.emplace_back(0.0, 0.1 * i, -0.3 * j);
+  auto r = fit_plane(pts);
+  ASSERT_TRUE(r);
+  const Plane& p = std::get<Plane>(r->surface);
+  EXPECT_LT((p.normal - Eigen::Vector3d(1, 0, 0)).norm(), 1e-14);
+  EXPECT_LT(std::abs(p.point.x()), 1e-14);
+  EXPECT_LT(r->max_error, 1e-14);
+  // Axis-aligned with a tiny extent far from the origin.
+  pts.clear();
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j) pts.emplace_back(1e6 + 1e-6 * i, 5.0, 1e-6 * j);
+  r = fit_plane(pts);
+  ASSERT_TRUE(r);
+  EXPECT_NEAR(std::abs(std::get<Plane>(r->surface).normal.y()), 1.0, 1e-12);
+  EXPECT_LT(r->max_error, 1e-9);
+  // Collinear points define no plane.
+  EXPECT_FALSE(fit_plane(std::vector<Eigen::Vector3d>{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}}));
+}
+
+}  // namespace
+}  // namespace c2c

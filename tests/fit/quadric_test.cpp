@@ -1,0 +1,61 @@
+#include <gtest/gtest.h>
+
+#include "c2c/fit/quadric.h"
+#include "surface_samples.h"
+
+namespace c2c {
+namespace {
+
+std::optional<Surface> reading_of(const Quadric& q, SurfaceKind kind, std::span<const Eigen::Vector3d> pts) {
+  for (const Surface& s : quadric_surfaces(q, pts))
+    if (kind_of(s) == kind) return s;
+  return std::nullopt;
+}
+
+// The seed's method and Taubin's recover sphere, cylinder and cone parameters from noise-free
+// points in random poses, in both bases, partial views included.
+TEST(Quadric, NoiseFreeQuadricsAreRecoveredByEveryMethod) {
+  std::mt19937_64 rng(99);
+  for (SurfaceKind kind : {SurfaceKind::kSphere, SurfaceKind::kCylinder, SurfaceKind::kCone}) {
+    for (double coverage : {1.0, 0.4}) {
+      for (int trial = 0; trial < 3; ++trial) {
+        const double scale = trial == 0 ? 1e-3 : trial == 1 ? 1.0 : 1e3;
+        const Surface truth = test::random_surface(kind, scale, rng);
+        const test::Sample s = test::sample_surface(truth, coverage, 400, 0.0, rng, scale);
+        for (int method = 0; method < 3; ++method) {
+          const auto q = method == 0   ? fit_quadric_seed(s.points, QuadricBasis::kSimple)
+                         : method == 1 ? fit_quadric_seed(s.points, QuadricBasis::kPratt)
+                                       : fit_quadric_taubin(s.points);
+          ASSERT_TRUE(q);
+          const auto got = reading_of(*q, kind, s.points);
+          ASSERT_TRUE(got) << kind_name(kind) << " method " << method << " coverage " << coverage;
+          const test::ParamError e = test::compare(*got, truth, s.size);
+          EXPECT_LT(e.position, 1e-6) << kind_name(kind) << " method " << method;
+          EXPECT_LT(e.radius, 1e-6) << kind_name(kind) << " method " << method;
+          EXPECT_LT(e.angle, 1e-6) << kind_name(kind) << " method " << method;
+        }
+      }
+    }
+  }
+}
+
+TEST(Quadric, UnreasonableReadingsAreRejected) {
+  // An ellipsoid with very different axes is no sphere, cylinder or cone of positive radius in
+  // the wrong sign: a hyperboloid of two sheets has no real reading at all.
+  Quadric q{Eigen::Vector3d(-1, -1, 1).asDiagonal(), Eigen::Vector3d::Zero(), 1.0};
+  // -x^2 - y^2 + z^2 + 1 = 0: two sheets; sphere radius^2 = -1 / (-1/3) ... rejected by signs.
+  const std::vector<Eigen::Vector3d> pts = {{0, 0, 1.5}, {1, 0, 1.5}, {0, 1, 1.6}};
+  for (const Surface& s : quadric_surfaces(q, pts)) {
+    EXPECT_NE(kind_of(s), SurfaceKind::kSphere);
+    EXPECT_NE(kind_of(s), SurfaceKind::kCylinder);
+  }
+}
+
+TEST(Quadric, SampsonDistanceOfASphere) {
+  const Quadric q{Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), -1.0};  // unit sphere
+  EXPECT_NEAR(q.approx_distance(Eigen::Vector3d(1.01, 0, 0)), 0.01, 1e-4);
+  EXPECT_NEAR(q.approx_distance(Eigen::Vector3d(0, 0.99, 0)), 0.01, 1e-4);
+}
+
+}  // namespace
+}  // namespace c2c

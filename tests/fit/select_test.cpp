@@ -1,0 +1,74 @@
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "c2c/fit/select_surface.h"
+#include "c2c/neigh/knn_index.h"
+#include "c2c/neigh/neighborhoods.h"
+#include "c2c/neigh/normals.h"
+#include "surface_samples.h"
+
+namespace c2c {
+namespace {
+
+std::vector<Eigen::Vector3d> pca_normals(const std::vector<Eigen::Vector3d>& pts) {
+  const KnnIndex index(pts);
+  return estimate_normals(pts, knn_graph(pts, index, {.k = 16}));
+}
+
+// A mixed random sample: all five kinds, coverage from 30 degrees to full, noise 0 to 0.5% of the
+// size, random poses; normals estimated from the noisy points as a scan pipeline would.
+TEST(SelectSurface, CorrectKindOnAMixedRandomSample) {
+  std::mt19937_64 rng(2001);
+  std::uniform_real_distribution<double> u(0, 1);
+  int correct = 0, total = 0;
+  std::string misses;
+  for (int trial = 0; trial < 200; ++trial) {
+    const auto kind = static_cast<SurfaceKind>(trial % 5);
+    const Surface truth = test::random_surface(kind, 1.0, rng);
+    const double coverage = kind == SurfaceKind::kPlane ? 1.0 : 30.0 / 360 + (1 - 30.0 / 360) * u(rng);
+    const double size = test::sample_surface(truth, 1.0, 1, 0.0, rng).size;
+    const double noise = 0.005 * u(rng) * size;
+    const test::Sample s = test::sample_surface(truth, coverage, 1500, noise, rng);
+    const auto sel = select_surface({s.points, pca_normals(s.points)});
+    ASSERT_TRUE(sel);
+    ++total;
+    if (kind_of(sel->best.surface) == kind) ++correct;
+    else misses += kind_name(kind) + "->" + kind_name(kind_of(sel->best.surface)) + " (coverage " +
+                   std::to_string(coverage) + ", noise " + std::to_string(noise / size) + ")\n";
+  }
+  EXPECT_GE(correct, 0.98 * total) << misses;
+  std::cout << "correct kind: " << correct << " of " << total << "\n" << misses;
+}
+
+TEST(SelectSurface, NoisyPlaneIsNeverUpgraded) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 30; ++trial) {
+    const Surface truth = test::random_surface(SurfaceKind::kPlane, 1.0, rng);
+    const test::Sample s = test::sample_surface(truth, 1.0, 3000, 0.005 * 2, rng);
+    for (bool given_noise : {false, true}) {
+      SelectOptions opt;
+      if (given_noise) opt.noise = 0.01;
+      const auto sel = select_surface({s.points, pca_normals(s.points)}, opt);
+      ASSERT_TRUE(sel);
+      EXPECT_EQ(kind_of(sel->best.surface), SurfaceKind::kPlane) << "trial " << trial;
+    }
+  }
+}
+
+TEST(SelectSurface, AlgebraicMethodsChooseTooOnCleanData) {
+  std::mt19937_64 rng(12);
+  for (FitMethod m : {FitMethod::kSeedSvd, FitMethod::kSeedSvdSimple, FitMethod::kTaubin}) {
+    for (SurfaceKind kind : {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder,
+                             SurfaceKind::kCone}) {
+      const Surface truth = test::random_surface(kind, 1.0, rng);
+      const test::Sample s = test::sample_surface(truth, 0.7, 800, 0.0, rng);
+      const auto sel = select_surface({s.points, {}}, {.method = m});
+      ASSERT_TRUE(sel);
+      EXPECT_EQ(kind_of(sel->best.surface), kind) << kind_name(kind) << " method " << int(m);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace c2c

@@ -1,0 +1,163 @@
+// Test helpers for fitting: points sampled on exact surfaces (full or partial), random poses,
+// and parameter comparisons that do not depend on how a surface is written down.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "c2c/fit/surface.h"
+
+namespace c2c::test {
+
+struct Sample {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3d> normals;  // exact normals at the noise-free points
+  double size = 1;                       // characteristic size of the surface (noise is relative to it)
+};
+
+inline Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0, 1);
+  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+}
+
+// A surface of `kind` in canonical position with unit-ish size, scaled by `scale`, in a random
+// pose. Angles: sphere and torus radii ratios and cone half-angles vary with the rng.
+inline Surface random_surface(SurfaceKind kind, double scale, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  const Eigen::Matrix3d rot = random_rotation(rng);
+  const Eigen::Vector3d t = scale * Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 4;
+  const Eigen::Vector3d axis = rot.col(2);
+  switch (kind) {
+    case SurfaceKind::kPlane: return Plane{t, axis};
+    case SurfaceKind::kSphere: return Sphere{t, scale * (0.5 + u(rng))};
+    case SurfaceKind::kCylinder: return Cylinder{t, axis, scale * (0.5 + u(rng))};
+    case SurfaceKind::kCone: return Cone{t, axis, (10 + 50 * u(rng)) * std::numbers::pi / 180};
+    case SurfaceKind::kTorus: {
+      const double minor = scale * (0.2 + 0.2 * u(rng));
+      return Torus{t, axis, minor * (2 + 2 * u(rng)), minor};
+    }
+  }
+  return Plane{t, axis};
+}
+
+// `coverage` in (0, 1]: the angular fraction around the axis (cylinder, cone, torus), the area
+// fraction of a sphere cap, the side fraction of a plane square. Gaussian noise `sigma` (absolute)
+// along the normal.
+inline Sample sample_surface(const Surface& s, double coverage, int n, double sigma,
+                             std::mt19937_64& rng, double scale = 1) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> g(0, 1);
+  Sample out;
+  auto frame = [](const Eigen::Vector3d& a, Eigen::Vector3d& e1, Eigen::Vector3d& e2) {
+    orthonormal_frame(a, e1, e2);
+  };
+  const double two_pi = 2 * std::numbers::pi;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d p;
+    std::visit(
+        [&](const auto& x) {
+          using T = std::decay_t<decltype(x)>;
+          Eigen::Vector3d e1, e2;
+          if constexpr (std::is_same_v<T, Plane>) {
+            frame(x.normal, e1, e2);
+            const double side = 2 * scale;
+            p = x.point + side * coverage * ((u(rng) - 0.5) * e1 + (u(rng) - 0.5) * e2);
+            out.size = side;
+          } else if constexpr (std::is_same_v<T, Sphere>) {
+            Eigen::Vector3d d;
+            do d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+            while ((1 - d.z()) / 2 > coverage);
+            const Eigen::Matrix3d r = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
+                                                                         Eigen::Vector3d(1, 2, 3).normalized())
+                                          .toRotationMatrix();
+            p = x.center + x.radius * r * d;
+            out.size = 2 * x.radius;
+          } else if constexpr (std::is_same_v<T, Cylinder>) {
+            frame(x.axis_dir, e1, e2);
+            const double a = two_pi * coverage * u(rng), h = 2 * x.radius * (u(rng) - 0.5) * 2;
+            p = x.axis_point + h * x.axis_dir + x.radius * (std::cos(a) * e1 + std::sin(a) * e2);
+            out.size = 4 * x.radius;
+          } else if constexpr (std::is_same_v<T, Cone>) {
+            frame(x.axis_dir, e1, e2);
+            const double t0 = scale, t1 = 2.5 * scale;  // a band of the nappe, away from the apex
+            const double a = two_pi * coverage * u(rng);
+            double t;
+            do t = t0 + (t1 - t0) * u(rng);
+            while (u(rng) * t1 > t);  // area-uniform: density grows with t
+            const double r = t * std::tan(x.half_angle);
+            p = x.apex + t * x.axis_dir + r * (std::cos(a) * e1 + std::sin(a) * e2);
+            out.size = std::hypot(t1 - t0, (t1 - t0) * std::tan(x.half_angle)) + 2 * t1 * std::tan(x.half_angle);
+          } else {
+            frame(x.axis_dir, e1, e2);
+            double a, b;
+            do {
+              a = two_pi * coverage * u(rng);
+              b = two_pi * u(rng);
+            } while (u(rng) * (x.major_radius + x.minor_radius) >
+                     x.major_radius + x.minor_radius * std::cos(b));
+            const Eigen::Vector3d radial = std::cos(a) * e1 + std::sin(a) * e2;
+            p = x.center + (x.major_radius + x.minor_radius * std::cos(b)) * radial +
+                x.minor_radius * std::sin(b) * x.axis_dir;
+            out.size = 2 * (x.major_radius + x.minor_radius);
+          }
+        },
+        s);
+    const Eigen::Vector3d nrm = surface_normal(s, p);
+    out.normals.push_back(nrm);
+    out.points.push_back(p + sigma * g(rng) * nrm);
+  }
+  return out;
+}
+
+// Parameter errors of a fitted surface against the truth: positional error relative to `size`,
+// radius relative error, and axis / normal angle in radians.
+struct ParamError {
+  bool same_kind = false;
+  double position = 0;  // |position error| / size
+  double radius = 0;    // max relative error of the radii (half-angle for cones, in radians)
+  double angle = 0;     // radians
+};
+
+inline double axis_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, bool oriented) {
+  const double c = std::clamp(oriented ? a.dot(b) : std::abs(a.dot(b)), -1.0, 1.0);
+  // atan2 of the cross-product keeps precision for tiny angles.
+  return std::atan2(a.cross(b).norm(), c);
+}
+
+inline ParamError compare(const Surface& fit, const Surface& truth, double size) {
+  ParamError e;
+  if (fit.index() != truth.index()) return e;
+  e.same_kind = true;
+  std::visit(
+      [&](const auto& t) {
+        using T = std::decay_t<decltype(t)>;
+        const T& f = std::get<T>(fit);
+        if constexpr (std::is_same_v<T, Plane>) {
+          e.angle = axis_angle(f.normal, t.normal, false);
+          e.position = std::abs(t.normal.dot(f.point - t.point)) / size;
+        } else if constexpr (std::is_same_v<T, Sphere>) {
+          e.position = (f.center - t.center).norm() / size;
+          e.radius = std::abs(f.radius - t.radius) / t.radius;
+        } else if constexpr (std::is_same_v<T, Cylinder>) {
+          e.angle = axis_angle(f.axis_dir, t.axis_dir, false);
+          const Eigen::Vector3d w = f.axis_point - t.axis_point;
+          e.position = (w - w.dot(t.axis_dir) * t.axis_dir).norm() / size;
+          e.radius = std::abs(f.radius - t.radius) / t.radius;
+        } else if constexpr (std::is_same_v<T, Cone>) {
+          e.angle = axis_angle(f.axis_dir, t.axis_dir, true);
+          e.position = (f.apex - t.apex).norm() / size;
+          e.radius = std::abs(f.half_angle - t.half_angle);
+        } else {
+          e.angle = axis_angle(f.axis_dir, t.axis_dir, false);
+          e.position = (f.center - t.center).norm() / size;
+          e.radius = std::max(std::abs(f.major_radius - t.major_radius) / t.major_radius,
+                              std::abs(f.minor_radius - t.minor_radius) / t.minor_radius);
+        }
+      },
+      truth);
+  return e;
+}
+
+}  // namespace c2c::test

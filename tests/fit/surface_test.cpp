@@ -1,0 +1,46 @@
+#include <gtest/gtest.h>
+
+#include "c2c/fit/surface.h"
+#include "surface_samples.h"
+
+namespace c2c {
+namespace {
+
+const SurfaceKind kKinds[] = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder,
+                              SurfaceKind::kCone, SurfaceKind::kTorus};
+
+TEST(Surface, DistanceNormalProjectionAgree) {
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> g(0, 0.05);
+  for (SurfaceKind kind : kKinds) {
+    const Surface s = test::random_surface(kind, 1.0, rng);
+    const test::Sample on = test::sample_surface(s, 1.0, 200, 0.0, rng);
+    for (std::size_t i = 0; i < on.points.size(); ++i) {
+      const Eigen::Vector3d& p0 = on.points[i];
+      EXPECT_NEAR(signed_distance(s, p0), 0, 1e-12) << kind_name(kind);
+      // Moving along the outward normal by t gives signed distance t.
+      const double t = g(rng);
+      const Eigen::Vector3d p = p0 + t * surface_normal(s, p0);
+      EXPECT_NEAR(signed_distance(s, p), t, 1e-12) << kind_name(kind);
+      EXPECT_NEAR((project(s, p) - p0).norm(), 0, 1e-12) << kind_name(kind);
+      // The normal is the distance's gradient.
+      const double h = 1e-6;
+      Eigen::Vector3d grad;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
+        grad[k] = (signed_distance(s, p + e) - signed_distance(s, p - e)) / (2 * h);
+      }
+      EXPECT_NEAR((grad - surface_normal(s, p)).norm(), 0, 1e-6) << kind_name(kind);
+    }
+  }
+}
+
+TEST(Surface, KindsAndParameterCounts) {
+  EXPECT_EQ(kind_name(SurfaceKind::kTorus), "torus");
+  EXPECT_EQ(parameter_count(SurfaceKind::kPlane), 3);
+  EXPECT_EQ(parameter_count(SurfaceKind::kTorus), 7);
+  EXPECT_EQ(kind_of(Surface{Cone{}}), SurfaceKind::kCone);
+}
+
+}  // namespace
+}  // namespace c2c
