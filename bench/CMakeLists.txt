@@ -12,3 +12,7 @@ if(CGAL_FOUND)
 else()
   message(STATUS "CGAL not found: benchmarks run without the peer column")
 endif()
+
+add_executable(fit_bench fit_bench.cpp)
+target_link_libraries(fit_bench PRIVATE c2c::fit c2c::neigh c2c::synth c2c::eval)
+c2c_warnings(fit_bench)

@@ -33,3 +33,11 @@ c2c_module(fit
   SOURCES fit/surface.cpp fit/fit_result.cpp fit/geometric_fit.cpp fit/quadric.cpp
           fit/fit_primitives.cpp fit/select_surface.cpp
   PUBLIC_DEPS c2c::core)
+
+c2c_module(synth
+  SOURCES synth/sample_surface.cpp
+  PUBLIC_DEPS c2c::fit)
+
+c2c_module(eval
+  SOURCES eval/param_error.cpp
+  PUBLIC_DEPS c2c::fit)

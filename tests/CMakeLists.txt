@@ -29,9 +29,9 @@ c2c_test(brep_test
   LIBS c2c::brep c2c::export c2c::neigh)
 c2c_test(cli_test
   SOURCES cli/cli_test.cpp
-  LIBS c2c::brep c2c::io nlohmann_json::nlohmann_json
+  LIBS c2c::brep c2c::io c2c::synth nlohmann_json::nlohmann_json
   LABEL integration)
 add_dependencies(cli_test cloud2cad)
 c2c_test(fit_test
   SOURCES fit/surface_test.cpp fit/geometric_fit_test.cpp fit/quadric_test.cpp fit/select_test.cpp
-  LIBS c2c::fit c2c::neigh)
+  LIBS c2c::fit c2c::neigh c2c::synth c2c::eval)

@@ -69,15 +69,21 @@ Cylinder cylinder_from_axis(std::span<const Vec3> pts, const Vec3& axis, bool& o
   return Cylinder{c + circle->first.x() * u + circle->first.y() * v, axis, circle->second};
 }
 
-// The best of several refined candidates (by rms).
+// The best of several starts: each refined with a short budget, the best then to convergence
+// (a start that crawls toward another kind, such as a torus opening into a cylinder, costs little).
 std::optional<FitResult> best_of(const std::vector<Surface>& starts, std::span<const Vec3> pts,
                                  const GeometricFitOptions& options) {
+  if (starts.size() == 1) return refine_geometric(starts.front(), pts, options);
+  GeometricFitOptions probe = options;
+  probe.max_iterations = std::min(options.max_iterations, 25);
   std::optional<FitResult> best;
   for (const Surface& s : starts) {
-    auto r = refine_geometric(s, pts, options);
+    auto r = refine_geometric(s, pts, probe);
     if (r && (!best || r->rms < best->rms)) best = std::move(r);
   }
-  return best;
+  if (!best) return best;
+  auto final = refine_geometric(best->surface, pts, options);
+  return final ? final : best;
 }
 
 std::vector<Surface> quadric_starts(std::span<const Vec3> pts, SurfaceKind kind) {
@@ -140,10 +146,11 @@ std::optional<FitResult> fit_cylinder(const FitInput& in, const GeometricFitOpti
   return best_of(starts, pts, options);
 }
 
-std::optional<FitResult> fit_cone(const FitInput& in, const GeometricFitOptions& options) {
+std::optional<FitResult> fit_cone(const FitInput& in, const GeometricFitOptions& options,
+                                  const std::vector<Surface>& extra_starts) {
   const auto pts = in.points;
   if (pts.size() < 6) return std::nullopt;
-  std::vector<Surface> starts;
+  std::vector<Surface> starts = extra_starts;
   if (!in.normals.empty()) {
     // The normals make a constant angle with the axis; every tangent plane contains the apex.
     Vec3 axis = normal_direction(in.normals, true);
@@ -172,9 +179,12 @@ std::optional<FitResult> fit_cone(const FitInput& in, const GeometricFitOptions&
   return best_of(starts, pts, options);
 }
 
-std::optional<FitResult> fit_torus(const FitInput& in, const GeometricFitOptions& options) {
+std::optional<FitResult> fit_torus(const FitInput& in, const GeometricFitOptions& options,
+                                   const std::vector<Surface>& extra_starts) {
   const auto pts = in.points;
-  if (pts.size() < 7 || in.normals.size() != pts.size()) return std::nullopt;
+  if (pts.size() < 7) return std::nullopt;
+  std::vector<Surface> starts = extra_starts;
+  if (in.normals.size() != pts.size()) return best_of(starts, pts, options);
   // Every normal line lies in a meridian plane, so it meets the axis. With Pluecker coordinates
   // (d, m) for the axis and (n_i, p_i x n_i) for the normal lines, meeting means
   // d . (p_i x n_i) + m . n_i = 0: the axis is the smallest eigenvector of the 6x6 moment matrix.
@@ -192,7 +202,7 @@ std::optional<FitResult> fit_torus(const FitInput& in, const GeometricFitOptions
   const Eigen::Matrix<double, 6, 1> line = es.eigenvectors().col(0);
   Vec3 d = line.head<3>();
   const Vec3 m = line.tail<3>();
-  if (!(d.norm() > 1e-9)) return std::nullopt;
+  if (!(d.norm() > 1e-9)) return best_of(starts, pts, options);
   const Vec3 foot = c0 + s * d.cross(m) / d.squaredNorm();  // axis point nearest the centroid
   d.normalize();
   // In the meridian half-plane (rho, h) the points lie on the tube circle.
@@ -203,13 +213,34 @@ std::optional<FitResult> fit_torus(const FitInput& in, const GeometricFitOptions
     mer[i] = {(w - h * d).norm(), h};
   }
   const auto circle = fit_circle(mer);
-  if (!circle || !(circle->first.x() > 0)) return std::nullopt;
-  const Torus start{foot + circle->first.y() * d, d, circle->first.x(), circle->second};
-  return refine_geometric(start, pts, options);
+  if (circle && circle->first.x() > 0)
+    starts.push_back(Torus{foot + circle->first.y() * d, d, circle->first.x(), circle->second});
+  return best_of(starts, pts, options);
+}
+
+std::vector<Surface> nested_starts(const Cylinder& c, SurfaceKind target,
+                                   std::span<const Vec3> points) {
+  std::vector<Surface> out;
+  const Vec3 foot = c.axis_point + (centroid(points) - c.axis_point).dot(c.axis_dir) * c.axis_dir;
+  if (target == SurfaceKind::kCone) {
+    const double half = 2.0 * M_PI / 180;
+    for (double sign : {1.0, -1.0}) {
+      const Vec3 a = sign * c.axis_dir;
+      out.push_back(Cone{foot - a * (c.radius / std::tan(half)), a, half});
+    }
+  } else if (target == SurfaceKind::kTorus) {
+    Vec3 u, v;
+    orthonormal_frame(c.axis_dir, u, v);
+    const double major = 20 * c.radius;
+    for (const Vec3& d : {u, Vec3(-u), v, Vec3(-v)})
+      out.push_back(Torus{foot + major * d, c.axis_dir.cross(d), major, c.radius});
+  }
+  return out;
 }
 
 std::optional<FitResult> fit_kind(SurfaceKind kind, const FitInput& in,
-                                  const GeometricFitOptions& options) {
+                                  const GeometricFitOptions& options,
+                                  const std::vector<Surface>& extra_starts) {
   switch (kind) {
     case SurfaceKind::kPlane: {
       if (!options.huber_scale) return fit_plane(in.points);
@@ -218,8 +249,8 @@ std::optional<FitResult> fit_kind(SurfaceKind kind, const FitInput& in,
     }
     case SurfaceKind::kSphere: return fit_sphere(in, options);
     case SurfaceKind::kCylinder: return fit_cylinder(in, options);
-    case SurfaceKind::kCone: return fit_cone(in, options);
-    case SurfaceKind::kTorus: return fit_torus(in, options);
+    case SurfaceKind::kCone: return fit_cone(in, options, extra_starts);
+    case SurfaceKind::kTorus: return fit_torus(in, options, extra_starts);
   }
   return std::nullopt;
 }

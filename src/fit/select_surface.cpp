@@ -58,8 +58,18 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
   }
   Selection sel;
   if (options.method == FitMethod::kGeometric) {
-    for (SurfaceKind k : options.kinds)
-      if (auto r = fit_kind(k, in, options.geometric)) sel.candidates.push_back(std::move(*r));
+    // Kinds in order, so the cylinder is known when cones and tori are fitted (nested starts).
+    std::vector<SurfaceKind> kinds = options.kinds;
+    std::sort(kinds.begin(), kinds.end());
+    std::optional<Cylinder> cylinder;
+    for (SurfaceKind k : kinds) {
+      std::vector<Surface> extra;
+      if (cylinder) extra = nested_starts(*cylinder, k, in.points);
+      if (auto r = fit_kind(k, in, options.geometric, extra)) {
+        if (k == SurfaceKind::kCylinder) cylinder = std::get<Cylinder>(r->surface);
+        sel.candidates.push_back(std::move(*r));
+      }
+    }
   } else {
     sel.candidates = algebraic_candidates(in, options);
   }

@@ -8,6 +8,8 @@
 
 #include "c2c/brep/shape.h"
 #include "c2c/io/read_scan.h"
+#include "c2c/io/write_ply.h"
+#include "c2c/synth/sample_surface.h"
 #include "test_util.h"
 
 namespace c2c {
@@ -135,6 +137,43 @@ TEST(Cli, QuietIsQuietAndGlobalFlagsWorkAfterTheSubcommand) {
   EXPECT_EQ(r.code, 0);
   EXPECT_TRUE(r.err.empty()) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "c.stl"));
+}
+
+TEST(Cli, FitPrintsTheFaceInTheReportSchema) {
+  test::TempDir dir;
+  std::mt19937_64 rng(3);
+  const Surface truth = Cylinder{Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0, 0.6, 0.8), 0.75};
+  PointCloud c;
+  c.positions = synth::sample_surface(truth, 0.5, 3000, 0.001 * 3, rng).points;
+  io::write_ply(dir / "cyl.ply", c);
+  CliRun r = run("fit --json " + (dir / "cyl.ply").string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["type"], "cylinder");
+  EXPECT_NEAR(j["params"]["radius"].get<double>(), 0.75, 0.75 * 0.005);
+  const auto axis = j["params"]["axis_dir"];
+  EXPECT_NEAR(std::abs(axis[1].get<double>() * 0.6 + axis[2].get<double>() * 0.8), 1.0, 1e-4);
+  EXPECT_EQ(j["points"], 3000);
+  EXPECT_GT(j["std_errors"]["radius"].get<double>(), 0);
+  EXPECT_NEAR(j["rms"].get<double>(), 0.003, 0.0006);
+
+  r = run("fit --json --method seed-svd " + (dir / "cyl.ply").string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["type"], "cylinder");
+  EXPECT_EQ(j["method"], "seed-svd");
+
+  // A flat patch cannot support a torus: a clear error, exit code 5.
+  PointCloud flat;
+  for (int i = 0; i < 30; ++i)
+    for (int k = 0; k < 30; ++k) flat.positions.emplace_back(0.1 * i, 0.1 * k, 0.0);
+  io::write_ply(dir / "flat.ply", flat);
+  r = run("fit --kind torus " + (dir / "flat.ply").string(), dir);
+  EXPECT_EQ(r.code, 5) << r.out << r.err;
+  EXPECT_NE(r.err.find("do not support a torus"), std::string::npos) << r.err;
+  r = run("fit " + (dir / "flat.ply").string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("type        plane"), std::string::npos) << r.out;
 }
 
 }  // namespace

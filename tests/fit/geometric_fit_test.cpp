@@ -6,7 +6,8 @@
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/neigh/normals.h"
-#include "surface_samples.h"
+#include "c2c/eval/param_error.h"
+#include "c2c/synth/sample_surface.h"
 
 namespace c2c {
 namespace {
@@ -26,11 +27,11 @@ TEST(GeometricFit, ZeroNoiseExactInRandomPosesAndScales) {
   for (double scale : {1e-3, 1e-1, 1.0, 37.0, 1e3}) {
     for (SurfaceKind kind : kKinds) {
       for (int trial = 0; trial < 4; ++trial) {
-        const Surface truth = test::random_surface(kind, scale, rng);
-        const test::Sample s = test::sample_surface(truth, 1.0, 500, 0.0, rng, scale);
+        const Surface truth = synth::random_surface(kind, scale, rng);
+        const synth::Sample s = synth::sample_surface(truth, 1.0, 500, 0.0, rng, scale);
         const auto r = fit_kind(kind, {s.points, s.normals});
         ASSERT_TRUE(r) << kind_name(kind) << " scale " << scale;
-        const test::ParamError e = test::compare(r->surface, truth, s.size);
+        const eval::ParamError e = eval::compare_surfaces(r->surface, truth, s.size);
         EXPECT_LT(e.position, 1e-6) << kind_name(kind) << " scale " << scale;
         EXPECT_LT(e.radius, 1e-6) << kind_name(kind) << " scale " << scale;
         EXPECT_LT(e.angle, 1e-6) << kind_name(kind) << " scale " << scale;
@@ -48,8 +49,8 @@ TEST(GeometricFit, Iso10360ReferenceDataRecoversGeneratingParameters) {
   std::normal_distribution<double> g(0, 1);
   for (SurfaceKind kind : kKinds) {
     for (double coverage : {1.0, 0.3}) {
-      const Surface truth = test::random_surface(kind, 1.0, rng);
-      test::Sample s = test::sample_surface(truth, coverage, 600, 0.0, rng);
+      const Surface truth = synth::random_surface(kind, 1.0, rng);
+      synth::Sample s = synth::sample_surface(truth, coverage, 600, 0.0, rng);
       const Eigen::MatrixXd j = residual_jacobian(truth, s.points);
       Eigen::VectorXd e(s.points.size());
       for (auto& x : e) x = g(rng);
@@ -59,7 +60,7 @@ TEST(GeometricFit, Iso10360ReferenceDataRecoversGeneratingParameters) {
       ASSERT_LT((residual_jacobian(truth, s.points).transpose() * e).norm(), 1e-12 * s.size);
       const auto r = fit_kind(kind, {s.points, s.normals});
       ASSERT_TRUE(r) << kind_name(kind);
-      const test::ParamError err = test::compare(r->surface, truth, s.size);
+      const eval::ParamError err = eval::compare_surfaces(r->surface, truth, s.size);
       EXPECT_LT(err.position, 1e-8) << kind_name(kind) << " coverage " << coverage;
       EXPECT_LT(err.radius, 1e-8) << kind_name(kind) << " coverage " << coverage;
       EXPECT_LT(err.angle, 1e-8) << kind_name(kind) << " coverage " << coverage;
@@ -80,12 +81,12 @@ TEST(GeometricFit, NoiseFullAndHalfCoverage) {
                              SurfaceKind::kTorus}) {
       std::mt19937_64 rng(77 + static_cast<int>(kind));
       for (int trial = 0; trial < 20; ++trial) {
-        const Surface truth = test::random_surface(kind, 1.0, rng);
-        const double size = test::sample_surface(truth, 1.0, 1, 0.0, rng).size;
-        const test::Sample s = test::sample_surface(truth, c.coverage, 2000, 0.001 * size, rng);
+        const Surface truth = synth::random_surface(kind, 1.0, rng);
+        const double size = synth::surface_size(truth);
+        const synth::Sample s = synth::sample_surface(truth, c.coverage, 2000, 0.001 * size, rng);
         const auto r = fit_kind(kind, {s.points, pca_normals(s.points)});
         ASSERT_TRUE(r) << kind_name(kind);
-        const test::ParamError e = test::compare(r->surface, truth, s.size);
+        const eval::ParamError e = eval::compare_surfaces(r->surface, truth, s.size);
         // The cone's "radius" is its half-angle: the tolerance applies to it in radians / rad.
         EXPECT_LT(e.radius, kind == SurfaceKind::kCone ? c.angle_tol * kDeg : c.radius_tol)
             << kind_name(kind) << " coverage " << c.coverage;
@@ -99,12 +100,12 @@ TEST(GeometricFit, PartialViews) {
   std::mt19937_64 rng(30);
   // A 30-degree arc of a cylinder: radius within 2% at 0.1% noise.
   for (int trial = 0; trial < 20; ++trial) {
-    const Surface truth = test::random_surface(SurfaceKind::kCylinder, 1.0, rng);
-    const double size = test::sample_surface(truth, 1.0, 1, 0.0, rng).size;
-    const test::Sample s = test::sample_surface(truth, 30.0 / 360, 2000, 0.001 * size, rng);
+    const Surface truth = synth::random_surface(SurfaceKind::kCylinder, 1.0, rng);
+    const double size = synth::surface_size(truth);
+    const synth::Sample s = synth::sample_surface(truth, 30.0 / 360, 2000, 0.001 * size, rng);
     const auto r = fit_cylinder({s.points, pca_normals(s.points)});
     ASSERT_TRUE(r);
-    EXPECT_LT(test::compare(r->surface, truth, s.size).radius, 0.02);
+    EXPECT_LT(eval::compare_surfaces(r->surface, truth, s.size).radius, 0.02);
   }
   // A cap of 10% of a sphere, a quarter of a torus, a third of a cone band, at 0.1% noise.
   struct Partial {
@@ -114,12 +115,12 @@ TEST(GeometricFit, PartialViews) {
   for (const Partial p : {Partial{SurfaceKind::kSphere, 0.1}, Partial{SurfaceKind::kTorus, 0.25},
                           Partial{SurfaceKind::kCone, 0.3}}) {
     for (int trial = 0; trial < 10; ++trial) {
-      const Surface truth = test::random_surface(p.kind, 1.0, rng);
-      const double size = test::sample_surface(truth, 1.0, 1, 0.0, rng).size;
-      const test::Sample s = test::sample_surface(truth, p.coverage, 2000, 0.001 * size, rng);
+      const Surface truth = synth::random_surface(p.kind, 1.0, rng);
+      const double size = synth::surface_size(truth);
+      const synth::Sample s = synth::sample_surface(truth, p.coverage, 2000, 0.001 * size, rng);
       const auto r = fit_kind(p.kind, {s.points, pca_normals(s.points)});
       ASSERT_TRUE(r) << kind_name(p.kind);
-      const test::ParamError e = test::compare(r->surface, truth, s.size);
+      const eval::ParamError e = eval::compare_surfaces(r->surface, truth, s.size);
       EXPECT_LT(e.radius, p.kind == SurfaceKind::kCone ? 1 * kDeg : 0.02) << kind_name(p.kind);
       EXPECT_LT(e.angle, 1 * kDeg) << kind_name(p.kind);
     }
@@ -129,14 +130,14 @@ TEST(GeometricFit, PartialViews) {
 TEST(GeometricFit, RobustLossIgnoresOutliers) {
   std::mt19937_64 rng(5);
   const Surface truth = Sphere{Eigen::Vector3d(1, 2, 3), 2.0};
-  test::Sample s = test::sample_surface(truth, 0.5, 2000, 0.002, rng);
+  synth::Sample s = synth::sample_surface(truth, 0.5, 2000, 0.002, rng);
   std::uniform_real_distribution<double> u(-4, 4);
   for (int i = 0; i < 200; ++i) s.points[i] = Eigen::Vector3d(1 + u(rng), 2 + u(rng), 3 + u(rng));
   const auto plain = fit_sphere({s.points, {}});
   const auto robust = fit_sphere({s.points, {}}, {.huber_scale = 0.006});
   ASSERT_TRUE(plain && robust);
-  EXPECT_GT(test::compare(plain->surface, truth, 4).radius, 0.01);
-  EXPECT_LT(test::compare(robust->surface, truth, 4).radius, 0.002);
+  EXPECT_GT(eval::compare_surfaces(plain->surface, truth, 4).radius, 0.01);
+  EXPECT_LT(eval::compare_surfaces(robust->surface, truth, 4).radius, 0.002);
 }
 
 TEST(GeometricFit, StandardErrorsMatchTheScatterOfRepeatedFits) {
@@ -144,7 +145,7 @@ TEST(GeometricFit, StandardErrorsMatchTheScatterOfRepeatedFits) {
   const Surface truth = Cylinder{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 1.0};
   std::vector<double> radii, reported;
   for (int trial = 0; trial < 40; ++trial) {
-    const test::Sample s = test::sample_surface(truth, 0.5, 500, 0.01, rng);
+    const synth::Sample s = synth::sample_surface(truth, 0.5, 500, 0.01, rng);
     const auto r = fit_cylinder({s.points, s.normals});
     ASSERT_TRUE(r);
     radii.push_back(std::get<Cylinder>(r->surface).radius);

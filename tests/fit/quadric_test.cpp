@@ -1,7 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "c2c/fit/quadric.h"
-#include "surface_samples.h"
+#include "c2c/eval/param_error.h"
+#include "c2c/synth/sample_surface.h"
 
 namespace c2c {
 namespace {
@@ -20,8 +21,8 @@ TEST(Quadric, NoiseFreeQuadricsAreRecoveredByEveryMethod) {
     for (double coverage : {1.0, 0.4}) {
       for (int trial = 0; trial < 3; ++trial) {
         const double scale = trial == 0 ? 1e-3 : trial == 1 ? 1.0 : 1e3;
-        const Surface truth = test::random_surface(kind, scale, rng);
-        const test::Sample s = test::sample_surface(truth, coverage, 400, 0.0, rng, scale);
+        const Surface truth = synth::random_surface(kind, scale, rng);
+        const synth::Sample s = synth::sample_surface(truth, coverage, 400, 0.0, rng, scale);
         for (int method = 0; method < 3; ++method) {
           const auto q = method == 0   ? fit_quadric_seed(s.points, QuadricBasis::kSimple)
                          : method == 1 ? fit_quadric_seed(s.points, QuadricBasis::kPratt)
@@ -29,7 +30,7 @@ TEST(Quadric, NoiseFreeQuadricsAreRecoveredByEveryMethod) {
           ASSERT_TRUE(q);
           const auto got = reading_of(*q, kind, s.points);
           ASSERT_TRUE(got) << kind_name(kind) << " method " << method << " coverage " << coverage;
-          const test::ParamError e = test::compare(*got, truth, s.size);
+          const eval::ParamError e = eval::compare_surfaces(*got, truth, s.size);
           EXPECT_LT(e.position, 1e-6) << kind_name(kind) << " method " << method;
           EXPECT_LT(e.radius, 1e-6) << kind_name(kind) << " method " << method;
           EXPECT_LT(e.angle, 1e-6) << kind_name(kind) << " method " << method;

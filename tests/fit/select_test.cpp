@@ -6,7 +6,8 @@
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/neigh/normals.h"
-#include "surface_samples.h"
+#include "c2c/eval/param_error.h"
+#include "c2c/synth/sample_surface.h"
 
 namespace c2c {
 namespace {
@@ -25,11 +26,11 @@ TEST(SelectSurface, CorrectKindOnAMixedRandomSample) {
   std::string misses;
   for (int trial = 0; trial < 200; ++trial) {
     const auto kind = static_cast<SurfaceKind>(trial % 5);
-    const Surface truth = test::random_surface(kind, 1.0, rng);
+    const Surface truth = synth::random_surface(kind, 1.0, rng);
     const double coverage = kind == SurfaceKind::kPlane ? 1.0 : 30.0 / 360 + (1 - 30.0 / 360) * u(rng);
-    const double size = test::sample_surface(truth, 1.0, 1, 0.0, rng).size;
+    const double size = synth::surface_size(truth);
     const double noise = 0.005 * u(rng) * size;
-    const test::Sample s = test::sample_surface(truth, coverage, 1500, noise, rng);
+    const synth::Sample s = synth::sample_surface(truth, coverage, 1500, noise, rng);
     const auto sel = select_surface({s.points, pca_normals(s.points)});
     ASSERT_TRUE(sel);
     ++total;
@@ -44,8 +45,8 @@ TEST(SelectSurface, CorrectKindOnAMixedRandomSample) {
 TEST(SelectSurface, NoisyPlaneIsNeverUpgraded) {
   std::mt19937_64 rng(7);
   for (int trial = 0; trial < 30; ++trial) {
-    const Surface truth = test::random_surface(SurfaceKind::kPlane, 1.0, rng);
-    const test::Sample s = test::sample_surface(truth, 1.0, 3000, 0.005 * 2, rng);
+    const Surface truth = synth::random_surface(SurfaceKind::kPlane, 1.0, rng);
+    const synth::Sample s = synth::sample_surface(truth, 1.0, 3000, 0.005 * 2, rng);
     for (bool given_noise : {false, true}) {
       SelectOptions opt;
       if (given_noise) opt.noise = 0.01;
@@ -61,9 +62,11 @@ TEST(SelectSurface, AlgebraicMethodsChooseTooOnCleanData) {
   for (FitMethod m : {FitMethod::kSeedSvd, FitMethod::kSeedSvdSimple, FitMethod::kTaubin}) {
     for (SurfaceKind kind : {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder,
                              SurfaceKind::kCone}) {
-      const Surface truth = test::random_surface(kind, 1.0, rng);
-      const test::Sample s = test::sample_surface(truth, 0.7, 800, 0.0, rng);
-      const auto sel = select_surface({s.points, {}}, {.method = m});
+      const Surface truth = synth::random_surface(kind, 1.0, rng);
+      const synth::Sample s = synth::sample_surface(truth, 0.7, 800, 0.0, rng);
+      SelectOptions opt;
+      opt.method = m;
+      const auto sel = select_surface({s.points, {}}, opt);
       ASSERT_TRUE(sel);
       EXPECT_EQ(kind_of(sel->best.surface), kind) << kind_name(kind) << " method " << int(m);
     }

@@ -1,7 +1,8 @@
 #include <gtest/gtest.h>
 
 #include "c2c/fit/surface.h"
-#include "surface_samples.h"
+#include "c2c/eval/param_error.h"
+#include "c2c/synth/sample_surface.h"
 
 namespace c2c {
 namespace {
@@ -13,8 +14,8 @@ TEST(Surface, DistanceNormalProjectionAgree) {
   std::mt19937_64 rng(1);
   std::normal_distribution<double> g(0, 0.05);
   for (SurfaceKind kind : kKinds) {
-    const Surface s = test::random_surface(kind, 1.0, rng);
-    const test::Sample on = test::sample_surface(s, 1.0, 200, 0.0, rng);
+    const Surface s = synth::random_surface(kind, 1.0, rng);
+    const synth::Sample on = synth::sample_surface(s, 1.0, 200, 0.0, rng);
     for (std::size_t i = 0; i < on.points.size(); ++i) {
       const Eigen::Vector3d& p0 = on.points[i];
       EXPECT_NEAR(signed_distance(s, p0), 0, 1e-12) << kind_name(kind);
@@ -39,7 +40,8 @@ TEST(Surface, KindsAndParameterCounts) {
   EXPECT_EQ(kind_name(SurfaceKind::kTorus), "torus");
   EXPECT_EQ(parameter_count(SurfaceKind::kPlane), 3);
   EXPECT_EQ(parameter_count(SurfaceKind::kTorus), 7);
-  EXPECT_EQ(kind_of(Surface{Cone{}}), SurfaceKind::kCone);
+  EXPECT_EQ(kind_of(Surface{Cone{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0.3}}),
+            SurfaceKind::kCone);
 }
 
 }  // namespace

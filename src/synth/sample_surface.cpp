@@ -1,30 +1,17 @@
-// Test helpers for fitting: points sampled on exact surfaces (full or partial), random poses,
-// and parameter comparisons that do not depend on how a surface is written down.
-#pragma once
+#include "c2c/synth/sample_surface.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
-#include <random>
 
-#include "c2c/fit/surface.h"
+namespace c2c::synth {
 
-namespace c2c::test {
-
-struct Sample {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Vector3d> normals;  // exact normals at the noise-free points
-  double size = 1;                       // characteristic size of the surface (noise is relative to it)
-};
-
-inline Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
+Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
   std::normal_distribution<double> g(0, 1);
   return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
 }
 
-// A surface of `kind` in canonical position with unit-ish size, scaled by `scale`, in a random
-// pose. Angles: sphere and torus radii ratios and cone half-angles vary with the rng.
-inline Surface random_surface(SurfaceKind kind, double scale, std::mt19937_64& rng) {
+Surface random_surface(SurfaceKind kind, double scale, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);
   const Eigen::Matrix3d rot = random_rotation(rng);
   const Eigen::Vector3d t = scale * Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 4;
@@ -42,11 +29,8 @@ inline Surface random_surface(SurfaceKind kind, double scale, std::mt19937_64& r
   return Plane{t, axis};
 }
 
-// `coverage` in (0, 1]: the angular fraction around the axis (cylinder, cone, torus), the area
-// fraction of a sphere cap, the side fraction of a plane square. Gaussian noise `sigma` (absolute)
-// along the normal.
-inline Sample sample_surface(const Surface& s, double coverage, int n, double sigma,
-                             std::mt19937_64& rng, double scale = 1) {
+Sample sample_surface(const Surface& s, double coverage, int n, double sigma, std::mt19937_64& rng,
+                      double scale) {
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> g(0, 1);
   Sample out;
@@ -111,53 +95,10 @@ inline Sample sample_surface(const Surface& s, double coverage, int n, double si
   return out;
 }
 
-// Parameter errors of a fitted surface against the truth: positional error relative to `size`,
-// radius relative error, and axis / normal angle in radians.
-struct ParamError {
-  bool same_kind = false;
-  double position = 0;  // |position error| / size
-  double radius = 0;    // max relative error of the radii (half-angle for cones, in radians)
-  double angle = 0;     // radians
-};
 
-inline double axis_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, bool oriented) {
-  const double c = std::clamp(oriented ? a.dot(b) : std::abs(a.dot(b)), -1.0, 1.0);
-  // atan2 of the cross-product keeps precision for tiny angles.
-  return std::atan2(a.cross(b).norm(), c);
+double surface_size(const Surface& s, double scale) {
+  std::mt19937_64 rng(0);
+  return sample_surface(s, 1.0, 1, 0.0, rng, scale).size;
 }
 
-inline ParamError compare(const Surface& fit, const Surface& truth, double size) {
-  ParamError e;
-  if (fit.index() != truth.index()) return e;
-  e.same_kind = true;
-  std::visit(
-      [&](const auto& t) {
-        using T = std::decay_t<decltype(t)>;
-        const T& f = std::get<T>(fit);
-        if constexpr (std::is_same_v<T, Plane>) {
-          e.angle = axis_angle(f.normal, t.normal, false);
-          e.position = std::abs(t.normal.dot(f.point - t.point)) / size;
-        } else if constexpr (std::is_same_v<T, Sphere>) {
-          e.position = (f.center - t.center).norm() / size;
-          e.radius = std::abs(f.radius - t.radius) / t.radius;
-        } else if constexpr (std::is_same_v<T, Cylinder>) {
-          e.angle = axis_angle(f.axis_dir, t.axis_dir, false);
-          const Eigen::Vector3d w = f.axis_point - t.axis_point;
-          e.position = (w - w.dot(t.axis_dir) * t.axis_dir).norm() / size;
-          e.radius = std::abs(f.radius - t.radius) / t.radius;
-        } else if constexpr (std::is_same_v<T, Cone>) {
-          e.angle = axis_angle(f.axis_dir, t.axis_dir, true);
-          e.position = (f.apex - t.apex).norm() / size;
-          e.radius = std::abs(f.half_angle - t.half_angle);
-        } else {
-          e.angle = axis_angle(f.axis_dir, t.axis_dir, false);
-          e.position = (f.center - t.center).norm() / size;
-          e.radius = std::max(std::abs(f.major_radius - t.major_radius) / t.major_radius,
-                              std::abs(f.minor_radius - t.minor_radius) / t.minor_radius);
-        }
-      },
-      truth);
-  return e;
-}
-
-}  // namespace c2c::test
+}  // namespace c2c::synth

@@ -1,0 +1,14 @@
+// A fitted face in the report schema of ARCHITECTURE.md: {"type", "params", "points", "rms",
+// "max_error", "std_errors"}.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "c2c/fit/fit_result.h"
+
+namespace c2c::cli {
+
+nlohmann::json surface_params_json(const Surface& s);
+nlohmann::json face_json(const FitResult& r);
+
+}  // namespace c2c::cli
