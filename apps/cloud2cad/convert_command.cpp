@@ -40,7 +40,7 @@ void run_convert(const Globals& g, const ConvertArgs& a) {
   const FacetedResult result = build_faceted(cloud, progress);
   WriteShapeOptions options;
   options.unit = a.unit;
-  write_shape(a.output, result.shape, options);
+  write_shape(a.output, result.shape, options, progress);
   info(g, "wrote " + a.output.string() + ": " + std::to_string(result.faces) + " faces, " +
               (result.solid ? "closed solid" : "open shell") +
               (result.skipped_degenerate

@@ -84,6 +84,7 @@ FacetedResult build_faceted(const PointCloud& mesh, const ProgressFn& progress) 
       ++result.faces;
       if (progress && (t + 1) % 4096 == 0) progress("faceting", double(t + 1) / total);
     }
+    report_progress(progress, "faceting", 1.0);
     if (result.faces == 0)
       throw Error(ErrorCode::kInput, "faceted conversion: every triangle is degenerate");
     // Closed and consistently oriented: each edge used by two faces, once in each direction.

@@ -5,6 +5,8 @@
 #include <BRepTools.hxx>
 #include <Bnd_Box.hxx>
 #include <IFSelect_ReturnStatus.hxx>
+#include <Message_ProgressIndicator.hxx>
+#include <Message_ProgressScope.hxx>
 #include <IGESControl_Controller.hxx>
 #include <IGESControl_Writer.hxx>
 #include <Interface_Static.hxx>
@@ -30,8 +32,24 @@ CadFormat cad_format_from_extension(const std::filesystem::path& path) {
                                      "' (use .step, .stp, .iges, .igs, .brep or .stl)");
 }
 
+namespace {
+
+// Forwards OCCT's progress to a cloud2cad progress callback.
+class ProgressBridge : public Message_ProgressIndicator {
+ public:
+  explicit ProgressBridge(ProgressFn fn) : fn_(std::move(fn)) {}
+  void Show(const Message_ProgressScope&, const Standard_Boolean) override {
+    report_progress(fn_, "writing", GetPosition());
+  }
+
+ private:
+  ProgressFn fn_;
+};
+
+}  // namespace
+
 void write_shape(const std::filesystem::path& path, const Shape& shape,
-                 const WriteShapeOptions& options) {
+                 const WriteShapeOptions& options, const ProgressFn& progress) {
   const CadFormat format = cad_format_from_extension(path);
   if (shape.is_null()) throw Error(ErrorCode::kInternal, path.string() + ": nothing to write");
   const TopoDS_Shape& s = shape.impl().shape;
@@ -46,7 +64,8 @@ void write_shape(const std::filesystem::path& path, const Shape& shape,
         Interface_Static::SetCVal("write.step.schema", "AP214IS");
         Interface_Static::SetCVal("write.step.unit", options.unit.c_str());
         Interface_Static::SetCVal("write.step.product.name", "cloud2cad");
-        ok = writer.Transfer(s, STEPControl_AsIs) == IFSelect_RetDone &&
+        Handle(ProgressBridge) bridge = new ProgressBridge(progress);
+        ok = writer.Transfer(s, STEPControl_AsIs, Standard_True, bridge->Start()) == IFSelect_RetDone &&
              writer.Write(tmp.c_str()) == IFSelect_RetDone;
         break;
       }
@@ -82,6 +101,7 @@ void write_shape(const std::filesystem::path& path, const Shape& shape,
   }
   if (!ok) throw Error(ErrorCode::kIo, path.string() + ": OpenCASCADE could not write the file");
   file.commit();
+  report_progress(progress, "writing", 1.0);
 }
 
 }  // namespace c2c

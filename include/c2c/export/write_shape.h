@@ -6,6 +6,7 @@
 #include <string>
 
 #include "c2c/brep/shape.h"
+#include "c2c/core/progress.h"
 
 namespace c2c {
 
@@ -20,7 +21,8 @@ struct WriteShapeOptions {
   double stl_deflection = 0;  // STL tessellation tolerance; 0 means 0.1% of the diagonal
 };
 
+// Reports the translation to `progress` as stage "writing".
 void write_shape(const std::filesystem::path& path, const Shape& shape,
-                 const WriteShapeOptions& options = {});
+                 const WriteShapeOptions& options = {}, const ProgressFn& progress = {});
 
 }  // namespace c2c
