@@ -19,8 +19,8 @@ set(C2C_OCCT_LIBS TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKPrim TKBO T
     TKShHealing TKXSBase TKSTEP TKIGES TKSTL TKGeomAlgo TKFillet TKOffset TKLCAF TKXCAF TKXDESTEP)
 
 c2c_module(brep
-  SOURCES brep/shape.cpp brep/faceted.cpp
-  PUBLIC_DEPS c2c::core
+  SOURCES brep/shape.cpp brep/faceted.cpp brep/face_analysis.cpp
+  PUBLIC_DEPS c2c::core c2c::fit
   PRIVATE_DEPS ${C2C_OCCT_LIBS})
 target_include_directories(c2c_brep SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})
 
@@ -35,9 +35,14 @@ c2c_module(fit
   PUBLIC_DEPS c2c::core)
 
 c2c_module(synth
-  SOURCES synth/sample_surface.cpp
-  PUBLIC_DEPS c2c::fit)
+  SOURCES synth/sample_surface.cpp synth/model_library.cpp synth/sample_model.cpp
+  PUBLIC_DEPS c2c::fit c2c::brep
+  PRIVATE_DEPS c2c::export c2c::io ${C2C_OCCT_LIBS})
 
 c2c_module(eval
   SOURCES eval/param_error.cpp
   PUBLIC_DEPS c2c::fit)
+
+c2c_module(report
+  SOURCES report/surface_json.cpp
+  PUBLIC_DEPS c2c::fit nlohmann_json::nlohmann_json)

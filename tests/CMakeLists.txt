@@ -35,3 +35,6 @@ add_dependencies(cli_test cloud2cad)
 c2c_test(fit_test
   SOURCES fit/surface_test.cpp fit/geometric_fit_test.cpp fit/quadric_test.cpp fit/select_test.cpp
   LIBS c2c::fit c2c::neigh c2c::synth c2c::eval)
+c2c_test(synth_test
+  SOURCES synth/sample_model_test.cpp
+  LIBS c2c::synth c2c::brep c2c::export)

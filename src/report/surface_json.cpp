@@ -1,25 +1,23 @@
-#include "surface_json.h"
+#include "c2c/report/surface_json.h"
 
-namespace c2c::cli {
+namespace c2c::report {
 
-namespace {
-nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-}  // namespace
+nlohmann::json vector_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 nlohmann::json surface_params_json(const Surface& s) {
   return std::visit(
       [](const auto& x) -> nlohmann::json {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, Plane>) {
-          return {{"point", vec(x.point)}, {"normal", vec(x.normal)}};
+          return {{"point", vector_json(x.point)}, {"normal", vector_json(x.normal)}};
         } else if constexpr (std::is_same_v<T, Sphere>) {
-          return {{"center", vec(x.center)}, {"radius", x.radius}};
+          return {{"center", vector_json(x.center)}, {"radius", x.radius}};
         } else if constexpr (std::is_same_v<T, Cylinder>) {
-          return {{"axis_point", vec(x.axis_point)}, {"axis_dir", vec(x.axis_dir)}, {"radius", x.radius}};
+          return {{"axis_point", vector_json(x.axis_point)}, {"axis_dir", vector_json(x.axis_dir)}, {"radius", x.radius}};
         } else if constexpr (std::is_same_v<T, Cone>) {
-          return {{"apex", vec(x.apex)}, {"axis_dir", vec(x.axis_dir)}, {"half_angle", x.half_angle}};
+          return {{"apex", vector_json(x.apex)}, {"axis_dir", vector_json(x.axis_dir)}, {"half_angle", x.half_angle}};
         } else {
-          return {{"center", vec(x.center)}, {"axis_dir", vec(x.axis_dir)},
+          return {{"center", vector_json(x.center)}, {"axis_dir", vector_json(x.axis_dir)},
                   {"major_radius", x.major_radius}, {"minor_radius", x.minor_radius}};
         }
       },
@@ -37,4 +35,4 @@ nlohmann::json face_json(const FitResult& r) {
           {"std_errors", errors}};
 }
 
-}  // namespace c2c::cli
+}  // namespace c2c::report

@@ -1,0 +1,120 @@
+// cloud2cad synth MODEL -o SCAN.ply: a synthetic scan of a CAD model (a STEP / IGES / BREP file,
+// or the name of a part of the built-in library) with its ground truth beside it:
+// SCAN.gt.txt ("face group" per point, -1 for outliers) and SCAN.gt.json (every face's kind,
+// exact parameters and area, the model's volume). cloud2cad models DIR writes the library.
+#include <iostream>
+
+#include "c2c/brep/shape.h"
+#include "c2c/core/error.h"
+#include "c2c/io/atomic_file.h"
+#include "c2c/io/write_ply.h"
+#include "c2c/report/surface_json.h"
+#include "c2c/synth/model_library.h"
+#include "c2c/synth/sample_model.h"
+#include "commands.h"
+
+namespace c2c::cli {
+
+namespace {
+
+struct SynthArgs {
+  std::string model;
+  std::filesystem::path output;
+  std::size_t points = 100000;
+  double noise = 0;
+  double outliers = 0;
+  std::uint64_t seed = 1;
+  bool force = false;
+};
+
+std::filesystem::path beside(const std::filesystem::path& scan, const std::string& suffix) {
+  std::filesystem::path p = scan;
+  p.replace_extension();
+  p += suffix;
+  return p;
+}
+
+Shape load_model(const std::string& model) {
+  if (std::filesystem::exists(model)) return read_cad(model);
+  for (const auto& m : synth::model_library())
+    if (m.name == model) return synth::build_model(model);
+  throw Error(ErrorCode::kFileNotFound,
+              model + ": no such file, and no part of that name in the library (cloud2cad models --list)");
+}
+
+void run_synth(const Globals& g, const SynthArgs& a) {
+  const auto gt_txt = beside(a.output, ".gt.txt"), gt_json = beside(a.output, ".gt.json");
+  std::vector<std::filesystem::path> inputs;
+  if (std::filesystem::exists(a.model)) inputs.push_back(a.model);
+  for (const auto& out : {a.output, gt_txt, gt_json}) check_output(out, inputs, a.force);
+  if (a.points == 0) throw Error(ErrorCode::kUsage, "--points must be positive");
+  if (a.noise < 0 || a.outliers < 0 || a.outliers >= 1)
+    throw Error(ErrorCode::kUsage, "--noise must be >= 0 and --outliers in [0, 1)");
+  const Shape shape = load_model(a.model);
+  const synth::ModelScan scan =
+      synth::sample_model(shape, {.points = a.points, .noise = a.noise, .outliers = a.outliers, .seed = a.seed});
+  const synth::GroundTruth& gt = scan.truth;
+
+  nlohmann::json faces = nlohmann::json::array();
+  for (const FaceInfo& f : gt.faces) {
+    nlohmann::json j = {{"id", f.id}, {"group", f.group}, {"area", f.area}};
+    if (f.surface) {
+      j["type"] = kind_name(kind_of(*f.surface));
+      j["params"] = report::surface_params_json(*f.surface);
+    } else {
+      j["type"] = "bspline";
+    }
+    faces.push_back(j);
+  }
+  const nlohmann::json truth = {{"model", a.model},     {"points", scan.cloud.size()},
+                                {"noise", a.noise},     {"outliers", a.outliers},
+                                {"seed", a.seed},       {"diagonal", gt.diagonal},
+                                {"volume", gt.volume},  {"area", gt.area},
+                                {"faces", faces}};
+  io::write_ply(a.output, scan.cloud);
+  io::AtomicFile labels(gt_txt);
+  for (std::size_t i = 0; i < gt.face.size(); ++i) labels.stream() << gt.face[i] << ' ' << gt.group[i] << '\n';
+  labels.commit();
+  io::AtomicFile json(gt_json);
+  json.stream() << truth.dump(2) << '\n';
+  json.commit();
+  info(g, "wrote " + a.output.string() + " (" + std::to_string(scan.cloud.size()) + " points, " +
+              std::to_string(gt.faces.size()) + " faces) with " + gt_txt.filename().string() +
+              " and " + gt_json.filename().string());
+}
+
+}  // namespace
+
+void add_synth_command(CLI::App& app, const Globals& g) {
+  auto* cmd = app.add_subcommand("synth", "Make a synthetic scan of a CAD model, with ground truth");
+  auto a = std::make_shared<SynthArgs>();
+  cmd->add_option("model", a->model, "STEP/IGES/BREP file, or a library part name (see: models --list)")
+      ->required();
+  cmd->add_option("-o,--output", a->output, "Scan to write (PLY)")->required();
+  cmd->add_option("--points", a->points, "Number of points, outliers included")->default_val(100000);
+  cmd->add_option("--noise", a->noise, "Gaussian noise sigma as a fraction of the bbox diagonal")->default_val(0);
+  cmd->add_option("--outliers", a->outliers, "Fraction of points that are uniform outliers")->default_val(0);
+  cmd->add_option("--seed", a->seed, "Random seed")->default_val(1);
+  cmd->add_flag("-f,--force", a->force, "Overwrite existing outputs");
+  cmd->callback([&g, a] { run_synth(g, *a); });
+
+  auto* models = app.add_subcommand("models", "Write the built-in test-part library as STEP files");
+  auto dir = std::make_shared<std::filesystem::path>();
+  auto list = std::make_shared<bool>(false);
+  auto force = std::make_shared<bool>(false);
+  models->add_option("dir", *dir, "Folder to write NAME.step into");
+  models->add_flag("--list", *list, "List the parts instead");
+  models->add_flag("-f,--force", *force, "Overwrite existing files");
+  models->callback([&g, dir, list, force] {
+    if (*list || dir->empty()) {
+      for (const auto& m : synth::model_library()) std::cout << m.name << "  " << m.description << '\n';
+      return;
+    }
+    std::filesystem::create_directories(*dir);
+    for (const auto& m : synth::model_library()) check_output(*dir / (m.name + ".step"), {}, *force);
+    const auto written = synth::write_model_library(*dir);
+    info(g, "wrote " + std::to_string(written.size()) + " models into " + dir->string());
+  });
+}
+
+}  // namespace c2c::cli

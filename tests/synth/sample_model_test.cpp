@@ -1,0 +1,128 @@
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "c2c/brep/face_analysis.h"
+#include "c2c/core/error.h"
+#include "c2c/export/write_shape.h"
+#include "c2c/synth/model_library.h"
+#include "c2c/synth/sample_model.h"
+#include "test_util.h"
+
+namespace c2c {
+namespace {
+
+TEST(ModelLibrary, EveryPartIsAValidClosedSolidAndSurvivesStep) {
+  test::TempDir dir;
+  const auto& lib = synth::model_library();
+  EXPECT_GE(lib.size(), 25u);
+  for (const auto& m : lib) {
+    const Shape s = synth::build_model(m.name);
+    const ShapeSummary sum = s.summary();
+    EXPECT_TRUE(sum.valid) << m.name;
+    EXPECT_TRUE(sum.closed) << m.name;
+    EXPECT_EQ(sum.solids, 1) << m.name;
+    EXPECT_GT(sum.volume, 0) << m.name;
+    const auto path = dir / (m.name + ".step");
+    write_shape(path, s);
+    const ShapeSummary back = read_cad(path).summary();
+    EXPECT_EQ(back.faces, sum.faces) << m.name;
+    EXPECT_NEAR(back.volume, sum.volume, 1e-6 * sum.volume) << m.name;
+  }
+  EXPECT_THROW(synth::build_model("no such part"), Error);
+}
+
+TEST(FaceAnalysis, KindsParametersAndGroups) {
+  // A shaft with a toroidal groove: the groove splits the cylinder into two faces of one group.
+  const auto faces = analyze_faces(synth::build_model("grooved_shaft"));
+  std::map<SurfaceKind, int> kinds;
+  std::map<int, int> group_size;
+  for (const auto& f : faces) {
+    ASSERT_TRUE(f.surface);
+    ++kinds[kind_of(*f.surface)];
+    ++group_size[f.group];
+    if (const auto* t = std::get_if<Torus>(&*f.surface)) {
+      EXPECT_NEAR(t->major_radius, 11, 1e-9);
+      EXPECT_NEAR(t->minor_radius, 3, 1e-9);
+      EXPECT_NEAR(t->center.z(), 40, 1e-9);
+    }
+    if (const auto* c = std::get_if<Cylinder>(&*f.surface)) {
+      EXPECT_NEAR(c->radius, 10, 1e-9);
+    }
+  }
+  EXPECT_EQ(kinds[SurfaceKind::kCylinder], 2);
+  EXPECT_EQ(kinds[SurfaceKind::kTorus], 1);
+  EXPECT_EQ(kinds[SurfaceKind::kPlane], 2);
+  EXPECT_EQ(group_size.size(), 4u);
+  // Cones: the apex and the axis pointing into the nappe the face lies on.
+  int cones = 0;
+  for (const auto& f : analyze_faces(synth::build_model("countersink"))) {
+    if (const auto* k = std::get_if<Cone>(&*f.surface)) {
+      ++cones;
+      EXPECT_NEAR(k->half_angle, std::atan(6.0 / 5.001), 1e-6);
+      EXPECT_NEAR((k->apex - Eigen::Vector3d(30, 20, 7 - 5 * 5.001 / 6)).norm(), 0, 1e-3);
+      EXPECT_GT(k->axis_dir.z(), 0.999);
+    }
+  }
+  EXPECT_EQ(cones, 1);
+}
+
+TEST(SampleModel, PointsLieOnTheirFacesWithOutwardNormals) {
+  const Shape model = synth::build_model("counterbore");
+  const synth::ModelScan scan = synth::sample_model(model, {.points = 20000, .seed = 3});
+  ASSERT_EQ(scan.cloud.size(), 20000u);
+  const auto& gt = scan.truth;
+  EXPECT_NEAR(gt.volume, 60 * 40 * 20 - M_PI * 36 * 20 - M_PI * (121 - 36) * 6, 1e-6);
+  std::map<int, int> per_face;
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    const int f = gt.face[i];
+    ASSERT_GE(f, 0);
+    ++per_face[f];
+    const Surface& s = *gt.faces[f].surface;
+    EXPECT_LT(std::abs(signed_distance(s, scan.cloud.positions[i])), 1e-9);
+    // Outward: a small step along the normal leaves the solid (the block's inside is x in (0, 60)...).
+    const Eigen::Vector3d out = scan.cloud.positions[i] + 0.01 * scan.cloud.normals[i];
+    const Eigen::Vector3d in = scan.cloud.positions[i] - 0.01 * scan.cloud.normals[i];
+    auto inside = [](const Eigen::Vector3d& p) {
+      const double r = std::hypot(p.x() - 30, p.y() - 20);
+      return p.x() > 0 && p.x() < 60 && p.y() > 0 && p.y() < 40 && p.z() > 0 && p.z() < 20 &&
+             r > 6 && !(p.z() > 14 && r < 11);
+    };
+    EXPECT_FALSE(inside(out)) << i;
+    EXPECT_TRUE(inside(in)) << i;
+  }
+  // Area-uniform: each face gets its share of the points.
+  double total_area = 0;
+  for (const auto& f : gt.faces) total_area += f.area;
+  for (const auto& f : gt.faces) {
+    const double expected = 20000 * f.area / total_area;
+    EXPECT_NEAR(per_face[f.id], expected, 4 * std::sqrt(expected) + 1) << "face " << f.id;
+  }
+}
+
+TEST(SampleModel, NoiseOutliersAndDeterminism) {
+  const Shape model = synth::build_model("sphere");
+  const synth::ModelSampleOptions opt{.points = 10000, .noise = 0.01, .outliers = 0.05, .seed = 9};
+  const synth::ModelScan a = synth::sample_model(model, opt);
+  const synth::ModelScan b = synth::sample_model(model, opt);
+  EXPECT_EQ(a.cloud.positions, b.cloud.positions);
+  EXPECT_EQ(a.truth.face, b.truth.face);
+  const long outliers = std::count(a.truth.face.begin(), a.truth.face.end(), -1);
+  EXPECT_EQ(outliers, 500);
+  // Radial noise of the inliers: sigma = 1% of the diagonal (about 86.6 for a sphere of radius 25).
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < a.cloud.size(); ++i)
+    if (a.truth.face[i] >= 0) {
+      const double d = a.cloud.positions[i].norm() - 25;
+      sum += d * d;
+      ++n;
+    }
+  EXPECT_NEAR(std::sqrt(sum / n), 0.01 * a.truth.diagonal, 0.05 * 0.01 * a.truth.diagonal);
+  // Shuffled: the labels are not in face order.
+  const synth::ModelScan c = synth::sample_model(synth::build_model("block"), {.points = 1000, .seed = 1});
+  EXPECT_FALSE(std::is_sorted(c.truth.face.begin(), c.truth.face.end()));
+}
+
+}  // namespace
+}  // namespace c2c
