@@ -40,7 +40,7 @@ c2c_module(synth
   PRIVATE_DEPS c2c::export c2c::io ${C2C_OCCT_LIBS})
 
 c2c_module(eval
-  SOURCES eval/param_error.cpp
+  SOURCES eval/param_error.cpp eval/assignment.cpp eval/segmentation_metrics.cpp
   PUBLIC_DEPS c2c::fit)
 
 c2c_module(report

@@ -38,3 +38,6 @@ c2c_test(fit_test
 c2c_test(synth_test
   SOURCES synth/sample_model_test.cpp
   LIBS c2c::synth c2c::brep c2c::export)
+c2c_test(eval_test
+  SOURCES eval/eval_test.cpp
+  LIBS c2c::eval)
