@@ -36,12 +36,15 @@ c2c_module(fit
 
 c2c_module(synth
   SOURCES synth/sample_surface.cpp synth/model_library.cpp synth/sample_model.cpp
+          synth/virtual_scanner.cpp
   PUBLIC_DEPS c2c::fit c2c::brep
   PRIVATE_DEPS c2c::export c2c::io ${C2C_OCCT_LIBS})
 
 c2c_module(eval
   SOURCES eval/param_error.cpp eval/assignment.cpp eval/segmentation_metrics.cpp
-  PUBLIC_DEPS c2c::fit)
+          eval/surface_distance.cpp
+  PUBLIC_DEPS c2c::fit
+  PRIVATE_DEPS c2c::neigh)
 
 c2c_module(report
   SOURCES report/surface_json.cpp

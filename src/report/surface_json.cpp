@@ -1,5 +1,7 @@
 #include "c2c/report/surface_json.h"
 
+#include "c2c/core/error.h"
+
 namespace c2c::report {
 
 nlohmann::json vector_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -33,6 +35,29 @@ nlohmann::json face_json(const FitResult& r) {
           {"rms", r.rms},
           {"max_error", r.max_error},
           {"std_errors", errors}};
+}
+
+std::optional<Surface> surface_from_json(const nlohmann::json& face, const std::string& where) {
+  try {
+    const std::string type = face.at("type").get<std::string>();
+    if (type == "bspline" || type == "unknown") return std::nullopt;
+    const nlohmann::json& p = face.at("params");
+    auto v = [&p](const char* key) {
+      const auto& a = p.at(key);
+      if (!a.is_array() || a.size() != 3) throw std::runtime_error(std::string(key) + " is not [x, y, z]");
+      return Eigen::Vector3d(a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
+    };
+    auto d = [&p](const char* key) { return p.at(key).get<double>(); };
+    if (type == "plane") return Plane{v("point"), v("normal").normalized()};
+    if (type == "sphere") return Sphere{v("center"), d("radius")};
+    if (type == "cylinder") return Cylinder{v("axis_point"), v("axis_dir").normalized(), d("radius")};
+    if (type == "cone") return Cone{v("apex"), v("axis_dir").normalized(), d("half_angle")};
+    if (type == "torus")
+      return Torus{v("center"), v("axis_dir").normalized(), d("major_radius"), d("minor_radius")};
+    throw std::runtime_error("unknown type '" + type + "'");
+  } catch (const std::exception& e) {
+    throw Error(ErrorCode::kFormat, where + ": bad face: " + e.what());
+  }
 }
 
 }  // namespace c2c::report

@@ -176,5 +176,52 @@ TEST(Cli, FitPrintsTheFaceInTheReportSchema) {
   EXPECT_NE(r.out.find("type        plane"), std::string::npos) << r.out;
 }
 
+TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
+  test::TempDir dir;
+  const auto scan = dir / "cb.ply";
+  CliRun r = run("synth counterbore -o " + scan.string() + " --points 5000 --noise 0.001 --seed 4", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const PointCloud cloud = io::read_scan(scan);
+  EXPECT_EQ(cloud.size(), 5000u);
+  EXPECT_TRUE(cloud.has_normals());
+  std::ifstream gt_in(dir / "cb.gt.txt");
+  const auto truth = nlohmann::json::parse(std::ifstream(dir / "cb.gt.json"));
+  EXPECT_EQ(truth["faces"].size(), 9u);
+  EXPECT_NEAR(truth["volume"].get<double>(), 60 * 40 * 20 - M_PI * 36 * 20 - M_PI * (121 - 36) * 6, 1e-6);
+  // A perfect prediction: the ground-truth groups as labels, their surfaces as the report.
+  std::ofstream labels(dir / "pred.txt");
+  int face = 0, group = 0, lines = 0;
+  while (gt_in >> face >> group) {
+    labels << group << '\n';
+    ++lines;
+  }
+  labels.close();
+  EXPECT_EQ(lines, 5000);
+  nlohmann::json report = {{"faces", nlohmann::json::array()}};
+  for (const auto& f : truth["faces"])
+    report["faces"].push_back({{"id", f["group"]}, {"type", f["type"]}, {"params", f["params"]}});
+  std::ofstream(dir / "pred.json") << report.dump();
+  // The library part itself as the "produced solid".
+  r = run("models " + dir.path().string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("eval --json --truth " + (dir / "cb.gt.txt").string() + " --labels " + (dir / "pred.txt").string() +
+              " --report " + (dir / "pred.json").string() + " --model counterbore --solid " +
+              (dir / "counterbore.step").string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto m = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(m["mean_iou"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(m["type_accuracy"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(m["position_error"].get<double>(), 0.0);
+  EXPECT_TRUE(m["solid"]["valid"].get<bool>());
+  EXPECT_LT(m["solid"]["volume_error"].get<double>(), 1e-9);
+  EXPECT_LT(m["solid"]["distance"]["p95"].get<double>(), 0.01);
+  EXPECT_EQ(m["solid"]["face_ratio"].get<double>(), 1.0);
+  // Labels of the wrong length are an error naming both counts.
+  std::ofstream(dir / "short.txt") << "0\n1\n";
+  r = run("eval --truth " + (dir / "cb.gt.txt").string() + " --labels " + (dir / "short.txt").string(), dir);
+  EXPECT_EQ(r.code, 5);
+  EXPECT_NE(r.err.find("5000 ground-truth labels but 2 predicted"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace c2c

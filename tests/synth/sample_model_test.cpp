@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <set>
 
 #include "c2c/brep/face_analysis.h"
 #include "c2c/core/error.h"
@@ -122,6 +123,57 @@ TEST(SampleModel, NoiseOutliersAndDeterminism) {
   // Shuffled: the labels are not in face order.
   const synth::ModelScan c = synth::sample_model(synth::build_model("block"), {.points = 1000, .seed = 1});
   EXPECT_FALSE(std::is_sorted(c.truth.face.begin(), c.truth.face.end()));
+}
+
+}  // namespace
+}  // namespace c2c
+
+#include "c2c/synth/virtual_scanner.h"
+
+namespace c2c {
+namespace {
+
+TEST(VirtualScanner, FirstHitsOnExactSurfacesFacingTheScanner) {
+  const Shape model = synth::build_model("counterbore");
+  const auto views = synth::turntable_views(1);
+  const synth::ModelScan scan = synth::scan_model(model, views, {.width = 120, .height = 100});
+  const PointCloud& c = scan.cloud;
+  ASSERT_TRUE(c.grid);
+  EXPECT_EQ(c.grid->width, 120);
+  EXPECT_EQ(c.grid->height, 100);
+  c.check_consistent();
+  ASSERT_TRUE(c.sensor_origin);
+  EXPECT_GT(c.size(), 2000u);
+  std::set<int> seen_faces;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const int f = scan.truth.face[i];
+    ASSERT_GE(f, 0);
+    seen_faces.insert(f);
+    EXPECT_LT(std::abs(signed_distance(*scan.truth.faces[f].surface, c.positions[i])), 1e-7);
+    // Facing the scanner, and not grazing (80 degrees at most).
+    const Eigen::Vector3d to_eye = (*c.sensor_origin - c.positions[i]).normalized();
+    EXPECT_GT(c.normals[i].dot(to_eye), std::cos(80.0 * M_PI / 180) - 1e-9);
+  }
+  // From above at 35 degrees the top, two sides and the counterbore are seen, the bottom is not.
+  int bottom = -1;
+  for (const auto& f : scan.truth.faces)
+    if (const auto* p = std::get_if<Plane>(&*f.surface); p && p->normal.z() < -0.99) bottom = f.id;
+  EXPECT_EQ(seen_faces.count(bottom), 0u);
+  EXPECT_GE(seen_faces.size(), 5u);
+}
+
+TEST(VirtualScanner, ViewsMergeAndRangeNoiseIsAlongTheRay) {
+  const Shape model = synth::build_model("sphere");
+  const synth::ModelScan one = synth::scan_model(model, synth::turntable_views(1), {.width = 64, .height = 64});
+  const synth::ModelScan three = synth::scan_model(model, synth::turntable_views(3), {.width = 64, .height = 64});
+  EXPECT_FALSE(three.cloud.grid);  // merged views have no single grid
+  EXPECT_NEAR(double(three.cloud.size()), 3.0 * one.cloud.size(), 0.01 * one.cloud.size());
+  const synth::ModelScan noisy =
+      synth::scan_model(model, synth::turntable_views(1), {.width = 64, .height = 64, .range_noise = 0.001});
+  double sum = 0;
+  for (const auto& p : noisy.cloud.positions) sum += std::abs(p.norm() - 25);
+  EXPECT_GT(sum / noisy.cloud.size(), 0.2 * 0.001 * noisy.truth.diagonal);
+  EXPECT_LT(sum / noisy.cloud.size(), 1.0 * 0.001 * noisy.truth.diagonal);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "c2c/fit/fit_result.h"
 
@@ -11,5 +13,9 @@ namespace c2c::report {
 nlohmann::json vector_json(const Eigen::Vector3d& v);
 nlohmann::json surface_params_json(const Surface& s);
 nlohmann::json face_json(const FitResult& r);
+
+// The surface a report face (or ground-truth face) describes: nullopt for "bspline" and
+// "unknown". Throws c2c::Error(kFormat) naming `where` when the params are malformed.
+std::optional<Surface> surface_from_json(const nlohmann::json& face, const std::string& where);
 
 }  // namespace c2c::report

@@ -1,0 +1,128 @@
+// cloud2cad eval: scores a result against the ground truth of a synthetic scan. Segmentation
+// (labels + report faces against SCAN.gt.txt / SCAN.gt.json) and, given the original model and the
+// produced solid, solid metrics (validity, closure, face-count ratio, volume error, two-sided
+// surface distance). JSON with --json, else a one-line summary.
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "c2c/core/error.h"
+#include "c2c/eval/segmentation_metrics.h"
+#include "c2c/eval/surface_distance.h"
+#include "c2c/report/surface_json.h"
+#include "c2c/synth/model_library.h"
+#include "c2c/synth/sample_model.h"
+#include "commands.h"
+
+namespace c2c::cli {
+
+namespace {
+
+struct EvalArgs {
+  std::filesystem::path truth, truth_json, labels, report, model, solid;
+  bool json = false;
+};
+
+std::ifstream open_text(const std::filesystem::path& p) {
+  if (!std::filesystem::exists(p)) throw Error(ErrorCode::kFileNotFound, p.string() + ": no such file");
+  std::ifstream in(p);
+  if (!in) throw Error(ErrorCode::kIo, p.string() + ": cannot open");
+  return in;
+}
+
+// The integer in `column` (0-based) of every non-empty line.
+std::vector<int> read_column(const std::filesystem::path& p, int column) {
+  std::ifstream in = open_text(p);
+  std::vector<int> out;
+  std::string line;
+  for (std::int64_t n = 1; std::getline(in, line); ++n) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    long v = 0;
+    for (int c = 0; c <= column; ++c)
+      if (!(ss >> v)) throw_format_error(p, n, "expected an integer in column " + std::to_string(column + 1));
+    out.push_back(static_cast<int>(v));
+  }
+  return out;
+}
+
+nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in = open_text(p);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorCode::kFormat, p.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+void run_eval(const Globals& g, const EvalArgs& a) {
+  std::filesystem::path truth_json = a.truth_json;
+  if (truth_json.empty()) {
+    std::string s = a.truth.string();
+    if (s.ends_with(".gt.txt")) s = s.substr(0, s.size() - 7) + ".gt.json";
+    truth_json = s;
+  }
+  eval::Labelled truth, pred;
+  truth.labels = read_column(a.truth, 1);  // "face group": the group column
+  const nlohmann::json tj = read_json(truth_json);
+  for (const auto& f : tj.at("faces")) truth.surfaces[f.at("group").get<int>()] = report::surface_from_json(f, truth_json.string());
+  const double diagonal = tj.at("diagonal").get<double>();
+  pred.labels = read_column(a.labels, 0);
+  if (!a.report.empty()) {
+    const nlohmann::json rj = read_json(a.report);
+    for (const auto& f : rj.at("faces")) pred.surfaces[f.at("id").get<int>()] = report::surface_from_json(f, a.report.string());
+  }
+  const eval::SegmentationMetrics m = eval::evaluate_segmentation(truth, pred, diagonal);
+  nlohmann::json out = {{"mean_iou", m.mean_iou},
+                        {"weighted_iou", m.weighted_iou},
+                        {"type_accuracy", m.type_accuracy},
+                        {"coverage", m.coverage},
+                        {"segments_per_group", m.segments_per_group},
+                        {"groups", m.groups},
+                        {"segments", m.segments},
+                        {"matched", m.matched},
+                        {"confusion", m.confusion},
+                        {"radius_error", m.radius_error},
+                        {"axis_error", m.axis_error},
+                        {"position_error", m.position_error}};
+  std::ostringstream line;
+  line << "IoU " << m.mean_iou << ", type accuracy " << m.type_accuracy << ", coverage " << m.coverage
+       << ", segments per group " << m.segments_per_group;
+  if (!a.solid.empty()) {
+    if (a.model.empty()) throw Error(ErrorCode::kUsage, "--solid needs --model (the original CAD model)");
+    const Shape model = std::filesystem::exists(a.model) ? read_cad(a.model) : synth::build_model(a.model.string());
+    const Shape solid = read_cad(a.solid);
+    const ShapeSummary ms = model.summary(), ss = solid.summary();
+    const auto sa = synth::sample_model(model, {.points = 50000, .seed = 11});
+    const auto sb = synth::sample_model(solid, {.points = 50000, .seed = 12});
+    const eval::SurfaceDistance d = eval::two_sided_distance(sa.cloud.positions, sb.cloud.positions, sa.truth.diagonal);
+    const double volume_error = ms.volume > 0 ? std::abs(ss.volume - ms.volume) / ms.volume : 0;
+    out["solid"] = {{"valid", ss.valid}, {"closed", ss.closed}, {"faces", ss.faces},
+                    {"model_faces", ms.faces}, {"face_ratio", double(ss.faces) / ms.faces},
+                    {"volume_error", volume_error},
+                    {"distance", {{"mean", d.mean}, {"p95", d.p95}, {"max", d.max}}}};
+    line << "; solid " << (ss.valid ? "valid" : "INVALID") << (ss.closed ? " closed" : " open")
+         << ", faces " << ss.faces << "/" << ms.faces << ", volume error " << volume_error
+         << ", distance p95 " << d.p95;
+  }
+  if (a.json) std::cout << out.dump(2) << '\n';
+  else std::cout << line.str() << '\n';
+  verbose(g, "evaluated " + std::to_string(truth.labels.size()) + " points");
+}
+
+}  // namespace
+
+void add_eval_command(CLI::App& app, const Globals& g) {
+  auto* cmd = app.add_subcommand("eval", "Score a result against the ground truth of a synthetic scan");
+  auto a = std::make_shared<EvalArgs>();
+  cmd->add_option("--truth", a->truth, "SCAN.gt.txt written by cloud2cad synth")->required();
+  cmd->add_option("--truth-json", a->truth_json, "SCAN.gt.json (default: beside --truth)");
+  cmd->add_option("--labels", a->labels, "Predicted labels: one face id per point, -1 unassigned")->required();
+  cmd->add_option("--report", a->report, "report.json of the result (face kinds and parameters)");
+  cmd->add_option("--model", a->model, "Original CAD model (file or library part) for solid metrics");
+  cmd->add_option("--solid", a->solid, "Produced solid (STEP/IGES/BREP) for solid metrics");
+  cmd->add_flag("--json", a->json, "Print every metric as JSON");
+  cmd->callback([&g, a] { run_eval(g, *a); });
+}
+
+}  // namespace c2c::cli

@@ -1,0 +1,170 @@
+// Segmentation benchmark on synthetic scans of the model library with ground truth: cloud2cad
+// against CGAL's Efficient RANSAC (Schnabel et al. 2007: planes, spheres, cylinders, cones,
+// tori), both given positions only so that each estimates its own normals as on a real scan.
+// Prints, per scan setting, mean IoU, type accuracy, coverage, segments per group and seconds.
+//
+//   segmentation_bench [--points N] [--models a,b,...] [--speed-points N]
+//
+// CGAL's one parameter setting for the whole set, scaled to each model's bbox diagonal d:
+// jet normals over k = 18 neighbours, MST orientation over k = 18, then Efficient RANSAC with
+// epsilon = 0.006 d (three sigma at the middle noise level of 0.2% d), cluster_epsilon = 0.015 d,
+// normal_threshold = 0.85 (32 degrees), min_points = 0.5% of the points, probability = 0.05.
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Shape_detection/Efficient_RANSAC.h>
+#include <CGAL/jet_estimate_normals.h>
+#include <CGAL/mst_orient_normals.h>
+
+#include <chrono>
+#include <cstring>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "c2c/eval/segmentation_metrics.h"
+#include "c2c/synth/model_library.h"
+#include "c2c/synth/sample_model.h"
+#include "c2c/synth/virtual_scanner.h"
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+// Point, normal, and index in the scan (MST orientation reorders the points).
+using Pwn = std::tuple<Kernel::Point_3, Kernel::Vector_3, std::size_t>;
+using PointMap = CGAL::Nth_of_tuple_property_map<0, Pwn>;
+using NormalMap = CGAL::Nth_of_tuple_property_map<1, Pwn>;
+using Traits = CGAL::Shape_detection::Efficient_RANSAC_traits<Kernel, std::vector<Pwn>, PointMap, NormalMap>;
+using Ransac = CGAL::Shape_detection::Efficient_RANSAC<Traits>;
+namespace sd = CGAL::Shape_detection;
+
+Eigen::Vector3d vec(const Kernel::Point_3& p) { return {p.x(), p.y(), p.z()}; }
+Eigen::Vector3d vec(const Kernel::Vector_3& v) { return {v.x(), v.y(), v.z()}; }
+
+std::optional<c2c::Surface> to_surface(const sd::Shape_base<Traits>* s) {
+  if (auto* p = dynamic_cast<const sd::Plane<Traits>*>(s)) {
+    const Eigen::Vector3d n = vec(p->plane_normal()).normalized();
+    return c2c::Plane{-p->d() * n, n};
+  }
+  if (auto* c = dynamic_cast<const sd::Cylinder<Traits>*>(s))
+    return c2c::Cylinder{vec(c->axis().point()), vec(c->axis().to_vector()).normalized(), c->radius()};
+  if (auto* c = dynamic_cast<const sd::Sphere<Traits>*>(s)) return c2c::Sphere{vec(c->center()), c->radius()};
+  if (auto* c = dynamic_cast<const sd::Cone<Traits>*>(s))
+    return c2c::Cone{vec(c->apex()), vec(c->axis()).normalized(), c->angle()};
+  if (auto* c = dynamic_cast<const sd::Torus<Traits>*>(s))
+    return c2c::Torus{vec(c->center()), vec(c->axis()).normalized(), c->major_radius(), c->minor_radius()};
+  return std::nullopt;
+}
+
+struct Timed {
+  c2c::eval::Labelled labels;
+  double normals_s = 0, orient_s = 0, detect_s = 0;
+};
+
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Timed run_cgal(const std::vector<Eigen::Vector3d>& positions, double diagonal, bool tori) {
+  Timed out;
+  std::vector<Pwn> pts(positions.size());
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    pts[i] = {Kernel::Point_3(positions[i].x(), positions[i].y(), positions[i].z()), {}, i};
+  const auto params = CGAL::parameters::point_map(PointMap()).normal_map(NormalMap());
+  auto t0 = std::chrono::steady_clock::now();
+  CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(pts, 18, params);
+  out.normals_s = since(t0);
+  t0 = std::chrono::steady_clock::now();
+  CGAL::mst_orient_normals(pts, 18, params);
+  out.orient_s = since(t0);
+  t0 = std::chrono::steady_clock::now();
+  Ransac ransac;
+  ransac.set_input(pts);
+  ransac.add_shape_factory<sd::Plane<Traits>>();
+  ransac.add_shape_factory<sd::Sphere<Traits>>();
+  ransac.add_shape_factory<sd::Cylinder<Traits>>();
+  ransac.add_shape_factory<sd::Cone<Traits>>();
+  if (tori) ransac.add_shape_factory<sd::Torus<Traits>>();
+  Ransac::Parameters p;
+  p.probability = 0.05;
+  p.min_points = std::max<std::size_t>(10, positions.size() / 200);
+  p.epsilon = 0.006 * diagonal;
+  p.cluster_epsilon = 0.015 * diagonal;
+  p.normal_threshold = 0.85;
+  ransac.detect(p);
+  out.detect_s = since(t0);
+  out.labels.labels.assign(positions.size(), -1);
+  int id = 0;
+  for (const auto& shape : ransac.shapes()) {
+    for (std::size_t k : shape->indices_of_assigned_points()) out.labels.labels[std::get<2>(pts[k])] = id;
+    out.labels.surfaces[id] = to_surface(shape.get());
+    ++id;
+  }
+  return out;
+}
+
+c2c::eval::Labelled truth_of(const c2c::synth::GroundTruth& gt) {
+  c2c::eval::Labelled t;
+  t.labels = gt.group;
+  for (const auto& f : gt.faces) t.surfaces[f.group] = f.surface;
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::size_t points = 100000, speed_points = 1000000;
+  std::vector<std::string> models;
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (!std::strcmp(argv[i], "--points")) points = std::stoul(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--speed-points")) speed_points = std::stoul(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--models")) {
+      std::stringstream ss(argv[i + 1]);
+      for (std::string m; std::getline(ss, m, ',');) models.push_back(m);
+    }
+  }
+  if (models.empty())
+    for (const auto& m : c2c::synth::model_library()) models.push_back(m.name);
+
+  std::cout << "| scans | system | mean IoU | type accuracy | coverage | segments per group | seconds per scan | ratio of seconds |\n"
+               "|---|---|---|---|---|---|---|---|\n";
+  for (const bool scanner : {false, true})
+  for (double noise : {0.0, 0.002, 0.01}) {
+    for (bool tori : {true, false}) {
+      double iou = 0, type = 0, cov = 0, seg = 0, secs = 0, count = 0;
+      for (std::size_t m = 0; m < models.size(); ++m) {
+        const c2c::Shape model = c2c::synth::build_model(models[m]);
+        // The scanner's resolution gives about `points` returns from three views.
+        const int res = static_cast<int>(std::sqrt(double(points) / 3 / 0.4));
+        const auto scan = scanner ? c2c::synth::scan_model(model, c2c::synth::turntable_views(3),
+                                                           {.width = res, .height = res, .range_noise = noise, .seed = 1 + m})
+                                  : c2c::synth::sample_model(model, {.points = points, .noise = noise, .seed = 1 + m});
+        count += double(scan.cloud.size());
+        const auto t0 = std::chrono::steady_clock::now();
+        const Timed r = run_cgal(scan.cloud.positions, scan.truth.diagonal, tori);
+        secs += since(t0);
+        const auto e = c2c::eval::evaluate_segmentation(truth_of(scan.truth), r.labels, scan.truth.diagonal);
+        iou += e.mean_iou;
+        type += e.type_accuracy;
+        cov += e.coverage;
+        seg += e.segments_per_group;
+        std::cerr << models[m] << (scanner ? " 3-view" : " uniform") << " noise " << noise << (tori ? "" : " (no tori)") << ": IoU " << e.mean_iou
+                  << " type " << e.type_accuracy << " coverage " << e.coverage << " seg/group "
+                  << e.segments_per_group << " " << since(t0) << " s\n";
+      }
+      const double k = double(models.size());
+      std::cout << std::setprecision(3) << "| " << models.size() << " models, "
+                << (scanner ? "3-view scanner" : "uniform") << ", noise " << noise * 100 << "%, "
+                << std::lround(count / double(models.size()) / 1000) << "k points | CGAL Efficient RANSAC"
+                << (tori ? "" : " without the torus factory") << " | " << iou / k << " | " << type / k
+                << " | " << cov / k << " | " << seg / k << " | " << secs / k << " | |\n";
+    }
+    std::cout << "| | cloud2cad | missing (segmentation issue) | | | | | |\n";
+  }
+  // Speed on one large scan: where CGAL's time goes.
+  const auto big = c2c::synth::sample_model(c2c::synth::build_model("flange"),
+                                            {.points = speed_points, .noise = 0.002, .seed = 7});
+  const Timed r = run_cgal(big.cloud.positions, big.truth.diagonal, true);
+  std::cout << "\nCGAL on a " << speed_points / 1000 << "k-point scan (flange, noise 0.2%): jet normals "
+            << r.normals_s << " s, MST orientation " << r.orient_s << " s, Efficient RANSAC "
+            << r.detect_s << " s, total " << r.normals_s + r.orient_s + r.detect_s << " s\n";
+  return 0;
+}
