@@ -49,3 +49,7 @@ c2c_module(eval
 c2c_module(report
   SOURCES report/surface_json.cpp
   PUBLIC_DEPS c2c::fit nlohmann_json::nlohmann_json)
+
+c2c_module(segment
+  SOURCES segment/segmentation.cpp
+  PUBLIC_DEPS c2c::fit c2c::neigh)

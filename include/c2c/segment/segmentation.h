@@ -1,0 +1,47 @@
+// Segmentation by surface fitting, after the seed's "Surface-Fitting Based Segmentation" (and Besl
+// & Jain 1988): seed patches in smooth neighbourhoods are fitted with every kind (the simplest that
+// explains them wins), grown through the adjacency graph while points stay within a distance and a
+// normal-angle tolerance of the surface, refitted as they grow (the kind may change: a patch first
+// taken for a plane becomes the cylinder it is), then regions on one surface are merged and
+// boundary points go to the face that explains them best. Every point keeps its face and residual.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "c2c/core/point_cloud.h"
+#include "c2c/core/progress.h"
+#include "c2c/fit/fit_result.h"
+#include "c2c/neigh/neighborhoods.h"
+#include "c2c/neigh/scan_stats.h"
+
+namespace c2c {
+
+struct SegmentFace {
+  std::optional<Surface> surface;  // nullopt: no engineering surface explains the region
+  std::vector<PointId> points;
+  double rms = 0;
+  double max_error = 0;
+};
+
+struct Segmentation {
+  std::vector<SegmentFace> faces;
+  std::vector<int> labels;        // per point: face index, -1 unassigned
+  std::vector<double> residuals;  // per point: signed distance to its face (0 when unassigned)
+};
+
+struct SegmentOptions {
+  // Distance tolerance; default max(3 noise, 0.2 spacing) from ScanStats.
+  std::optional<double> tolerance;
+  double max_angle_deg = 25;       // normal deviation allowed while growing
+  int seed_size = 30;              // points in a seed patch
+  // Smallest face kept; default max(30, 0.1% of the points).
+  std::optional<std::size_t> min_face_points;
+  double time_limit_s = 0;         // 0: none; past it, remaining points stay unassigned
+};
+
+Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
+                                const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
+                                const SegmentOptions& options = {}, const ProgressFn& progress = {});
+
+}  // namespace c2c

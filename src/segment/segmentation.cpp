@@ -1,0 +1,317 @@
+#include "c2c/segment/segmentation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "c2c/fit/geometric_fit.h"
+#include "c2c/fit/select_surface.h"
+#include "c2c/neigh/normals.h"
+
+namespace c2c {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+constexpr std::size_t kFitPoints = 2048;  // refits use at most this many (strided) points
+
+class Segmenter {
+ public:
+  Segmenter(const PointCloud& cloud, const Neighborhoods& graph, const std::vector<Vec3>& normals,
+            const ScanStats& stats, const SegmentOptions& options)
+      : pts_(cloud.positions), graph_(graph), normals_(normals), stats_(stats), options_(options),
+        label_(cloud.size(), -1) {
+    eps_ = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * stats.spacing));
+    cos_max_ = std::cos(options.max_angle_deg * std::numbers::pi / 180);
+    min_face_ = options.min_face_points.value_or(std::max<std::size_t>(30, cloud.size() / 1000));
+    noise_ = std::max(stats.noise, 0.05 * stats.spacing);
+  }
+
+  Segmentation run(const ProgressFn& progress) {
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<float> variation;
+    estimate_normals(pts_, graph_, &variation);
+    std::vector<PointId> order(pts_.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<PointId>(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](PointId a, PointId b) { return variation[a] < variation[b]; });
+    std::vector<char> tried(pts_.size(), 0);
+    std::size_t assigned = 0, visited = 0;
+    for (PointId seed : order) {
+      ++visited;
+      if (label_[seed] >= 0 || tried[seed]) continue;
+      if (options_.time_limit_s > 0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > options_.time_limit_s)
+        break;
+      tried[seed] = 1;
+      auto face = grow_from(seed, tried);
+      if (!face) continue;
+      assigned += face->points.size();
+      faces_.push_back(std::move(*face));
+      report_progress(progress, "segmenting", std::max(double(assigned), double(visited)) / double(pts_.size()));
+    }
+    merge_faces();
+    reassign_boundaries();
+    report_progress(progress, "segmenting", 1.0);
+    return finish();
+  }
+
+ private:
+  bool accepts(const Surface& s, PointId i) const {
+    if (std::abs(signed_distance(s, pts_[i])) > eps_) return false;
+    return std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
+  }
+
+  std::vector<Vec3> subset(const std::vector<PointId>& ids, bool normals) const {
+    std::vector<Vec3> out;
+    const std::size_t n = ids.size(), m = std::min(n, kFitPoints);
+    out.reserve(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      const PointId i = ids[k * n / m];
+      out.push_back(normals ? normals_[i] : pts_[i]);
+    }
+    return out;
+  }
+
+  // `seed`: a small patch, where only the simple kinds are told apart; growth re-selects later.
+  std::optional<Surface> select(const std::vector<PointId>& ids, bool seed = false) const {
+    const std::vector<Vec3> p = subset(ids, false), n = subset(ids, true);
+    SelectOptions opt;
+    opt.noise = noise_;
+    if (seed) opt.kinds = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder};
+    const auto sel = select_surface({p, n}, opt);
+    if (!sel) return std::nullopt;
+    return sel->best.surface;
+  }
+
+  std::optional<Surface> refine(const Surface& s, const std::vector<PointId>& ids) const {
+    const std::vector<Vec3> p = subset(ids, false);
+    GeometricFitOptions opt;
+    opt.max_iterations = 20;
+    const auto r = refine_geometric(s, p, opt);
+    if (!r) return std::nullopt;
+    return r->surface;
+  }
+
+  // Drops region points the surface no longer explains (they become free again).
+  void prune(std::vector<PointId>& region, const Surface& s, int id) {
+    std::size_t w = 0;
+    for (PointId i : region) {
+      if (accepts(s, i)) region[w++] = i;
+      else label_[i] = -1;
+    }
+    region.resize(w);
+    for (PointId i : region) label_[i] = id;
+  }
+
+  std::optional<SegmentFace> grow_from(PointId seed, std::vector<char>& tried) {
+    const int id = static_cast<int>(faces_.size());
+    // Seed patch: the nearest free points through the graph.
+    std::vector<PointId> patch{seed};
+    label_[seed] = id;
+    for (std::size_t h = 0; h < patch.size() && patch.size() < std::size_t(options_.seed_size); ++h)
+      for (PointId q : graph_.of(patch[h]))
+        if (label_[q] < 0 && patch.size() < std::size_t(options_.seed_size)) {
+          label_[q] = id;
+          patch.push_back(q);
+        }
+    for (PointId i : patch) label_[i] = -1;
+    // A failed seed marks its whole patch as tried: its neighbours would fail the same way.
+    auto fail = [&]() -> std::optional<SegmentFace> {
+      for (PointId i : patch) tried[i] = 1;
+      return std::nullopt;
+    };
+    if (patch.size() < std::size_t(options_.seed_size) / 2) return fail();
+    std::optional<Surface> surface = select(patch, /*seed=*/true);
+    if (!surface) return fail();
+    std::vector<PointId> region;
+    for (PointId i : patch)
+      if (accepts(*surface, i)) {
+        region.push_back(i);
+        label_[i] = id;
+      }
+    if (region.size() < patch.size() * 3 / 4) {
+      for (PointId i : region) label_[i] = -1;
+      return fail();
+    }
+    std::vector<PointId> frontier = region;
+    std::size_t next_refit = region.size() * 2, next_select = region.size() * 8;
+    while (!frontier.empty()) {
+      std::vector<PointId> grown;
+      for (PointId p : frontier)
+        for (PointId q : graph_.of(p))
+          if (label_[q] < 0 && accepts(*surface, q)) {
+            label_[q] = id;
+            region.push_back(q);
+            grown.push_back(q);
+          }
+      frontier = std::move(grown);
+      if (region.size() >= next_refit) {
+        std::optional<Surface> s2 = region.size() >= next_select ? select(region) : refine(*surface, region);
+        if (region.size() >= next_select) next_select *= 4;
+        next_refit = region.size() * 3 / 2;
+        if (s2) {
+          surface = s2;
+          prune(region, *surface, id);
+          // Points refused under the old surface may be welcome now: grow again from the border.
+          frontier.clear();
+          for (PointId p : region)
+            for (PointId q : graph_.of(p))
+              if (label_[q] < 0) {
+                frontier.push_back(p);
+                break;
+              }
+        }
+      }
+    }
+    if (region.size() >= min_face_) {
+      if (auto s2 = select(region)) {
+        surface = s2;
+        prune(region, *surface, id);
+      }
+    }
+    if (region.size() < min_face_) {
+      for (PointId i : region) {
+        label_[i] = -1;
+        tried[i] = 1;
+      }
+      return std::nullopt;
+    }
+    SegmentFace face;
+    face.surface = surface;
+    face.points = std::move(region);
+    return face;
+  }
+
+  // Faces of one kind that one surface explains (adjacent or not) become one face.
+  void merge_faces() {
+    bool merged = true;
+    while (merged) {
+      merged = false;
+      for (std::size_t a = 0; a < faces_.size() && !merged; ++a)
+        for (std::size_t b = a + 1; b < faces_.size() && !merged; ++b) {
+          SegmentFace& fa = faces_[a];
+          SegmentFace& fb = faces_[b];
+          if (fa.points.empty() || fb.points.empty() || !fa.surface || !fb.surface) continue;
+          if (kind_of(*fa.surface) != kind_of(*fb.surface)) continue;
+          // Cheap test first: b's points near a's surface.
+          std::size_t near = 0;
+          const std::vector<Vec3> sample = subset(fb.points, false);
+          for (const Vec3& p : sample) near += std::abs(signed_distance(*fa.surface, p)) <= eps_;
+          if (near < sample.size() * 8 / 10) continue;
+          std::vector<PointId> both = fa.points;
+          both.insert(both.end(), fb.points.begin(), fb.points.end());
+          const auto s = refine(*fa.surface, both);
+          if (!s) continue;
+          std::size_t ok = 0;
+          for (PointId i : both) ok += accepts(*s, i);
+          if (ok < both.size() * 95 / 100) continue;
+          fa.surface = s;
+          fa.points = std::move(both);
+          fb.points.clear();
+          for (PointId i : fa.points) label_[i] = static_cast<int>(a);
+          merged = true;
+        }
+    }
+  }
+
+  // Boundary points go to the neighbouring face that explains them best; free points next to a
+  // face that explains them join it.
+  void reassign_boundaries() {
+    for (int pass = 0; pass < 3; ++pass) {
+      bool changed = false;
+      for (std::size_t i = 0; i < pts_.size(); ++i) {
+        const int own = label_[i];
+        double best = own >= 0 ? std::abs(signed_distance(*faces_[own].surface, pts_[i])) : eps_;
+        int to = own;
+        for (PointId q : graph_.of(i)) {
+          const int l = label_[q];
+          if (l < 0 || l == to || l == own) continue;
+          const Surface& s = *faces_[l].surface;
+          const double d = std::abs(signed_distance(s, pts_[i]));
+          if (d < best && accepts(s, static_cast<PointId>(i))) {
+            best = d;
+            to = l;
+          }
+        }
+        if (to != own) {
+          label_[i] = to;
+          changed = true;
+        }
+      }
+      if (!changed) break;
+    }
+    // Free points whose PCA normal is blurred by a nearby edge: the nearest adjacent face whose
+    // surface passes within the tolerance takes them (growing out one ring per pass).
+    for (int pass = 0; pass < 4; ++pass) {
+      std::vector<std::pair<PointId, int>> joins;
+      for (std::size_t i = 0; i < pts_.size(); ++i) {
+        if (label_[i] >= 0) continue;
+        double best = eps_;
+        int to = -1;
+        for (PointId q : graph_.of(i)) {
+          const int l = label_[q];
+          if (l < 0 || l == to) continue;
+          const double d = std::abs(signed_distance(*faces_[l].surface, pts_[i]));
+          if (d <= best) {
+            best = d;
+            to = l;
+          }
+        }
+        if (to >= 0) joins.emplace_back(static_cast<PointId>(i), to);
+      }
+      if (joins.empty()) break;
+      for (const auto& [i, l] : joins) label_[i] = l;
+    }
+  }
+
+  Segmentation finish() {
+    Segmentation out;
+    std::vector<int> remap(faces_.size(), -1);
+    std::vector<std::vector<PointId>> members(faces_.size());
+    for (std::size_t i = 0; i < pts_.size(); ++i)
+      if (label_[i] >= 0) members[label_[i]].push_back(static_cast<PointId>(i));
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      if (members[f].size() < min_face_) continue;
+      remap[f] = static_cast<int>(out.faces.size());
+      out.faces.push_back(SegmentFace{faces_[f].surface, std::move(members[f]), 0.0, 0.0});
+    }
+    out.labels.assign(pts_.size(), -1);
+    out.residuals.assign(pts_.size(), 0);
+    for (std::size_t i = 0; i < pts_.size(); ++i)
+      if (label_[i] >= 0) out.labels[i] = remap[label_[i]];
+    for (SegmentFace& f : out.faces) {
+      double sum = 0;
+      for (PointId i : f.points) {
+        const double d = signed_distance(*f.surface, pts_[i]);
+        out.residuals[i] = d;
+        sum += d * d;
+        f.max_error = std::max(f.max_error, std::abs(d));
+      }
+      f.rms = std::sqrt(sum / double(f.points.size()));
+    }
+    return out;
+  }
+
+  const std::vector<Vec3>& pts_;
+  const Neighborhoods& graph_;
+  const std::vector<Vec3>& normals_;
+  const ScanStats& stats_;
+  const SegmentOptions& options_;
+  std::vector<int> label_;
+  std::vector<SegmentFace> faces_;
+  double eps_ = 0, cos_max_ = 0, noise_ = 0;
+  std::size_t min_face_ = 30;
+};
+
+}  // namespace
+
+Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
+                                const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
+                                const SegmentOptions& options, const ProgressFn& progress) {
+  Segmenter s(cloud, graph, normals, stats, options);
+  return s.run(progress);
+}
+
+}  // namespace c2c
