@@ -19,7 +19,8 @@ c2c_warnings(fit_bench)
 
 if(CGAL_FOUND)
   add_executable(segmentation_bench segmentation_bench.cpp)
-  target_link_libraries(segmentation_bench PRIVATE c2c::synth c2c::eval CGAL::CGAL TBB::tbb)
+  target_link_libraries(segmentation_bench PRIVATE c2c::synth c2c::eval c2c::segment c2c::neigh
+                        CGAL::CGAL TBB::tbb)
   target_compile_definitions(segmentation_bench PRIVATE CGAL_LINKED_WITH_TBB)
   target_compile_options(segmentation_bench PRIVATE -Wno-pedantic -Wno-deprecated-declarations)
   c2c_warnings(segmentation_bench)

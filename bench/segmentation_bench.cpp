@@ -3,7 +3,8 @@
 // tori), both given positions only so that each estimates its own normals as on a real scan.
 // Prints, per scan setting, mean IoU, type accuracy, coverage, segments per group and seconds.
 //
-//   segmentation_bench [--points N] [--models a,b,...] [--speed-points N]
+//   segmentation_bench [--points N] [--models a,b,...] [--speed-points N] [--systems 012] [--no-speed]
+//   (systems: 0 cloud2cad, 1 CGAL, 2 CGAL without the torus factory)
 //
 // CGAL's one parameter setting for the whole set, scaled to each model's bbox diagonal d:
 // jet normals over k = 18 neighbours, MST orientation over k = 18, then Efficient RANSAC with
@@ -21,6 +22,11 @@
 #include <sstream>
 
 #include "c2c/eval/segmentation_metrics.h"
+#include "c2c/neigh/knn_index.h"
+#include "c2c/neigh/neighborhoods.h"
+#include "c2c/neigh/normals.h"
+#include "c2c/neigh/scan_stats.h"
+#include "c2c/segment/segmentation.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
 #include "c2c/synth/virtual_scanner.h"
@@ -101,6 +107,25 @@ Timed run_cgal(const std::vector<Eigen::Vector3d>& positions, double diagonal, b
   return out;
 }
 
+// cloud2cad from positions only: kNN graph, scan statistics, PCA normals, segmentation.
+Timed run_c2c(const std::vector<Eigen::Vector3d>& positions) {
+  Timed out;
+  auto t0 = std::chrono::steady_clock::now();
+  c2c::PointCloud cloud;
+  cloud.positions = positions;
+  const c2c::KnnIndex index(cloud.positions);
+  const c2c::ScanStats stats = c2c::compute_scan_stats(cloud.positions, index);
+  const c2c::Neighborhoods graph = c2c::knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
+  const std::vector<Eigen::Vector3d> normals = c2c::estimate_normals(cloud.positions, graph);
+  out.normals_s = since(t0);
+  t0 = std::chrono::steady_clock::now();
+  const c2c::Segmentation seg = c2c::segment_by_fitting(cloud, graph, normals, stats);
+  out.detect_s = since(t0);
+  out.labels.labels = seg.labels;
+  for (std::size_t f = 0; f < seg.faces.size(); ++f) out.labels.surfaces[int(f)] = seg.faces[f].surface;
+  return out;
+}
+
 c2c::eval::Labelled truth_of(const c2c::synth::GroundTruth& gt) {
   c2c::eval::Labelled t;
   t.labels = gt.group;
@@ -113,7 +138,17 @@ c2c::eval::Labelled truth_of(const c2c::synth::GroundTruth& gt) {
 int main(int argc, char** argv) {
   std::size_t points = 100000, speed_points = 1000000;
   std::vector<std::string> models;
+  const char* names[] = {"cloud2cad", "CGAL Efficient RANSAC", "CGAL Efficient RANSAC without the torus factory"};
+  std::vector<int> systems = {0, 1, 2};
+  bool speed = true;
+  for (int i = 1; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--no-speed")) speed = false;
   for (int i = 1; i + 1 < argc; ++i) {
+    if (!std::strcmp(argv[i], "--systems")) {
+      systems.clear();
+      for (const char* c = argv[i + 1]; *c; ++c)
+        if (*c >= '0' && *c <= '2') systems.push_back(*c - '0');
+    }
     if (!std::strcmp(argv[i], "--points")) points = std::stoul(argv[i + 1]);
     if (!std::strcmp(argv[i], "--speed-points")) speed_points = std::stoul(argv[i + 1]);
     if (!std::strcmp(argv[i], "--models")) {
@@ -128,7 +163,8 @@ int main(int argc, char** argv) {
                "|---|---|---|---|---|---|---|---|\n";
   for (const bool scanner : {false, true})
   for (double noise : {0.0, 0.002, 0.01}) {
-    for (bool tori : {true, false}) {
+    for (int system : systems) {
+      const bool tori = system == 1;
       double iou = 0, type = 0, cov = 0, seg = 0, secs = 0, count = 0;
       for (std::size_t m = 0; m < models.size(); ++m) {
         const c2c::Shape model = c2c::synth::build_model(models[m]);
@@ -139,26 +175,26 @@ int main(int argc, char** argv) {
                                   : c2c::synth::sample_model(model, {.points = points, .noise = noise, .seed = 1 + m});
         count += double(scan.cloud.size());
         const auto t0 = std::chrono::steady_clock::now();
-        const Timed r = run_cgal(scan.cloud.positions, scan.truth.diagonal, tori);
+        const Timed r = system == 0 ? run_c2c(scan.cloud.positions)
+                                    : run_cgal(scan.cloud.positions, scan.truth.diagonal, tori);
         secs += since(t0);
         const auto e = c2c::eval::evaluate_segmentation(truth_of(scan.truth), r.labels, scan.truth.diagonal);
         iou += e.mean_iou;
         type += e.type_accuracy;
         cov += e.coverage;
         seg += e.segments_per_group;
-        std::cerr << models[m] << (scanner ? " 3-view" : " uniform") << " noise " << noise << (tori ? "" : " (no tori)") << ": IoU " << e.mean_iou
+        std::cerr << models[m] << (scanner ? " 3-view" : " uniform") << " noise " << noise << " " << names[system] << ": IoU " << e.mean_iou
                   << " type " << e.type_accuracy << " coverage " << e.coverage << " seg/group "
                   << e.segments_per_group << " " << since(t0) << " s\n";
       }
       const double k = double(models.size());
       std::cout << std::setprecision(3) << "| " << models.size() << " models, "
                 << (scanner ? "3-view scanner" : "uniform") << ", noise " << noise * 100 << "%, "
-                << std::lround(count / double(models.size()) / 1000) << "k points | CGAL Efficient RANSAC"
-                << (tori ? "" : " without the torus factory") << " | " << iou / k << " | " << type / k
+                << std::lround(count / double(models.size()) / 1000) << "k points | " << names[system] << " | " << iou / k << " | " << type / k
                 << " | " << cov / k << " | " << seg / k << " | " << secs / k << " | |\n";
     }
-    std::cout << "| | cloud2cad | missing (segmentation issue) | | | | | |\n";
   }
+  if (!speed) return 0;
   // Speed on one large scan: where CGAL's time goes.
   const auto big = c2c::synth::sample_model(c2c::synth::build_model("flange"),
                                             {.points = speed_points, .noise = 0.002, .seed = 7});

@@ -19,7 +19,7 @@ set(C2C_OCCT_LIBS TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKPrim TKBO T
     TKShHealing TKXSBase TKSTEP TKIGES TKSTL TKGeomAlgo TKFillet TKOffset TKLCAF TKXCAF TKXDESTEP)
 
 c2c_module(brep
-  SOURCES brep/shape.cpp brep/faceted.cpp brep/face_analysis.cpp
+  SOURCES brep/shape.cpp brep/faceted.cpp brep/face_analysis.cpp brep/patches.cpp
   PUBLIC_DEPS c2c::core c2c::fit
   PRIVATE_DEPS ${C2C_OCCT_LIBS})
 target_include_directories(c2c_brep SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})
@@ -47,7 +47,7 @@ c2c_module(eval
   PRIVATE_DEPS c2c::neigh)
 
 c2c_module(report
-  SOURCES report/surface_json.cpp
+  SOURCES report/surface_json.cpp report/conversion_report.cpp
   PUBLIC_DEPS c2c::fit nlohmann_json::nlohmann_json)
 
 c2c_module(segment

@@ -1,12 +1,23 @@
-// cloud2cad convert SCAN -o OUT.step --faceted: a scan mesh (or an organised grid, triangulated)
-// becomes a faceted shell, or a solid when closed, written as STEP, IGES, BREP or STL.
+// cloud2cad convert SCAN -o OUT.step [--labels L.txt] [--report R.json] [--segments-ply S.ply]:
+// the primitive pipeline (neighbourhoods, normals, segmentation by surface fitting, one patch per
+// face), or with --faceted the seed's first milestone: the scan's triangles (or a triangulated
+// range grid) as planar faces, a solid when the mesh is closed.
+#include <chrono>
 #include <iostream>
 
 #include "c2c/brep/faceted.h"
+#include "c2c/brep/patches.h"
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
+#include "c2c/io/atomic_file.h"
+#include "c2c/io/write_ply.h"
 #include "c2c/neigh/grid_mesh.h"
+#include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
+#include "c2c/neigh/normals.h"
+#include "c2c/neigh/scan_stats.h"
+#include "c2c/report/conversion_report.h"
+#include "c2c/segment/segmentation.h"
 #include "commands.h"
 
 namespace c2c::cli {
@@ -15,22 +26,28 @@ namespace {
 
 struct ConvertArgs {
   ScanInput input;
-  std::filesystem::path output;
+  std::filesystem::path output, labels, report, segments_ply;
   bool faceted = false;
   bool force = false;
+  bool reestimate_normals = false;
+  double time_limit = 0;
   std::string unit = "MM";
 };
 
-void run_convert(const Globals& g, const ConvertArgs& a) {
-  if (!a.faceted)
-    throw Error(ErrorCode::kUsage,
-                "convert: only --faceted is available in this version (the scan's triangles as "
-                "planar faces); surface fitting and segmentation come with the fitting and "
-                "segmentation milestones");
-  cad_format_from_extension(a.output);  // reject a bad extension before any work
-  check_output(a.output, {a.input.path}, a.force);
-  PointCloud cloud = a.input.read(g);
-  const ProgressFn progress = progress_bar(g);
+class Stopwatch {
+ public:
+  double lap() {
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - last_).count();
+    last_ = now;
+    return s;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
+};
+
+void run_faceted(const Globals& g, const ConvertArgs& a, PointCloud cloud, const ProgressFn& progress) {
   if (!cloud.is_mesh() && cloud.grid) {
     cloud.triangles = triangulate_grid(cloud, grid_graph(cloud));
     verbose(g, "triangulated the " + std::to_string(cloud.grid->width) + " x " +
@@ -48,6 +65,116 @@ void run_convert(const Globals& g, const ConvertArgs& a) {
                    : ""));
 }
 
+// Colours that tell neighbouring faces apart in a viewer: golden-angle hues.
+Rgb face_colour(int face) {
+  if (face < 0) return Rgb{128, 128, 128};
+  const double h = std::fmod(face * 0.618033988749895, 1.0) * 6;
+  const int i = static_cast<int>(h);
+  const double f = h - i;
+  const double v = 230, s = 0.75, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+  double r = v, gg = t, b = p;
+  switch (i % 6) {
+    case 0: r = v; gg = t; b = p; break;
+    case 1: r = q; gg = v; b = p; break;
+    case 2: r = p; gg = v; b = t; break;
+    case 3: r = p; gg = q; b = v; break;
+    case 4: r = t; gg = p; b = v; break;
+    default: r = v; gg = p; b = q; break;
+  }
+  return Rgb{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(gg), static_cast<std::uint8_t>(b)};
+}
+
+void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cloud,
+                    const ProgressFn& progress, double read_s) {
+  Stopwatch clock;
+  report::ConversionReport rep;
+  rep.timings.emplace_back("read", read_s);
+  const KnnIndex index(cloud.positions);
+  const ScanStats stats = compute_scan_stats(cloud.positions, index);
+  const Neighborhoods graph = cloud.grid ? grid_graph(cloud)
+                                         : knn_graph(cloud.positions, index, {.k = 12, .symmetric = true}, progress);
+  rep.timings.emplace_back("neighbourhoods", clock.lap());
+  const std::vector<Eigen::Vector3d> normals =
+      scan_normals(cloud, graph, {.reestimate = a.reestimate_normals, .viewpoint = std::nullopt}, progress);
+  rep.timings.emplace_back("normals", clock.lap());
+  SegmentOptions sopt;
+  sopt.time_limit_s = a.time_limit;
+  const Segmentation seg = segment_by_fitting(cloud, graph, normals, stats, sopt, progress);
+  rep.timings.emplace_back("segmentation", clock.lap());
+
+  std::vector<Surface> surfaces;
+  std::vector<std::vector<Eigen::Vector3d>> face_points;
+  for (const SegmentFace& f : seg.faces) {
+    surfaces.push_back(*f.surface);
+    face_points.emplace_back();
+    for (PointId i : f.points) face_points.back().push_back(cloud.positions[i]);
+  }
+  const PatchResult patches = build_patches(surfaces, face_points);
+  rep.timings.emplace_back("patches", clock.lap());
+  WriteShapeOptions wopt;
+  wopt.unit = a.unit;
+  write_shape(a.output, patches.shape, wopt, progress);
+  rep.timings.emplace_back("export", clock.lap());
+
+  rep.points = cloud.size();
+  rep.spacing = stats.spacing;
+  rep.noise = stats.noise;
+  for (std::size_t f = 0; f < seg.faces.size(); ++f) {
+    const SegmentFace& sf = seg.faces[f];
+    rep.faces.push_back({sf.surface, sf.points.size(), sf.rms, sf.max_error, patches.areas[f], false});
+    rep.solid.area += patches.areas[f];
+  }
+  rep.solid.valid = patches.shape.summary().valid;
+  rep.solid.note = "faces are surface patches bounded by their points' outline; closed solids come "
+                   "with the B-rep milestone";
+  if (!a.labels.empty()) {
+    io::AtomicFile out(a.labels);
+    for (int l : seg.labels) out.stream() << l << '\n';
+    out.commit();
+  }
+  if (!a.segments_ply.empty()) {
+    PointCloud s;
+    s.positions = cloud.positions;
+    s.normals = normals;
+    s.grid = cloud.grid;
+    s.colors.reserve(cloud.size());
+    auto& face = s.attributes["face"];
+    for (int l : seg.labels) {
+      face.push_back(l);
+      s.colors.push_back(face_colour(l));
+    }
+    s.attributes["residual"] = seg.residuals;
+    io::write_ply(a.segments_ply, s);
+  }
+  if (!a.report.empty()) {
+    io::AtomicFile out(a.report);
+    out.stream() << report::report_json(rep).dump(2) << '\n';
+    out.commit();
+  }
+  std::size_t assigned = 0;
+  for (int l : seg.labels) assigned += l >= 0;
+  info(g, "wrote " + a.output.string() + ": " + std::to_string(seg.faces.size()) + " faces from " +
+              std::to_string(cloud.size()) + " points (" +
+              std::to_string(100 * assigned / std::max<std::size_t>(1, cloud.size())) + "% assigned)");
+}
+
+void run_convert(const Globals& g, const ConvertArgs& a) {
+  cad_format_from_extension(a.output);  // reject a bad extension before any work
+  for (const auto& out : {a.output, a.labels, a.report, a.segments_ply})
+    if (!out.empty()) check_output(out, {a.input.path}, a.force);
+  Stopwatch clock;
+  PointCloud cloud = a.input.read(g);
+  const double read_s = clock.lap();
+  const ProgressFn progress = progress_bar(g);
+  if (a.faceted) {
+    if (!a.labels.empty() || !a.report.empty() || !a.segments_ply.empty())
+      throw Error(ErrorCode::kUsage, "--labels, --report and --segments-ply need the primitive pipeline (no --faceted)");
+    run_faceted(g, a, std::move(cloud), progress);
+  } else {
+    run_primitives(g, a, cloud, progress, read_s);
+  }
+}
+
 }  // namespace
 
 void add_convert_command(CLI::App& app, const Globals& g) {
@@ -56,8 +183,13 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   a->input.add_to(*cmd);
   cmd->add_option("-o,--output", a->output, "Output model: .step/.stp, .iges/.igs, .brep or .stl")
       ->required();
+  cmd->add_option("--labels", a->labels, "Write the face id of every point (-1: unassigned)");
+  cmd->add_option("--report", a->report, "Write report.json (faces, parameters, errors, timings)");
+  cmd->add_option("--segments-ply", a->segments_ply, "Write the points with face id, residual and colour");
   cmd->add_flag("--faceted", a->faceted, "Keep the scan's triangles as planar faces");
-  cmd->add_flag("-f,--force", a->force, "Overwrite the output file if it exists");
+  cmd->add_flag("--reestimate-normals", a->reestimate_normals, "Ignore normals the scan carries");
+  cmd->add_option("--time-limit", a->time_limit, "Stop segmenting after this many seconds (0: none)");
+  cmd->add_flag("-f,--force", a->force, "Overwrite the output files if they exist");
   cmd->add_option("--unit", a->unit, "Length unit of the scan's coordinates (MM, M, INCH, ...)")
       ->default_val("MM");
   cmd->callback([&g, a] { run_convert(g, *a); });

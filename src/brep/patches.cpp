@@ -1,0 +1,174 @@
+#include "c2c/brep/patches.h"
+
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepBuilderAPI_MakePolygon.hxx>
+#include <BRepGProp.hxx>
+#include <BRep_Builder.hxx>
+#include <GProp_GProps.hxx>
+#include <Geom_ConicalSurface.hxx>
+#include <Geom_CylindricalSurface.hxx>
+#include <Geom_Plane.hxx>
+#include <Geom_SphericalSurface.hxx>
+#include <Geom_ToroidalSurface.hxx>
+#include <gp_Ax3.hxx>
+#include <gp_Pln.hxx>
+#include <TopoDS_Wire.hxx>
+#include <Standard_Failure.hxx>
+#include <TopoDS_Compound.hxx>
+#include <TopoDS_Face.hxx>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
+
+#include "c2c/brep/occt_shape.h"
+
+namespace c2c {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+gp_Pnt pnt(const Vec3& v) { return gp_Pnt(v.x(), v.y(), v.z()); }
+gp_Dir dir(const Vec3& v) { return gp_Dir(v.x(), v.y(), v.z()); }
+
+// Smallest angular interval [lo, hi] (hi may exceed 2 pi) containing all the angles.
+std::pair<double, double> angle_range(std::vector<double> a) {
+  for (double& x : a) x = std::fmod(std::fmod(x, kTwoPi) + kTwoPi, kTwoPi);
+  std::sort(a.begin(), a.end());
+  double gap = a.front() + kTwoPi - a.back();
+  std::size_t start = 0;
+  for (std::size_t i = 1; i < a.size(); ++i)
+    if (a[i] - a[i - 1] > gap) {
+      gap = a[i] - a[i - 1];
+      start = i;
+    }
+  const double lo = a[start];
+  const double hi = start == 0 ? a.back() : a[start - 1] + kTwoPi;
+  if (gap < 1e-3) return {0, kTwoPi};  // all round
+  return {lo, hi};
+}
+
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k > 1 ? k - 1 : k);
+  return h;
+}
+
+TopoDS_Face patch(const Surface& s, const std::vector<Vec3>& pts) {
+  return std::visit(
+      [&pts](const auto& x) -> TopoDS_Face {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, Plane>) {
+          Vec3 u, v;
+          orthonormal_frame(x.normal, u, v);
+          std::vector<Eigen::Vector2d> uv;
+          for (const auto& p : pts) uv.emplace_back(u.dot(p - x.point), v.dot(p - x.point));
+          const auto hull = convex_hull(uv);
+          if (hull.size() < 3) return {};
+          BRepBuilderAPI_MakePolygon poly;
+          for (const auto& h : hull) poly.Add(pnt(x.point + h.x() * u + h.y() * v));
+          poly.Close();
+          BRepBuilderAPI_MakeFace f(gp_Pln(pnt(x.point), dir(x.normal)), poly.Wire());
+          return f.IsDone() ? f.Face() : TopoDS_Face();
+        } else {
+          // Axis frame (centre, axis, u) and the surface parameters of every point.
+          Vec3 origin, axis;
+          if constexpr (std::is_same_v<T, Sphere>) {
+            origin = x.center;
+            axis = Vec3::UnitZ();
+          } else if constexpr (std::is_same_v<T, Cylinder>) {
+            origin = x.axis_point;
+            axis = x.axis_dir;
+          } else if constexpr (std::is_same_v<T, Cone>) {
+            origin = x.apex;
+            axis = x.axis_dir;
+          } else {
+            origin = x.center;
+            axis = x.axis_dir;
+          }
+          Vec3 u, v;
+          orthonormal_frame(axis, u, v);
+          const gp_Ax3 frame(pnt(origin), dir(axis), dir(u));
+          std::vector<double> us, vs;
+          for (const auto& p : pts) {
+            const Vec3 w = p - origin;
+            const double h = w.dot(axis), a = std::atan2(w.dot(v), w.dot(u));
+            us.push_back(a);
+            if constexpr (std::is_same_v<T, Sphere>) {
+              vs.push_back(std::asin(std::clamp(h / w.norm(), -1.0, 1.0)));
+            } else if constexpr (std::is_same_v<T, Cylinder>) {
+              vs.push_back(h);
+            } else if constexpr (std::is_same_v<T, Cone>) {
+              vs.push_back(h / std::cos(x.half_angle));
+            } else {
+              const double rho = (w - h * axis).norm();
+              vs.push_back(std::atan2(h, rho - x.major_radius));
+            }
+          }
+          const auto [u0, u1] = angle_range(us);
+          double v0, v1;
+          if constexpr (std::is_same_v<T, Torus>) {
+            std::tie(v0, v1) = angle_range(vs);
+          } else {
+            v0 = *std::min_element(vs.begin(), vs.end());
+            v1 = *std::max_element(vs.begin(), vs.end());
+          }
+          Handle(Geom_Surface) surf;
+          if constexpr (std::is_same_v<T, Sphere>) surf = new Geom_SphericalSurface(frame, x.radius);
+          else if constexpr (std::is_same_v<T, Cylinder>) surf = new Geom_CylindricalSurface(frame, x.radius);
+          else if constexpr (std::is_same_v<T, Cone>) surf = new Geom_ConicalSurface(frame, x.half_angle, 0.0);
+          else surf = new Geom_ToroidalSurface(frame, x.major_radius, x.minor_radius);
+          if (!(v1 > v0) || !(u1 > u0)) return {};
+          BRepBuilderAPI_MakeFace f(surf, u0, u1, v0, v1, 1e-7);
+          return f.IsDone() ? f.Face() : TopoDS_Face();
+        }
+      },
+      s);
+}
+
+}  // namespace
+
+PatchResult build_patches(const std::vector<Surface>& surfaces, const std::vector<std::vector<Vec3>>& points) {
+  silence_occt_messages();
+  PatchResult out;
+  BRep_Builder b;
+  TopoDS_Compound comp;
+  b.MakeCompound(comp);
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    double area = 0;
+    try {
+      if (points[i].size() >= 3) {
+        const TopoDS_Face f = patch(surfaces[i], points[i]);
+        if (!f.IsNull()) {
+          b.Add(comp, f);
+          GProp_GProps props;
+          BRepGProp::SurfaceProperties(f, props);
+          area = props.Mass();
+        }
+      }
+    } catch (const Standard_Failure&) {
+      area = 0;  // no patch for this face; the report shows area 0
+    }
+    out.areas.push_back(area);
+  }
+  out.shape = make_shape(comp);
+  return out;
+}
+
+}  // namespace c2c

@@ -1,0 +1,40 @@
+#include "c2c/report/conversion_report.h"
+
+#include "c2c/report/surface_json.h"
+
+namespace c2c::report {
+
+nlohmann::json report_json(const ConversionReport& r) {
+  nlohmann::json faces = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.faces.size(); ++i) {
+    const ReportFace& f = r.faces[i];
+    faces.push_back({{"id", i},
+                     {"type", f.surface ? kind_name(kind_of(*f.surface)) : "unknown"},
+                     {"params", f.surface ? surface_params_json(*f.surface) : nlohmann::json::object()},
+                     {"points", f.points},
+                     {"rms", f.rms},
+                     {"max_error", f.max_error},
+                     {"area", f.area},
+                     {"inferred", f.inferred}});
+  }
+  nlohmann::json timings = nlohmann::json::object();
+  double total = 0;
+  for (const auto& [stage, s] : r.timings) {
+    timings[stage] = s;
+    total += s;
+  }
+  timings["total"] = total;
+  nlohmann::json solid = {{"closed", r.solid.closed}, {"valid", r.solid.valid},
+                          {"volume", r.solid.volume}, {"area", r.solid.area}};
+  if (!r.solid.note.empty()) solid["note"] = r.solid.note;
+  return {{"points", r.points},
+          {"spacing", r.spacing},
+          {"noise", r.noise},
+          {"faces", faces},
+          {"relations", nlohmann::json::array()},
+          {"edges", nlohmann::json::array()},
+          {"solid", solid},
+          {"timings", timings}};
+}
+
+}  // namespace c2c::report
