@@ -92,7 +92,12 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
   std::size_t best = 0;
   for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
     const FitResult& r = sel.candidates[i];
-    const double rss = r.rms * r.rms * n;
+    double rss = r.rms * r.rms * n;
+    if (options.truncate_sigmas) {
+      const double cap = *options.truncate_sigmas * *options.truncate_sigmas * sigma2;
+      rss = 0;
+      for (double e : r.residuals) rss += std::min(e * e, cap);
+    }
     sel.scores.push_back(rss / sigma2 + parameter_count(kind_of(r.surface)) * std::log(n));
     if (sel.scores[i] < sel.scores[best]) best = i;  // strict: ties keep the lower order
   }

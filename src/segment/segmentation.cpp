@@ -23,7 +23,14 @@ class Segmenter {
       : pts_(cloud.positions), graph_(graph), normals_(normals), stats_(stats), options_(options),
         label_(cloud.size(), -1) {
     eps_ = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * stats.spacing));
-    cos_max_ = std::cos(options.max_angle_deg * std::numbers::pi / 180);
+    // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
+    // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that.
+    const double k = graph.size() ? double(graph.ids.size()) / double(graph.size()) : 12.0;
+    const double radius = std::max(stats.spacing, 1e-300) * std::sqrt(k / std::numbers::pi);
+    const double normal_noise = std::atan(2 * stats.noise / (radius * std::sqrt(k)));
+    const double angle = std::clamp(std::max(options.max_angle_deg * std::numbers::pi / 180, 3 * normal_noise),
+                                    0.0, 75 * std::numbers::pi / 180);
+    cos_max_ = std::cos(angle);
     min_face_ = options.min_face_points.value_or(std::max<std::size_t>(30, cloud.size() / 1000));
     noise_ = std::max(stats.noise, 0.05 * stats.spacing);
   }
@@ -79,10 +86,33 @@ class Segmenter {
     const std::vector<Vec3> p = subset(ids, false), n = subset(ids, true);
     SelectOptions opt;
     opt.noise = noise_;
+    opt.truncate_sigmas = 2.5;
     if (seed) opt.kinds = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder};
     const auto sel = select_surface({p, n}, opt);
     if (!sel) return std::nullopt;
     return sel->best.surface;
+  }
+
+  // The region without its outer rings: where a region meets a tangent neighbour (a fillet), its
+  // border holds a few of the neighbour's points that bend the kind choice; its core does not.
+  std::vector<PointId> core(const std::vector<PointId>& region, int id, int rings) const {
+    std::vector<PointId> cur = region;
+    std::vector<char> in(pts_.size(), 0);
+    for (PointId i : cur) in[i] = 1;
+    for (int r = 0; r < rings; ++r) {
+      std::vector<PointId> next;
+      for (PointId i : cur) {
+        bool inner = true;
+        for (PointId q : graph_.of(i)) inner = inner && in[q];
+        if (inner) next.push_back(i);
+      }
+      if (next.size() < region.size() / 3) break;
+      for (PointId i : cur) in[i] = 0;
+      for (PointId i : next) in[i] = 1;
+      cur = std::move(next);
+    }
+    (void)id;
+    return cur;
   }
 
   std::optional<Surface> refine(const Surface& s, const std::vector<PointId>& ids) const {
@@ -148,7 +178,7 @@ class Segmenter {
           }
       frontier = std::move(grown);
       if (region.size() >= next_refit) {
-        std::optional<Surface> s2 = region.size() >= next_select ? select(region) : refine(*surface, region);
+        std::optional<Surface> s2 = region.size() >= next_select ? select(core(region, id, 2)) : refine(*surface, region);
         if (region.size() >= next_select) next_select *= 4;
         next_refit = region.size() * 3 / 2;
         if (s2) {
@@ -166,7 +196,9 @@ class Segmenter {
       }
     }
     if (region.size() >= min_face_) {
-      if (auto s2 = select(region)) {
+      // The kind is decided on the core; the surface is then refined on the whole region.
+      if (auto s2 = select(core(region, id, 3))) {
+        if (auto s3 = refine(*s2, region)) s2 = s3;
         surface = s2;
         prune(region, *surface, id);
       }
@@ -216,31 +248,48 @@ class Segmenter {
     }
   }
 
-  // Boundary points go to the neighbouring face that explains them best; free points next to a
+  // Boundary points go to the neighbouring face that explains them best, ring after ring (a
+  // region grown across a tangent edge gives its intruding points back); free points next to a
   // face that explains them join it.
   void reassign_boundaries() {
-    for (int pass = 0; pass < 3; ++pass) {
-      bool changed = false;
-      for (std::size_t i = 0; i < pts_.size(); ++i) {
+    std::vector<char> queued(pts_.size(), 0);
+    std::vector<PointId> work;
+    for (std::size_t i = 0; i < pts_.size(); ++i)
+      for (PointId q : graph_.of(i))
+        if (label_[q] != label_[i] && label_[i] >= 0) {
+          work.push_back(static_cast<PointId>(i));
+          queued[i] = 1;
+          break;
+        }
+    std::size_t budget = 30 * pts_.size();  // moves, a guard against oscillation
+    while (!work.empty() && budget > 0) {
+      std::vector<PointId> next;
+      for (PointId i : work) {
+        queued[i] = 0;
         const int own = label_[i];
-        double best = own >= 0 ? std::abs(signed_distance(*faces_[own].surface, pts_[i])) : eps_;
+        if (own < 0) continue;
+        double best = std::abs(signed_distance(*faces_[own].surface, pts_[i]));
         int to = own;
         for (PointId q : graph_.of(i)) {
           const int l = label_[q];
           if (l < 0 || l == to || l == own) continue;
           const Surface& s = *faces_[l].surface;
           const double d = std::abs(signed_distance(s, pts_[i]));
-          if (d < best && accepts(s, static_cast<PointId>(i))) {
+          if (d < best && accepts(s, i)) {
             best = d;
             to = l;
           }
         }
-        if (to != own) {
-          label_[i] = to;
-          changed = true;
-        }
+        if (to == own) continue;
+        label_[i] = to;
+        --budget;
+        for (PointId q : graph_.of(i))
+          if (!queued[q] && label_[q] >= 0 && label_[q] != to) {
+            queued[q] = 1;
+            next.push_back(q);
+          }
       }
-      if (!changed) break;
+      work = std::move(next);
     }
     // Free points whose PCA normal is blurred by a nearby edge: the nearest adjacent face whose
     // surface passes within the tolerance takes them (growing out one ring per pass).

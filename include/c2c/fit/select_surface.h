@@ -30,6 +30,10 @@ struct SelectOptions {
   // Kinds are compared on an evenly strided subset of at most this many points; the winner is
   // then refined on all of them.
   std::size_t selection_points = 1024;
+  // Robust scores: residuals beyond this many sigmas count as this many sigmas, so that a few
+  // points of a neighbouring face (a tangent fillet at a region's border) cannot make a curved
+  // kind win over the plane that explains everything else. Unset: plain RSS.
+  std::optional<double> truncate_sigmas;
 };
 
 struct Selection {
