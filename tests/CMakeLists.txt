@@ -41,3 +41,6 @@ c2c_test(synth_test
 c2c_test(eval_test
   SOURCES eval/eval_test.cpp
   LIBS c2c::eval)
+c2c_test(segment_test
+  SOURCES segment/segmentation_test.cpp
+  LIBS c2c::segment c2c::synth c2c::eval)

@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 #include <atomic>
 #include <limits>
+#include <numbers>
 
 #include "c2c/core/error.h"
 
@@ -174,6 +175,12 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
       }
     }
   }
+}
+
+int normal_neighbours(const ScanStats& stats) {
+  if (!(stats.spacing > 0)) return 12;
+  const double r = 4 * stats.noise / stats.spacing;
+  return static_cast<int>(std::clamp(std::numbers::pi * r * r, 12.0, 64.0));
 }
 
 std::vector<Eigen::Vector3d> scan_normals(const PointCloud& cloud, const Neighborhoods& graph,

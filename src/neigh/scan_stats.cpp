@@ -58,22 +58,6 @@ ScanStats compute_scan_stats(const std::vector<Eigen::Vector3d>& points, const K
   if (stats.bbox.diagonal() == 0)
     throw Error(ErrorCode::kInput, "all " + std::to_string(n) +
                                        " points are identical: there is no surface to measure");
-  const std::size_t samples = std::min(n, options.max_samples);
-  const int k = static_cast<int>(std::min<std::size_t>(options.k, n - 1));
-  std::vector<double> nearest(samples, 0), variance(samples, -1);
-  tbb::parallel_for(std::size_t{0}, samples, [&](std::size_t s) {
-    const std::size_t i = s * n / samples;
-    std::vector<Neighbor> nb;
-    index.nearest(points[i], k + 1, nb);
-    // Spacing: the nearest point at a non-zero distance (duplicates are not spacing).
-    nearest[s] = -1;
-    for (const Neighbor& x : nb)
-      if (x.squared_distance > 0) {
-        nearest[s] = std::sqrt(x.squared_distance);
-        break;
-      }
-    variance[s] = local_variance(points, nb);
-  });
   auto median_of = [](std::vector<double>& v) {
     std::erase_if(v, [](double x) { return !(x >= 0); });
     if (v.empty()) return 0.0;
@@ -81,12 +65,38 @@ ScanStats compute_scan_stats(const std::vector<Eigen::Vector3d>& points, const K
     std::nth_element(v.begin(), mid, v.end());
     return *mid;
   };
-  stats.spacing = median_of(nearest);
-  // The median of a chi-square variable with nu degrees of freedom is about
-  // nu (1 - 2 / (9 nu))^3 (Wilson-Hilferty), so the median variance underestimates sigma^2.
-  const double nu = static_cast<double>(k + 1 - kQuadParams);
-  const double median_factor = std::pow(1.0 - 2.0 / (9.0 * nu), 3);
-  stats.noise = std::sqrt(median_of(variance) / median_factor);
+  // Noise at neighbourhood size k, with the neighbourhoods' median radius. When the noise is
+  // not small against that radius, the local fit explains the noise itself and reads low, so k
+  // grows (fourfold, on fewer samples) until the neighbourhoods are wide compared with the noise.
+  int k = static_cast<int>(std::min<std::size_t>(options.k, n - 1));
+  std::size_t samples = std::min(n, options.max_samples);
+  for (;;) {
+    std::vector<double> nearest(samples, 0), variance(samples, -1), radius(samples, 0);
+    tbb::parallel_for(std::size_t{0}, samples, [&](std::size_t s) {
+      const std::size_t i = s * n / samples;
+      std::vector<Neighbor> nb;
+      index.nearest(points[i], k + 1, nb);
+      // Spacing: the nearest point at a non-zero distance (duplicates are not spacing).
+      nearest[s] = -1;
+      for (const Neighbor& x : nb)
+        if (x.squared_distance > 0) {
+          nearest[s] = std::sqrt(x.squared_distance);
+          break;
+        }
+      radius[s] = std::sqrt(nb.back().squared_distance);
+      variance[s] = local_variance(points, nb);
+    });
+    if (stats.spacing == 0) stats.spacing = median_of(nearest);
+    // The median of a chi-square variable with nu degrees of freedom is about
+    // nu (1 - 2 / (9 nu))^3 (Wilson-Hilferty), so the median variance underestimates sigma^2.
+    const double nu = static_cast<double>(k + 1 - kQuadParams);
+    const double median_factor = std::pow(1.0 - 2.0 / (9.0 * nu), 3);
+    stats.noise = std::sqrt(median_of(variance) / median_factor);
+    const double r = median_of(radius);
+    if (stats.noise < 0.3 * r || 4 * static_cast<std::size_t>(k) > std::min<std::size_t>(n / 4, 2000)) break;
+    k *= 4;
+    samples = std::max<std::size_t>(500, samples / 4);
+  }
   return stats;
 }
 

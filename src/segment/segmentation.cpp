@@ -33,6 +33,10 @@ class Segmenter {
     cos_max_ = std::cos(angle);
     min_face_ = options.min_face_points.value_or(std::max<std::size_t>(30, cloud.size() / 1000));
     noise_ = std::max(stats.noise, 0.05 * stats.spacing);
+    const double r = 5 * stats.noise / std::max(stats.spacing, 1e-300);
+    // Borders as wide as the tolerance band are left out when a region's kind is decided.
+    core_rings_ = static_cast<int>(std::clamp(std::ceil(1.5 * eps_ / std::max(stats.spacing, 1e-300)), 3.0, 20.0));
+    seed_size_ = options.seed_size.value_or(static_cast<int>(std::clamp(std::numbers::pi * r * r, 30.0, 2000.0)));
   }
 
   Segmentation run(const ProgressFn& progress) {
@@ -140,9 +144,9 @@ class Segmenter {
     // Seed patch: the nearest free points through the graph.
     std::vector<PointId> patch{seed};
     label_[seed] = id;
-    for (std::size_t h = 0; h < patch.size() && patch.size() < std::size_t(options_.seed_size); ++h)
+    for (std::size_t h = 0; h < patch.size() && patch.size() < std::size_t(seed_size_); ++h)
       for (PointId q : graph_.of(patch[h]))
-        if (label_[q] < 0 && patch.size() < std::size_t(options_.seed_size)) {
+        if (label_[q] < 0 && patch.size() < std::size_t(seed_size_)) {
           label_[q] = id;
           patch.push_back(q);
         }
@@ -152,7 +156,7 @@ class Segmenter {
       for (PointId i : patch) tried[i] = 1;
       return std::nullopt;
     };
-    if (patch.size() < std::size_t(options_.seed_size) / 2) return fail();
+    if (patch.size() < std::size_t(seed_size_) / 2) return fail();
     std::optional<Surface> surface = select(patch, /*seed=*/true);
     if (!surface) return fail();
     std::vector<PointId> region;
@@ -178,7 +182,7 @@ class Segmenter {
           }
       frontier = std::move(grown);
       if (region.size() >= next_refit) {
-        std::optional<Surface> s2 = region.size() >= next_select ? select(core(region, id, 2)) : refine(*surface, region);
+        std::optional<Surface> s2 = region.size() >= next_select ? select(core(region, id, core_rings_ - 1)) : refine(*surface, region);
         if (region.size() >= next_select) next_select *= 4;
         next_refit = region.size() * 3 / 2;
         if (s2) {
@@ -197,7 +201,7 @@ class Segmenter {
     }
     if (region.size() >= min_face_) {
       // The kind is decided on the core; the surface is then refined on the whole region.
-      if (auto s2 = select(core(region, id, 3))) {
+      if (auto s2 = select(core(region, id, core_rings_))) {
         if (auto s3 = refine(*s2, region)) s2 = s3;
         surface = s2;
         prune(region, *surface, id);
@@ -352,6 +356,8 @@ class Segmenter {
   std::vector<SegmentFace> faces_;
   double eps_ = 0, cos_max_ = 0, noise_ = 0;
   std::size_t min_face_ = 30;
+  int seed_size_ = 30;
+  int core_rings_ = 3;
 };
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "c2c/core/point_cloud.h"
 #include "c2c/core/progress.h"
 #include "c2c/neigh/neighborhoods.h"
+#include "c2c/neigh/scan_stats.h"
 
 namespace c2c {
 
@@ -30,6 +31,10 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
 // Flips each normal to face `viewpoint`.
 void orient_normals_toward(const std::vector<Eigen::Vector3d>& points,
                            const Eigen::Vector3d& viewpoint, std::vector<Eigen::Vector3d>& normals);
+
+// Neighbours a PCA normal should use on this scan: 12, or as many as reach four noise sigmas
+// (pi (4 sigma / spacing)^2) when the noise is large against the spacing, at most 64.
+int normal_neighbours(const ScanStats& stats);
 
 struct ScanNormalOptions {
   bool reestimate = false;                   // ignore normals the file carries

@@ -34,7 +34,8 @@ struct SegmentOptions {
   // Distance tolerance; default max(3 noise, 0.2 spacing) from ScanStats.
   std::optional<double> tolerance;
   double max_angle_deg = 25;       // normal deviation allowed while growing
-  int seed_size = 30;              // points in a seed patch
+  // Points in a seed patch; default max(30, pi (5 noise / spacing)^2): wide against the noise.
+  std::optional<int> seed_size;
   // Smallest face kept; default max(30, 0.1% of the points).
   std::optional<std::size_t> min_face_points;
   double time_limit_s = 0;         // 0: none; past it, remaining points stay unassigned

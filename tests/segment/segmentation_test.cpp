@@ -1,0 +1,107 @@
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include "c2c/eval/segmentation_metrics.h"
+#include "c2c/neigh/knn_index.h"
+#include "c2c/neigh/normals.h"
+#include "c2c/segment/segmentation.h"
+#include "c2c/synth/model_library.h"
+#include "c2c/synth/sample_model.h"
+
+namespace c2c {
+namespace {
+
+struct SegRun {
+  synth::ModelScan scan;
+  Segmentation seg;
+  eval::SegmentationMetrics metrics;
+};
+
+// Positions only, as a scan would come: normals estimated here.
+SegRun segment_model(const std::string& model, std::size_t points, double noise) {
+  SegRun r{synth::sample_model(synth::build_model(model), {.points = points, .noise = noise, .seed = 5}), {}, {}};
+  PointCloud cloud;
+  cloud.positions = r.scan.cloud.positions;
+  const KnnIndex index(cloud.positions);
+  const ScanStats stats = compute_scan_stats(cloud.positions, index);
+  const Neighborhoods graph = knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
+  r.seg = segment_by_fitting(cloud, graph, estimate_normals(cloud.positions, graph), stats);
+  eval::Labelled truth, pred;
+  truth.labels = r.scan.truth.group;
+  for (const auto& f : r.scan.truth.faces) truth.surfaces[f.group] = f.surface;
+  pred.labels = r.seg.labels;
+  for (std::size_t f = 0; f < r.seg.faces.size(); ++f) pred.surfaces[int(f)] = r.seg.faces[f].surface;
+  r.metrics = eval::evaluate_segmentation(truth, pred, r.scan.truth.diagonal);
+  return r;
+}
+
+TEST(Segmentation, CounterboreFacesKindsAndParameters) {
+  const SegRun r = segment_model("counterbore", 30000, 0.001);
+  EXPECT_GE(r.metrics.mean_iou, 0.9);
+  EXPECT_EQ(r.metrics.type_accuracy, 1.0);
+  EXPECT_GE(r.metrics.coverage, 0.97);
+  EXPECT_NEAR(r.metrics.segments_per_group, 1.0, 0.15);
+  EXPECT_LT(r.metrics.radius_error, 0.01);
+  std::map<SurfaceKind, int> kinds;
+  for (const auto& f : r.seg.faces)
+    if (f.points.size() > 300) ++kinds[kind_of(*f.surface)];
+  EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
+  EXPECT_EQ(kinds[SurfaceKind::kCylinder], 2);
+}
+
+TEST(Segmentation, EveryPointHasItsFaceAndResidual) {
+  const SegRun r = segment_model("stepped_shaft", 20000, 0.002);
+  ASSERT_EQ(r.seg.labels.size(), 20000u);
+  ASSERT_EQ(r.seg.residuals.size(), 20000u);
+  std::vector<int> count(r.seg.faces.size(), 0);
+  for (std::size_t i = 0; i < r.seg.labels.size(); ++i) {
+    const int l = r.seg.labels[i];
+    if (l < 0) {
+      EXPECT_EQ(r.seg.residuals[i], 0.0);
+      continue;
+    }
+    ++count[l];
+    EXPECT_DOUBLE_EQ(r.seg.residuals[i], signed_distance(*r.seg.faces[l].surface, r.scan.cloud.positions[i]));
+  }
+  for (std::size_t f = 0; f < r.seg.faces.size(); ++f) {
+    EXPECT_EQ(count[f], static_cast<int>(r.seg.faces[f].points.size()));
+    EXPECT_LT(r.seg.faces[f].rms, 3 * 0.002 * r.scan.truth.diagonal);
+  }
+  // The cone of the chamfer is found as a cone.
+  bool cone = false;
+  for (const auto& f : r.seg.faces) cone = cone || kind_of(*f.surface) == SurfaceKind::kCone;
+  EXPECT_TRUE(cone);
+}
+
+TEST(Segmentation, RandomWalkHasNoSurfacesAndEndsInItsTimeLimit) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g(0, 1);
+  PointCloud c;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 20000; ++i) {
+    p += Eigen::Vector3d(g(rng), g(rng), g(rng));
+    c.positions.push_back(p);
+  }
+  const KnnIndex index(c.positions);
+  const ScanStats stats = compute_scan_stats(c.positions, index);
+  const Neighborhoods graph = knn_graph(c.positions, index, {.k = 12, .symmetric = true});
+  SegmentOptions opt;
+  opt.time_limit_s = 5;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Segmentation s = segment_by_fitting(c, graph, estimate_normals(c.positions, graph), stats, opt);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  std::size_t assigned = 0;
+  for (int l : s.labels) assigned += l >= 0;
+  EXPECT_LT(assigned, c.size() / 5) << s.faces.size() << " faces";
+}
+
+TEST(Segmentation, Deterministic) {
+  const SegRun a = segment_model("flange", 20000, 0.002);
+  const SegRun b = segment_model("flange", 20000, 0.002);
+  EXPECT_EQ(a.seg.labels, b.seg.labels);
+}
+
+}  // namespace
+}  // namespace c2c
