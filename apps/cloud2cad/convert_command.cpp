@@ -94,12 +94,17 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   const Neighborhoods graph = cloud.grid ? grid_graph(cloud)
                                          : knn_graph(cloud.positions, index, {.k = 12, .symmetric = true}, progress);
   rep.timings.emplace_back("neighbourhoods", clock.lap());
-  // Normals over enough neighbours to average the noise out (more than the adjacency has on
-  // noisy scans).
-  const int kn = normal_neighbours(stats);
-  const std::vector<Eigen::Vector3d> normals = scan_normals(
-      cloud, kn <= 12 || cloud.size() <= std::size_t(kn) ? graph : knn_graph(cloud.positions, index, {.k = kn}),
-      {.reestimate = a.reestimate_normals, .viewpoint = std::nullopt}, progress);
+  // The file's normals, or PCA normals over enough neighbours to average the noise out (more
+  // than the adjacency has on noisy scans). Segmentation needs no orientation.
+  std::vector<Eigen::Vector3d> normals;
+  if (cloud.has_normals() && !a.reestimate_normals) {
+    normals = scan_normals(cloud, graph);
+  } else {
+    const int kn = normal_neighbours(stats);
+    normals = estimate_normals(cloud.positions,
+                               kn <= 12 || cloud.size() <= std::size_t(kn) ? graph : knn_graph(cloud.positions, index, {.k = kn}),
+                               nullptr, progress);
+  }
   rep.timings.emplace_back("normals", clock.lap());
   SegmentOptions sopt;
   sopt.time_limit_s = a.time_limit;
