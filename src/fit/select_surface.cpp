@@ -101,12 +101,6 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
     sel.scores.push_back(rss / sigma2 + parameter_count(kind_of(r.surface)) * std::log(n));
     if (sel.scores[i] < sel.scores[best]) best = i;  // strict: ties keep the lower order
   }
-  for (std::size_t i = 0; i < sel.candidates.size(); ++i)
-    if (kind_of(sel.candidates[i].surface) < kind_of(sel.candidates[best].surface) &&
-        sel.candidates[i].rms <= (1 + options.rms_tolerance) * sel.candidates[best].rms && options.rms_tolerance > 0) {
-      best = i;
-      break;
-    }
   sel.best = sel.candidates[best];
   if (in.points.size() != total) {
     if (options.method == FitMethod::kGeometric) {

@@ -91,7 +91,6 @@ class Segmenter {
     SelectOptions opt;
     opt.noise = noise_;
     opt.truncate_sigmas = 2.5;
-    opt.rms_tolerance = 0.1;
     if (seed) opt.kinds = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder};
     const auto sel = select_surface({p, n}, opt);
     if (!sel) return std::nullopt;

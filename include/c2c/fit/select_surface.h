@@ -34,10 +34,6 @@ struct SelectOptions {
   // points of a neighbouring face (a tangent fillet at a region's border) cannot make a curved
   // kind win over the plane that explains everything else. Unset: plain RSS.
   std::optional<double> truncate_sigmas;
-  // Practical preference for the lower order on real scans, whose surfaces deviate from the ideal
-  // by more than their local noise (lens distortion, warped parts): a kind whose rms is within
-  // this fraction of the winner's takes its place when it is of lower order. 0: BIC alone.
-  double rms_tolerance = 0;
 };
 
 struct Selection {
