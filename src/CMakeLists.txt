@@ -36,7 +36,7 @@ c2c_module(fit
 
 c2c_module(synth
   SOURCES synth/sample_surface.cpp synth/model_library.cpp synth/sample_model.cpp
-          synth/virtual_scanner.cpp
+          synth/virtual_scanner.cpp synth/model_truth.cpp
   PUBLIC_DEPS c2c::fit c2c::brep
   PRIVATE_DEPS c2c::export c2c::io ${C2C_OCCT_LIBS})
 

@@ -1,14 +1,10 @@
 #include "c2c/synth/sample_model.h"
 
-#include <BRepBndLib.hxx>
-#include <BRepGProp.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
-#include <BRepTools.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Tool.hxx>
 #include <ShapeAnalysis_Surface.hxx>
 #include <Bnd_Box.hxx>
-#include <GProp_GProps.hxx>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <GeomLProp_SLProps.hxx>
 #include <Poly_Triangulation.hxx>
@@ -25,6 +21,7 @@
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
+#include "model_truth.h"
 
 namespace c2c::synth {
 
@@ -63,22 +60,12 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> on_face(const FaceInfo& info, const 
 }  // namespace
 
 ModelScan sample_model(const Shape& model, const ModelSampleOptions& options) {
-  silence_occt_messages();
   const TopoDS_Shape& shape = model.impl().shape;
   ModelScan scan;
   GroundTruth& gt = scan.truth;
   try {
-    gt.faces = analyze_faces(model);
-    if (gt.faces.empty()) throw Error(ErrorCode::kInput, "the model has no faces to sample");
-    BRepTools::Clean(shape);  // results must not depend on meshes made earlier
     Bnd_Box box;
-    BRepBndLib::AddOptimal(shape, box, /*useTriangulation=*/Standard_False, /*useShapeTolerance=*/Standard_False);
-    gt.diagonal = std::sqrt(box.SquareExtent());
-    GProp_GProps vol, area;
-    BRepGProp::VolumeProperties(shape, vol);
-    BRepGProp::SurfaceProperties(shape, area);
-    gt.volume = vol.Mass();
-    gt.area = area.Mass();
+    gt = detail::model_truth(model, box);
 
     // Tessellate finely, sample the triangles by area, project onto the exact faces, and reject
     // the few samples that the chords of curved boundaries put outside their trimmed face.

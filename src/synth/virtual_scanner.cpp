@@ -1,10 +1,6 @@
 #include "c2c/synth/virtual_scanner.h"
 
-#include <BRepBndLib.hxx>
-#include <BRepGProp.hxx>
-#include <BRepTools.hxx>
 #include <Bnd_Box.hxx>
-#include <GProp_GProps.hxx>
 #include <IntCurvesFace_ShapeIntersector.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -18,6 +14,7 @@
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
+#include "model_truth.h"
 
 namespace c2c::synth {
 
@@ -35,21 +32,12 @@ std::vector<ScanView> turntable_views(int n) {
 
 ModelScan scan_model(const Shape& model, const std::vector<ScanView>& views,
                      const ScannerOptions& options) {
-  silence_occt_messages();
   const TopoDS_Shape& shape = model.impl().shape;
   ModelScan scan;
   GroundTruth& gt = scan.truth;
   try {
-    gt.faces = analyze_faces(model);
-    BRepTools::Clean(shape);
     Bnd_Box box;
-    BRepBndLib::AddOptimal(shape, box, Standard_False, Standard_False);
-    gt.diagonal = std::sqrt(box.SquareExtent());
-    GProp_GProps vol, area;
-    BRepGProp::VolumeProperties(shape, vol);
-    BRepGProp::SurfaceProperties(shape, area);
-    gt.volume = vol.Mass();
-    gt.area = area.Mass();
+    gt = detail::model_truth(model, box);
     double x0, y0, z0, x1, y1, z1;
     box.Get(x0, y0, z0, x1, y1, z1);
     const Eigen::Vector3d centre((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2);
