@@ -117,8 +117,8 @@ Timed run_c2c(const std::vector<Eigen::Vector3d>& positions) {
   const c2c::ScanStats stats = c2c::compute_scan_stats(cloud.positions, index);
   const c2c::Neighborhoods graph = c2c::knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
   const int kn = c2c::normal_neighbours(stats);
-  const std::vector<Eigen::Vector3d> normals = c2c::estimate_normals(
-      cloud.positions, kn == 12 ? graph : c2c::knn_graph(cloud.positions, index, {.k = kn}));
+  const std::vector<Eigen::Vector3d> normals =
+      kn == 12 ? c2c::estimate_normals(cloud.positions, graph) : c2c::estimate_normals(cloud.positions, index, kn);
   out.normals_s = since(t0);
   t0 = std::chrono::steady_clock::now();
   const c2c::Segmentation seg = c2c::segment_by_fitting(cloud, graph, normals, stats);

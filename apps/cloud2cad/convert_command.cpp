@@ -101,9 +101,9 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
     normals = scan_normals(cloud, graph);
   } else {
     const int kn = normal_neighbours(stats);
-    normals = estimate_normals(cloud.positions,
-                               kn <= 12 || cloud.size() <= std::size_t(kn) ? graph : knn_graph(cloud.positions, index, {.k = kn}),
-                               nullptr, progress);
+    normals = kn <= 12 || cloud.size() <= std::size_t(kn)
+                  ? estimate_normals(cloud.positions, graph, nullptr, progress)
+                  : estimate_normals(cloud.positions, index, kn, progress);
   }
   rep.timings.emplace_back("normals", clock.lap());
   SegmentOptions sopt;

@@ -9,51 +9,94 @@
 #include <numbers>
 
 #include "c2c/core/error.h"
+#include "c2c/neigh/knn_index.h"
 
 namespace c2c {
 
-std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
-                                              const Neighborhoods& graph,
-                                              std::vector<float>* variation,
-                                              const ProgressFn& progress) {
+namespace {
+
+// PCA normal (and surface variation) of point i from its neighbours.
+void pca_normal(const std::vector<Eigen::Vector3d>& points, std::size_t i, std::span<const PointId> nb,
+                Eigen::Vector3d& normal, float* variation) {
+  const Eigen::Vector3d& p0 = points[i];
+  // Covariance about the mean, accumulated relative to p0 for numerical safety.
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sq = Eigen::Matrix3d::Zero();
+  for (PointId j : nb) {
+    const Eigen::Vector3d d = points[j] - p0;
+    sum += d;
+    sq.noalias() += d * d.transpose();
+  }
+  const double m = static_cast<double>(nb.size()) + 1.0;  // p0 contributes a zero vector
+  const Eigen::Vector3d mean = sum / m;
+  const Eigen::Matrix3d cov = sq / m - mean * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(cov);
+  Eigen::Vector3d nrm = es.eigenvectors().col(0);
+  if (!nrm.allFinite() || nrm.squaredNorm() < 0.5) {
+    es.compute(cov);  // the iterative solver copes with (near) repeated eigenvalues
+    nrm = es.eigenvectors().col(0);
+  }
+  normal = nrm.normalized();
+  if (variation) {
+    const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0.0);
+    const double total = ev.sum();
+    *variation = total > 0 ? static_cast<float>(ev[0] / total) : 0.f;
+  }
+}
+
+// Runs pca_normal over all points in parallel, in the order given; `neighbours(i, buffer)`
+// returns the neighbours of point i (possibly in buffer).
+template <typename Neighbours>
+std::vector<Eigen::Vector3d> all_normals(const std::vector<Eigen::Vector3d>& points,
+                                         std::span<const std::uint32_t> order, Neighbours&& neighbours,
+                                         std::vector<float>* variation, const ProgressFn& progress) {
   const std::size_t n = points.size();
-  if (graph.size() != n) throw Error(ErrorCode::kInternal, "normals: graph and points differ in size");
   std::vector<Eigen::Vector3d> normals(n);
   if (variation) variation->assign(n, 0.f);
   std::atomic<std::size_t> done{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const auto nb = graph.of(i);
-      const Eigen::Vector3d& p0 = points[i];
-      // Covariance about the mean, accumulated relative to p0 for numerical safety.
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      Eigen::Matrix3d sq = Eigen::Matrix3d::Zero();
-      for (PointId j : nb) {
-        const Eigen::Vector3d d = points[j] - p0;
-        sum += d;
-        sq.noalias() += d * d.transpose();
-      }
-      const double m = static_cast<double>(nb.size()) + 1.0;  // p0 contributes a zero vector
-      const Eigen::Vector3d mean = sum / m;
-      const Eigen::Matrix3d cov = sq / m - mean * mean.transpose();
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-      es.computeDirect(cov);
-      Eigen::Vector3d nrm = es.eigenvectors().col(0);
-      if (!nrm.allFinite() || nrm.squaredNorm() < 0.5) {
-        es.compute(cov);  // the iterative solver copes with (near) repeated eigenvalues
-        nrm = es.eigenvectors().col(0);
-      }
-      normals[i] = nrm.normalized();
-      if (variation) {
-        const Eigen::Vector3d ev = es.eigenvalues().cwiseMax(0.0);
-        const double total = ev.sum();
-        (*variation)[i] = total > 0 ? static_cast<float>(ev[0] / total) : 0.f;
-      }
+    std::vector<PointId> buffer;
+    for (std::size_t s = r.begin(); s != r.end(); ++s) {
+      const std::size_t i = order.empty() ? s : order[s];
+      pca_normal(points, i, neighbours(i, buffer), normals[i], variation ? &(*variation)[i] : nullptr);
     }
     const std::size_t d = done.fetch_add(r.size()) + r.size();
     if (progress && (d * 20 / n) != ((d - r.size()) * 20 / n)) progress("normals", double(d) / n);
   });
   return normals;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
+                                              const Neighborhoods& graph,
+                                              std::vector<float>* variation,
+                                              const ProgressFn& progress) {
+  if (graph.size() != points.size())
+    throw Error(ErrorCode::kInternal, "normals: graph and points differ in size");
+  return all_normals(
+      points, {}, [&graph](std::size_t i, std::vector<PointId>&) { return graph.of(i); }, variation,
+      progress);
+}
+
+std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
+                                              const KnnIndex& index, int k,
+                                              const ProgressFn& progress) {
+  if (points.size() < static_cast<std::size_t>(k) + 1)
+    throw Error(ErrorCode::kInput, "normals: need at least " + std::to_string(k + 1) +
+                                       " points for k = " + std::to_string(k));
+  return all_normals(
+      points, index.spatial_order(),
+      [&](std::size_t i, std::vector<PointId>& buffer) {
+        thread_local std::vector<Neighbor> nb;
+        index.nearest(points[i], k + 1, nb);
+        buffer.clear();
+        for (const Neighbor& x : nb)
+          if (x.id != static_cast<PointId>(i) && buffer.size() < static_cast<std::size_t>(k)) buffer.push_back(x.id);
+        return std::span<const PointId>(buffer);
+      },
+      nullptr, progress);
 }
 
 namespace {

@@ -99,10 +99,21 @@ TEST(ScanNormals, KeepsValidFileNormalsUnlessAskedToReestimate) {
   const KnnIndex index(c.positions);
   const Neighborhoods g = knn_graph(c.positions, index, {.k = 12});
   EXPECT_EQ(scan_normals(c, g)[7], Eigen::Vector3d(0, 0, 1));
-  const auto fresh = scan_normals(c, g, {.reestimate = true});
+  ScanNormalOptions opt;
+  opt.reestimate = true;
+  const auto fresh = scan_normals(c, g, opt);
   EXPECT_GT(fresh[7].dot(c.positions[7]), 0.99);
   c.normals[5] = Eigen::Vector3d::Zero();  // invalid: estimated instead
   EXPECT_GT(scan_normals(c, g)[7].dot(c.positions[7]), 0.99);
+}
+
+TEST(Normals, OnTheFlyQueriesMatchTheStoredGraph) {
+  const PointCloud c = noisy_hemisphere(3000);
+  const KnnIndex index(c.positions);
+  const auto from_graph = estimate_normals(c.positions, knn_graph(c.positions, index, {.k = 20}));
+  const auto on_the_fly = estimate_normals(c.positions, index, 20);
+  ASSERT_EQ(from_graph.size(), on_the_fly.size());
+  for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(from_graph[i], on_the_fly[i]) << i;
 }
 
 TEST(ScanNormals, RangeGridsFaceTheScanner) {

@@ -14,12 +14,20 @@
 
 namespace c2c {
 
+class KnnIndex;
+
 // One unit normal per point: the eigenvector of the smallest eigenvalue of the covariance of the
 // point and its neighbours in `graph`. Orientation is arbitrary (see orient_*). Also returns, per
 // point, the surface variation lambda0 / (lambda0 + lambda1 + lambda2) when `variation` is given.
 std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
                                               const Neighborhoods& graph,
                                               std::vector<float>* variation = nullptr,
+                                              const ProgressFn& progress = {});
+
+// The same from the k nearest neighbours of each point, queried on the fly: no graph is stored
+// (k = 64 on a 1M-point scan would take 256 MB).
+std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
+                                              const KnnIndex& index, int k,
                                               const ProgressFn& progress = {});
 
 // Flips normals so that neighbours agree, propagating along a minimum spanning tree of the graph
