@@ -21,7 +21,7 @@ class Segmenter {
   Segmenter(const PointCloud& cloud, const Neighborhoods& graph, const std::vector<Vec3>& normals,
             const ScanStats& stats, const SegmentOptions& options)
       : pts_(cloud.positions), graph_(graph), normals_(normals), stats_(stats), options_(options),
-        label_(cloud.size(), -1) {
+        label_(cloud.size(), -1), scratch_(cloud.size(), 0) {
     eps_ = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * stats.spacing));
     // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
     // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that.
@@ -99,9 +99,9 @@ class Segmenter {
 
   // The region without its outer rings: where a region meets a tangent neighbour (a fillet), its
   // border holds a few of the neighbour's points that bend the kind choice; its core does not.
-  std::vector<PointId> core(const std::vector<PointId>& region, int id, int rings) const {
+  std::vector<PointId> core(const std::vector<PointId>& region, int rings) {
+    std::vector<char>& in = scratch_;  // all zero between calls
     std::vector<PointId> cur = region;
-    std::vector<char> in(pts_.size(), 0);
     for (PointId i : cur) in[i] = 1;
     for (int r = 0; r < rings; ++r) {
       std::vector<PointId> next;
@@ -115,7 +115,7 @@ class Segmenter {
       for (PointId i : next) in[i] = 1;
       cur = std::move(next);
     }
-    (void)id;
+    for (PointId i : cur) in[i] = 0;
     return cur;
   }
 
@@ -182,7 +182,7 @@ class Segmenter {
           }
       frontier = std::move(grown);
       if (region.size() >= next_refit) {
-        std::optional<Surface> s2 = region.size() >= next_select ? select(core(region, id, core_rings_ - 1)) : refine(*surface, region);
+        std::optional<Surface> s2 = region.size() >= next_select ? select(core(region, core_rings_ - 1)) : refine(*surface, region);
         if (region.size() >= next_select) next_select *= 4;
         next_refit = region.size() * 3 / 2;
         if (s2) {
@@ -201,7 +201,7 @@ class Segmenter {
     }
     if (region.size() >= min_face_) {
       // The kind is decided on the core; the surface is then refined on the whole region.
-      if (auto s2 = select(core(region, id, core_rings_))) {
+      if (auto s2 = select(core(region, core_rings_))) {
         if (auto s3 = refine(*s2, region)) s2 = s3;
         surface = s2;
         prune(region, *surface, id);
@@ -353,6 +353,7 @@ class Segmenter {
   const ScanStats& stats_;
   const SegmentOptions& options_;
   std::vector<int> label_;
+  std::vector<char> scratch_;  // core()'s membership marks
   std::vector<SegmentFace> faces_;
   double eps_ = 0, cos_max_ = 0, noise_ = 0;
   std::size_t min_face_ = 30;
