@@ -20,7 +20,7 @@ class Segmenter {
  public:
   Segmenter(const PointCloud& cloud, const Neighborhoods& graph, const std::vector<Vec3>& normals,
             const ScanStats& stats, const SegmentOptions& options)
-      : pts_(cloud.positions), graph_(graph), normals_(normals), stats_(stats), options_(options),
+      : pts_(cloud.positions), graph_(graph), normals_(normals), options_(options),
         label_(cloud.size(), -1), scratch_(cloud.size(), 0) {
     eps_ = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * stats.spacing));
     // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
@@ -350,7 +350,6 @@ class Segmenter {
   const std::vector<Vec3>& pts_;
   const Neighborhoods& graph_;
   const std::vector<Vec3>& normals_;
-  const ScanStats& stats_;
   const SegmentOptions& options_;
   std::vector<int> label_;
   std::vector<char> scratch_;  // core()'s membership marks
