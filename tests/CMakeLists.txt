@@ -25,8 +25,8 @@ c2c_test(neigh_test
           neigh/grid_test.cpp
   LIBS c2c::neigh c2c::io)
 c2c_test(brep_test
-  SOURCES brep/faceted_test.cpp
-  LIBS c2c::brep c2c::export c2c::neigh)
+  SOURCES brep/faceted_test.cpp brep/solid_test.cpp
+  LIBS c2c::brep c2c::export c2c::neigh c2c::synth)
 c2c_test(cli_test
   SOURCES cli/cli_test.cpp
   LIBS c2c::brep c2c::io c2c::synth nlohmann_json::nlohmann_json

@@ -5,12 +5,6 @@
 #include <BRepGProp.hxx>
 #include <BRep_Builder.hxx>
 #include <GProp_GProps.hxx>
-#include <Geom_ConicalSurface.hxx>
-#include <Geom_CylindricalSurface.hxx>
-#include <Geom_Plane.hxx>
-#include <Geom_SphericalSurface.hxx>
-#include <Geom_ToroidalSurface.hxx>
-#include <gp_Ax3.hxx>
 #include <gp_Pln.hxx>
 #include <TopoDS_Wire.hxx>
 #include <Standard_Failure.hxx>
@@ -23,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include "c2c/brep/occt_shape.h"
+#include "occt_geometry.h"
 
 namespace c2c {
 
@@ -31,8 +26,8 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
-gp_Pnt pnt(const Vec3& v) { return gp_Pnt(v.x(), v.y(), v.z()); }
-gp_Dir dir(const Vec3& v) { return gp_Dir(v.x(), v.y(), v.z()); }
+using occt::dir;
+using occt::pnt;
 
 // Smallest angular interval [lo, hi] (hi may exceed 2 pi) containing all the angles.
 std::pair<double, double> angle_range(std::vector<double> a) {
@@ -87,39 +82,13 @@ TopoDS_Face patch(const Surface& s, const std::vector<Vec3>& pts) {
           BRepBuilderAPI_MakeFace f(gp_Pln(pnt(x.point), dir(x.normal)), poly.Wire());
           return f.IsDone() ? f.Face() : TopoDS_Face();
         } else {
-          // Axis frame (centre, axis, u) and the surface parameters of every point.
-          Vec3 origin, axis;
-          if constexpr (std::is_same_v<T, Sphere>) {
-            origin = x.center;
-            axis = Vec3::UnitZ();
-          } else if constexpr (std::is_same_v<T, Cylinder>) {
-            origin = x.axis_point;
-            axis = x.axis_dir;
-          } else if constexpr (std::is_same_v<T, Cone>) {
-            origin = x.apex;
-            axis = x.axis_dir;
-          } else {
-            origin = x.center;
-            axis = x.axis_dir;
-          }
-          Vec3 u, v;
-          orthonormal_frame(axis, u, v);
-          const gp_Ax3 frame(pnt(origin), dir(axis), dir(u));
+          const Handle(Geom_Surface) surf = occt::geom_surface(x);
           std::vector<double> us, vs;
           for (const auto& p : pts) {
-            const Vec3 w = p - origin;
-            const double h = w.dot(axis), a = std::atan2(w.dot(v), w.dot(u));
+            double a, b;
+            occt::surface_uv(surf, p, a, b);
             us.push_back(a);
-            if constexpr (std::is_same_v<T, Sphere>) {
-              vs.push_back(std::asin(std::clamp(h / w.norm(), -1.0, 1.0)));
-            } else if constexpr (std::is_same_v<T, Cylinder>) {
-              vs.push_back(h);
-            } else if constexpr (std::is_same_v<T, Cone>) {
-              vs.push_back(h / std::cos(x.half_angle));
-            } else {
-              const double rho = (w - h * axis).norm();
-              vs.push_back(std::atan2(h, rho - x.major_radius));
-            }
+            vs.push_back(b);
           }
           const auto [u0, u1] = angle_range(us);
           double v0, v1;
@@ -129,11 +98,6 @@ TopoDS_Face patch(const Surface& s, const std::vector<Vec3>& pts) {
             v0 = *std::min_element(vs.begin(), vs.end());
             v1 = *std::max_element(vs.begin(), vs.end());
           }
-          Handle(Geom_Surface) surf;
-          if constexpr (std::is_same_v<T, Sphere>) surf = new Geom_SphericalSurface(frame, x.radius);
-          else if constexpr (std::is_same_v<T, Cylinder>) surf = new Geom_CylindricalSurface(frame, x.radius);
-          else if constexpr (std::is_same_v<T, Cone>) surf = new Geom_ConicalSurface(frame, x.half_angle, 0.0);
-          else surf = new Geom_ToroidalSurface(frame, x.major_radius, x.minor_radius);
           if (!(v1 > v0) || !(u1 > u0)) return {};
           BRepBuilderAPI_MakeFace f(surf, u0, u1, v0, v1, 1e-7);
           return f.IsDone() ? f.Face() : TopoDS_Face();

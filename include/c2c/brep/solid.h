@@ -1,0 +1,72 @@
+// A closed solid from fitted surfaces and their oriented points: the route of ARCHITECTURE.md.
+// Every surface is extended beyond its points, BOPAlgo_MakerVolume splits space into the cells
+// they enclose, each cell is labelled inside or outside by a minimum cut that weighs the oriented
+// point evidence on the cells' faces against boundary area that no point supports, and the
+// boundary of the inside cells, unified by ShapeUpgrade_UnifySameDomain, is the solid. Exact edges
+// and vertices (tangent contacts included) come out of the boolean.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "c2c/brep/shape.h"
+#include "c2c/fit/surface.h"
+
+namespace c2c {
+
+struct SolidFace {
+  Surface surface;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Eigen::Vector3d> normals;  // unit, pointing out of the material
+};
+
+struct SolidOptions {
+  double density = 0;        // scan points per unit area (required)
+  double margin = 0;         // extension of each surface beyond its points; default 15% of the diagonal
+  std::size_t max_points_per_face = 1500;  // evidence is gathered on an even subsample
+  double min_support = 0.2;  // a face piece with fewer points than this fraction of its expected count is unsupported
+};
+
+enum class EdgeKind { kExact, kTangent, kApproximate };
+std::string edge_kind_name(EdgeKind k);  // "exact", "tangent", "approximate"
+
+struct SolidResultFace {
+  int source = -1;       // index of the SolidFace it lies on
+  double area = 0;
+  double support = 0;    // points found on it / points its area would hold
+  bool inferred = false; // no point evidence: the solid needs it, the scan did not see it
+};
+
+struct SolidEdge {
+  int face_a = -1, face_b = -1;  // SolidFace indices (equal for a seam)
+  EdgeKind kind = EdgeKind::kExact;
+  double length = 0;
+};
+
+struct MassProperties {
+  double volume = 0, area = 0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d principal_moments = Eigen::Vector3d::Zero();  // about the centroid, unit density
+};
+
+struct SolidResult {
+  Shape shape;             // the solid (a compound when the inside cells form several), or null
+  bool closed = false;
+  bool valid = false;      // BRepCheck_Analyzer accepts it
+  std::string repair;      // what ShapeFix changed after the exact construction; empty when nothing
+  std::string note;        // why no solid was made, when none was
+  int cells = 0, inside_cells = 0;
+  std::vector<SolidResultFace> faces;
+  std::vector<SolidEdge> edges;
+  MassProperties mass;
+};
+
+// Throws c2c::Error(kInternal) only on OCCT failures that leave nothing to report; a scan that
+// supports no closed cell gives a result with a null shape and the reason in note.
+SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions& options);
+
+// Mass properties of any shape: volume terms are 0 without solids.
+MassProperties mass_properties(const Shape& shape);
+
+}  // namespace c2c

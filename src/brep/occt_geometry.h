@@ -1,0 +1,27 @@
+// Internal to brep: c2c surfaces as OCCT geometry, and back from a point to its surface parameters.
+#pragma once
+#include <Geom_Surface.hxx>
+#include <gp_Dir.hxx>
+#include <gp_Pnt.hxx>
+#include <gp_Vec.hxx>
+
+#include <Eigen/Core>
+
+#include "c2c/fit/surface.h"
+
+namespace c2c::occt {
+
+inline gp_Pnt pnt(const Eigen::Vector3d& v) { return gp_Pnt(v.x(), v.y(), v.z()); }
+inline gp_Dir dir(const Eigen::Vector3d& v) { return gp_Dir(v.x(), v.y(), v.z()); }
+inline Eigen::Vector3d vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
+
+// The surface in the frame every brep function uses: axis-symmetric kinds on (origin, axis, u of
+// orthonormal_frame); spheres with the z axis; cones with reference radius 0 at the apex, so that
+// v runs along the generatrix from the apex.
+Handle(Geom_Surface) geom_surface(const Surface& s);
+
+// Parameters (u, v) of the foot of p on g, an elementary surface made by geom_surface; u in
+// [0, 2 pi) for periodic directions.
+void surface_uv(const Handle(Geom_Surface)& g, const Eigen::Vector3d& p, double& u, double& v);
+
+}  // namespace c2c::occt

@@ -1,0 +1,408 @@
+#include "c2c/brep/solid.h"
+
+#include <BOPAlgo_MakerVolume.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepCheck_Analyzer.hxx>
+#include <BRepGProp.hxx>
+#include <BRepTopAdaptor_FClass2d.hxx>
+#include <BRep_Builder.hxx>
+#include <BRep_Tool.hxx>
+#include <BRepTools_History.hxx>
+#include <GProp_GProps.hxx>
+#include <GProp_PrincipalProps.hxx>
+#include <Geom2d_Curve.hxx>
+#include <ShapeFix_Shape.hxx>
+#include <ShapeUpgrade_UnifySameDomain.hxx>
+#include <Standard_Failure.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
+#include <TopoDS_Edge.hxx>
+#include <TopoDS_Shell.hxx>
+#include <TopoDS_Solid.hxx>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+
+#include <Eigen/Geometry>
+
+#include "c2c/brep/occt_shape.h"
+#include "c2c/core/error.h"
+#include "min_cut.h"
+#include "occt_geometry.h"
+
+namespace c2c {
+
+std::string edge_kind_name(EdgeKind k) {
+  switch (k) {
+    case EdgeKind::kExact: return "exact";
+    case EdgeKind::kTangent: return "tangent";
+    case EdgeKind::kApproximate: return "approximate";
+  }
+  return "exact";
+}
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+// The surface of f over its points' parameter range plus the margin (full turns for periodic
+// directions, whole spheres and tori): large enough to meet its neighbours across a gap.
+TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface)& g, double margin) {
+  double u0 = 0, u1 = kTwoPi, v0 = 0, v1 = kTwoPi;
+  const SurfaceKind kind = kind_of(f.surface);
+  if (kind == SurfaceKind::kSphere) {
+    v0 = -std::numbers::pi / 2;
+    v1 = std::numbers::pi / 2;
+  } else if (kind != SurfaceKind::kTorus) {
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+    for (const Vec3& p : f.points) {
+      double uv[2];
+      occt::surface_uv(g, p, uv[0], uv[1]);
+      for (int k = 0; k < 2; ++k) {
+        lo[k] = std::min(lo[k], uv[k]);
+        hi[k] = std::max(hi[k], uv[k]);
+      }
+    }
+    v0 = lo[1] - margin;
+    v1 = hi[1] + margin;
+    if (kind == SurfaceKind::kPlane) {
+      u0 = lo[0] - margin;
+      u1 = hi[0] + margin;
+    }
+    if (kind == SurfaceKind::kCone) v0 = std::max(v0, 0.0);
+  }
+  BRepBuilderAPI_MakeFace mf(g, u0, u1, v0, v1, 1e-7);
+  return mf.IsDone() ? mf.Face() : TopoDS_Face();
+}
+
+Vec3 surface_normal_at(const Handle(Geom_Surface)& g, double u, double v) {
+  gp_Pnt p;
+  gp_Vec du, dv;
+  g->D1(u, v, p, du, dv);
+  const gp_Vec n = du.Crossed(dv);
+  const double len = n.Magnitude();
+  if (len <= 0) return Vec3::Zero();
+  return Vec3(n.X(), n.Y(), n.Z()) / len;
+}
+
+// Unit normal of face (as oriented) at the middle of one of its edges.
+Vec3 normal_at_edge(const TopoDS_Edge& e, const TopoDS_Face& face) {
+  double f, l;
+  const Handle(Geom2d_Curve) c = BRep_Tool::CurveOnSurface(e, face, f, l);
+  if (c.IsNull()) return Vec3::Zero();
+  const gp_Pnt2d uv = c->Value(0.5 * (f + l));
+  const BRepAdaptor_Surface s(face);
+  gp_Pnt p;
+  gp_Vec du, dv;
+  s.D1(uv.X(), uv.Y(), p, du, dv);
+  gp_Vec n = du.Crossed(dv);
+  if (n.Magnitude() < 1e-300) return Vec3::Zero();
+  n.Normalize();
+  if (face.Orientation() == TopAbs_REVERSED) n.Reverse();
+  return {n.X(), n.Y(), n.Z()};
+}
+
+struct Occurrence {
+  int cell;
+  TopoDS_Face face;  // oriented as in the cell's shell: its normal points out of the cell
+};
+
+struct PieceEvidence {
+  double points = 0;    // points found on the piece (scaled back from the subsample)
+  double agree = 0;     // of them: normal along the surface normal minus against it
+  double expected = 0;  // points its area would hold
+  double area = 0;
+};
+
+}  // namespace
+
+MassProperties mass_properties(const Shape& shape) {
+  MassProperties m;
+  if (shape.is_null()) return m;
+  const TopoDS_Shape& s = shape.impl().shape;
+  GProp_GProps area;
+  BRepGProp::SurfaceProperties(s, area);
+  m.area = area.Mass();
+  if (TopExp_Explorer(s, TopAbs_SOLID).More()) {
+    GProp_GProps vol;
+    BRepGProp::VolumeProperties(s, vol);
+    m.volume = vol.Mass();
+    const gp_Pnt c = vol.CentreOfMass();
+    m.centroid = {c.X(), c.Y(), c.Z()};
+    double i1, i2, i3;
+    vol.PrincipalProperties().Moments(i1, i2, i3);
+    m.principal_moments = {i1, i2, i3};
+  }
+  return m;
+}
+
+SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions& opt) {
+  silence_occt_messages();
+  if (!(opt.density > 0)) throw Error(ErrorCode::kInternal, "build_solid: density must be positive");
+  SolidResult out;
+  if (faces.empty()) {
+    out.note = "no faces";
+    return out;
+  }
+  double margin = opt.margin;
+  if (!(margin > 0)) {
+    Eigen::AlignedBox3d box;
+    for (const SolidFace& f : faces)
+      for (const Vec3& p : f.points) box.extend(p);
+    margin = 0.15 * box.diagonal().norm();
+  }
+  try {
+    // 1. Extended surfaces and their arrangement.
+    std::vector<Handle(Geom_Surface)> geoms;
+    std::map<const Geom_Surface*, int> origin_of_surface;
+    TopTools_ListOfShape args;
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      geoms.push_back(occt::geom_surface(faces[i].surface));
+      origin_of_surface[geoms.back().get()] = static_cast<int>(i);
+      const TopoDS_Face f = extended_face(faces[i], geoms.back(), margin);
+      if (!f.IsNull()) args.Append(f);
+    }
+    BOPAlgo_MakerVolume mv;
+    mv.SetArguments(args);
+    mv.SetRunParallel(true);
+    mv.SetIntersect(true);
+    mv.SetAvoidInternalShapes(true);  // dangling pieces inside a cell bound nothing
+    mv.Perform();
+    if (mv.HasErrors()) {
+      out.note = "the boolean arrangement of the extended surfaces failed";
+      return out;
+    }
+    // 2. Cells and their faces ("pieces"), each piece on one input surface.
+    TopTools_IndexedMapOfShape pieces;
+    std::vector<std::vector<Occurrence>> occ;
+    std::vector<int> origin;
+    int cells = 0;
+    for (TopExp_Explorer c(mv.Shape(), TopAbs_SOLID); c.More(); c.Next(), ++cells)
+      for (TopExp_Explorer e(c.Current(), TopAbs_FACE); e.More(); e.Next()) {
+        const TopoDS_Face f = TopoDS::Face(e.Current());
+        if (f.Orientation() != TopAbs_FORWARD && f.Orientation() != TopAbs_REVERSED) continue;
+        const int idx = pieces.Add(f) - 1;
+        if (idx == static_cast<int>(occ.size())) {
+          occ.emplace_back();
+          TopLoc_Location loc;
+          const auto it = origin_of_surface.find(BRep_Tool::Surface(f, loc).get());
+          origin.push_back(it == origin_of_surface.end() ? -1 : it->second);
+        }
+        occ[idx].push_back({cells, f});
+      }
+    out.cells = cells;
+    if (cells == 0) {
+      out.note = "the surfaces enclose no volume (the scan does not surround the part)";
+      return out;
+    }
+    // 3. Point evidence on every piece.
+    std::vector<std::vector<int>> pieces_of(faces.size());
+    for (std::size_t s = 0; s < origin.size(); ++s)
+      if (origin[s] >= 0) pieces_of[origin[s]].push_back(static_cast<int>(s));
+    std::vector<PieceEvidence> ev(origin.size());
+    for (std::size_t s = 0; s < origin.size(); ++s) {
+      GProp_GProps g;
+      BRepGProp::SurfaceProperties(pieces(static_cast<int>(s) + 1), g);
+      ev[s].area = g.Mass();
+      ev[s].expected = ev[s].area * opt.density;
+    }
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const auto& pts = faces[i].points;
+      if (pts.empty() || pieces_of[i].empty()) continue;
+      std::vector<BRepTopAdaptor_FClass2d> cls;
+      cls.reserve(pieces_of[i].size());
+      for (int s : pieces_of[i]) cls.emplace_back(TopoDS::Face(pieces(s + 1)), 1e-9);
+      const std::size_t stride = std::max<std::size_t>(1, pts.size() / opt.max_points_per_face);
+      const double scale = static_cast<double>(stride);
+      std::size_t last = 0;
+      for (std::size_t k = 0; k < pts.size(); k += stride) {
+        double u, v;
+        occt::surface_uv(geoms[i], pts[k], u, v);
+        const gp_Pnt2d uv(u, v);
+        // Points of one face cluster: try the piece that took the previous point first.
+        for (std::size_t t = 0; t < cls.size(); ++t) {
+          const std::size_t j = (last + t) % cls.size();
+          const TopAbs_State st = cls[j].Perform(uv, Standard_False);
+          if (st != TopAbs_IN && st != TopAbs_ON) continue;
+          PieceEvidence& e = ev[pieces_of[i][j]];
+          e.points += scale;
+          const double d = surface_normal_at(geoms[i], u, v).dot(faces[i].normals[k]);
+          e.agree += d > 0 ? scale : (d < 0 ? -scale : 0);
+          last = j;
+          break;
+        }
+      }
+    }
+    // 4. Inside/outside by a minimum cut: source = inside, sink = outside (and the exterior).
+    const int S = cells, T = cells + 1;
+    detail::MinCut cut(cells + 2);
+    for (std::size_t s = 0; s < occ.size(); ++s) {
+      const PieceEvidence& e = ev[s];
+      const double missing = std::max(0.0, e.expected - e.points);
+      for (const Occurrence& o : occ[s]) {
+        const double w = o.face.Orientation() == TopAbs_REVERSED ? -e.agree : e.agree;
+        if (w > 0) cut.add(S, o.cell, w, true);
+        if (w < 0) cut.add(o.cell, T, -w, true);
+      }
+      if (occ[s].size() == 2) cut.add(occ[s][0].cell, occ[s][1].cell, missing);
+      if (occ[s].size() == 1) cut.add(occ[s][0].cell, T, missing, true);
+    }
+    const std::vector<bool> inside = cut.source_side(S, T);
+    // 5. The boundary of the inside cells, one shell per connected component.
+    std::vector<TopoDS_Face> boundary;
+    std::vector<int> boundary_piece;
+    for (std::size_t s = 0; s < occ.size(); ++s) {
+      int in = -1, n_in = 0;
+      for (std::size_t k = 0; k < occ[s].size(); ++k)
+        if (inside[occ[s][k].cell]) {
+          ++n_in;
+          in = static_cast<int>(k);
+        }
+      if (n_in != 1) continue;
+      boundary.push_back(occ[s][in].face);
+      boundary_piece.push_back(static_cast<int>(s));
+    }
+    for (int c = 0; c < cells; ++c) out.inside_cells += inside[c];
+    if (boundary.empty()) {
+      out.note = "no cell of the arrangement is supported as inside by the oriented points";
+      return out;
+    }
+    BRep_Builder b;
+    TopoDS_Compound all;
+    b.MakeCompound(all);
+    for (const auto& f : boundary) b.Add(all, f);
+    TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+    TopExp::MapShapesAndAncestors(all, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+    TopTools_IndexedMapOfShape face_index;
+    for (const auto& f : boundary) face_index.Add(f);
+    std::vector<int> parent(boundary.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&parent](int x) {
+      while (parent[x] != x) x = parent[x] = parent[parent[x]];
+      return x;
+    };
+    for (int e = 1; e <= edge_faces.Extent(); ++e) {
+      int first = -1;
+      for (const TopoDS_Shape& f : edge_faces(e)) {
+        const int k = face_index.FindIndex(f) - 1;
+        if (first < 0) first = k;
+        else parent[find(k)] = find(first);
+      }
+    }
+    std::map<int, TopoDS_Shell> shells;
+    for (std::size_t k = 0; k < boundary.size(); ++k) {
+      auto [it, fresh] = shells.try_emplace(find(static_cast<int>(k)));
+      if (fresh) b.MakeShell(it->second);
+      b.Add(it->second, boundary[k]);
+    }
+    TopoDS_Compound solids;
+    b.MakeCompound(solids);
+    int n_solids = 0;
+    bool closed = true;
+    TopoDS_Shape single;
+    for (auto& [root, shell] : shells) {
+      shell.Closed(BRep_Tool::IsClosed(shell));
+      closed = closed && shell.Closed();
+      TopoDS_Solid solid;
+      b.MakeSolid(solid);
+      b.Add(solid, shell);
+      b.Add(solids, solid);
+      single = solid;
+      ++n_solids;
+    }
+    const TopoDS_Shape raw = n_solids == 1 ? single : TopoDS_Shape(solids);
+    // 6. Merge pieces of one surface; map the result's faces back to inputs and evidence.
+    ShapeUpgrade_UnifySameDomain unify(raw, Standard_True, Standard_True, Standard_False);
+    unify.Build();
+    TopoDS_Shape result = unify.Shape();
+    std::vector<std::pair<TopoDS_Shape, int>> piece_images;  // result face, boundary index
+    const Handle(BRepTools_History) hist = unify.History();
+    for (std::size_t k = 0; k < boundary.size(); ++k) {
+      const TopTools_ListOfShape& mod = hist->Modified(boundary[k]);
+      if (!mod.IsEmpty()) {
+        for (const TopoDS_Shape& m : mod) piece_images.emplace_back(m, static_cast<int>(k));
+      } else if (!hist->IsRemoved(boundary[k])) {
+        piece_images.emplace_back(boundary[k], static_cast<int>(k));
+      }
+    }
+    BRepCheck_Analyzer check(result);
+    out.valid = check.IsValid();
+    if (!out.valid) {
+      ShapeFix_Shape fix(result);
+      fix.Perform();
+      result = fix.Shape();
+      out.valid = BRepCheck_Analyzer(result).IsValid();
+      out.repair = std::string("ShapeFix_Shape after the exact construction: ") +
+                   (out.valid ? "valid after repair" : "still invalid");
+    }
+    out.closed = closed;
+    out.shape = make_shape(result);
+    // 7. Faces, edges and mass properties of the result.
+    TopTools_IndexedMapOfShape result_faces;
+    TopExp::MapShapes(result, TopAbs_FACE, result_faces);
+    std::vector<double> got(result_faces.Extent(), 0), expect(result_faces.Extent(), 0);
+    out.faces.resize(result_faces.Extent());
+    for (const auto& [img, k] : piece_images) {
+      const int r = result_faces.FindIndex(img) - 1;
+      if (r < 0) continue;
+      const int s = boundary_piece[k];
+      out.faces[r].source = origin[s];
+      got[r] += ev[s].points;
+      expect[r] += ev[s].expected;
+    }
+    for (int r = 0; r < result_faces.Extent(); ++r) {
+      GProp_GProps g;
+      BRepGProp::SurfaceProperties(result_faces(r + 1), g);
+      SolidResultFace& rf = out.faces[r];
+      rf.area = g.Mass();
+      if (rf.source < 0) {
+        TopLoc_Location loc;
+        const auto it = origin_of_surface.find(BRep_Tool::Surface(TopoDS::Face(result_faces(r + 1)), loc).get());
+        if (it != origin_of_surface.end()) rf.source = it->second;
+      }
+      rf.support = expect[r] > 0 ? std::min(1.0, got[r] / expect[r]) : 0;
+      rf.inferred = rf.support < opt.min_support;
+    }
+    TopTools_IndexedDataMapOfShapeListOfShape result_edges;
+    TopExp::MapShapesAndAncestors(result, TopAbs_EDGE, TopAbs_FACE, result_edges);
+    for (int e = 1; e <= result_edges.Extent(); ++e) {
+      const TopoDS_Edge& edge = TopoDS::Edge(result_edges.FindKey(e));
+      if (BRep_Tool::Degenerated(edge)) continue;
+      std::vector<TopoDS_Face> adj;
+      for (const TopoDS_Shape& f : result_edges(e))
+        if (std::none_of(adj.begin(), adj.end(), [&f](const TopoDS_Face& a) { return a.IsSame(f); }))
+          adj.push_back(TopoDS::Face(f));
+      if (adj.size() != 2) continue;  // seams of periodic faces
+      SolidEdge se;
+      se.face_a = out.faces[result_faces.FindIndex(adj[0]) - 1].source;
+      se.face_b = out.faces[result_faces.FindIndex(adj[1]) - 1].source;
+      const Vec3 n0 = normal_at_edge(edge, adj[0]), n1 = normal_at_edge(edge, adj[1]);
+      se.kind = n0.dot(n1) > std::cos(1.0 * std::numbers::pi / 180) ? EdgeKind::kTangent : EdgeKind::kExact;
+      GProp_GProps g;
+      BRepGProp::LinearProperties(edge, g);
+      se.length = g.Mass();
+      out.edges.push_back(se);
+    }
+    out.mass = mass_properties(out.shape);
+    if (out.mass.volume < 0) {
+      out.shape = make_shape(result.Reversed());
+      out.mass = mass_properties(out.shape);
+    }
+    if (!closed) out.note = "the inside cells' boundary is not closed";
+  } catch (const Standard_Failure& e) {
+    out = SolidResult{};
+    out.note = std::string("OCCT failed while building the solid: ") + e.GetMessageString();
+  }
+  return out;
+}
+
+}  // namespace c2c

@@ -1,0 +1,109 @@
+// build_solid from the library parts' exact surfaces and their exact oriented samples: what the
+// B-rep stage does when segmentation and fitting are perfect.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "c2c/brep/face_analysis.h"
+#include "c2c/brep/solid.h"
+#include "c2c/synth/model_library.h"
+#include "c2c/synth/sample_model.h"
+
+namespace c2c {
+namespace {
+
+struct ExactInput {
+  std::vector<SolidFace> faces;
+  SolidOptions options;
+  synth::GroundTruth truth;
+};
+
+// One SolidFace per surface group of the model, with the points sampled on it.
+ExactInput exact_input(const std::string& model, std::size_t points) {
+  const Shape shape = synth::build_model(model);
+  synth::ModelSampleOptions so;
+  so.points = points;
+  synth::ModelScan scan = synth::sample_model(shape, so);
+  ExactInput in;
+  std::map<int, int> face_of_group;
+  for (const FaceInfo& f : scan.truth.faces)
+    if (f.surface && !face_of_group.count(f.group)) {
+      face_of_group[f.group] = static_cast<int>(in.faces.size());
+      in.faces.push_back({*f.surface, {}, {}});
+    }
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    const int g = scan.truth.group[i];
+    if (g < 0 || !face_of_group.count(g)) continue;
+    SolidFace& f = in.faces[face_of_group[g]];
+    f.points.push_back(scan.cloud.positions[i]);
+    f.normals.push_back(scan.cloud.normals[i]);
+  }
+  in.options.density = static_cast<double>(points) / scan.truth.area;
+  in.truth = std::move(scan.truth);
+  return in;
+}
+
+class ExactSolid : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ExactSolid, ClosedValidWithTheModelsVolume) {
+  const ExactInput in = exact_input(GetParam(), 20000);
+  const SolidResult r = build_solid(in.faces, in.options);
+  ASSERT_FALSE(r.shape.is_null()) << r.note;
+  EXPECT_TRUE(r.valid);
+  EXPECT_TRUE(r.closed);
+  EXPECT_TRUE(r.repair.empty()) << r.repair;
+  EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
+  EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
+  for (const SolidResultFace& f : r.faces) {
+    EXPECT_GE(f.source, 0);
+    EXPECT_FALSE(f.inferred) << "face on input " << f.source << ", area " << f.area;
+  }
+  for (const SolidEdge& e : r.edges) EXPECT_NE(e.kind, EdgeKind::kApproximate);
+}
+
+// The tee is tested on its own below.
+std::vector<std::string> all_models() {
+  std::vector<std::string> names;
+  for (const auto& m : synth::model_library())
+    if (m.name != "tee") names.push_back(m.name);
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(Library, ExactSolid, ::testing::ValuesIn(all_models()),
+                         [](const auto& info) { return info.param; });
+
+// Two crossing cylinders of equal radius meet in a singular curve: the boolean's raw result
+// fails BRepCheck and needs ShapeFix (reported), but the solid is right.
+TEST(ExactSolid, TeeOfEqualCylindersIsRepairedAndRight) {
+  const ExactInput in = exact_input("tee", 20000);
+  const SolidResult r = build_solid(in.faces, in.options);
+  ASSERT_FALSE(r.shape.is_null()) << r.note;
+  EXPECT_TRUE(r.valid);
+  EXPECT_TRUE(r.closed);
+  EXPECT_FALSE(r.repair.empty());
+  EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
+  EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
+}
+
+// No closed cell: one plane alone encloses nothing, and the result says so.
+TEST(ExactSolid, LonePlaneGivesNoSolidAndAReason) {
+  ExactInput in = exact_input("block", 5000);
+  in.faces.resize(1);
+  const SolidResult r = build_solid(in.faces, in.options);
+  EXPECT_TRUE(r.shape.is_null());
+  EXPECT_FALSE(r.note.empty());
+}
+
+// The evidence decides which cells are material: normals flipped turn the block inside out,
+// and the cut keeps no cell (the outside of a box encloses nothing).
+TEST(ExactSolid, FlippedNormalsKeepNoCell) {
+  ExactInput in = exact_input("block", 5000);
+  for (SolidFace& f : in.faces)
+    for (auto& n : f.normals) n = -n;
+  const SolidResult r = build_solid(in.faces, in.options);
+  EXPECT_TRUE(r.shape.is_null());
+  EXPECT_EQ(r.inside_cells, 0);
+}
+
+}  // namespace
+}  // namespace c2c
