@@ -25,3 +25,7 @@ if(CGAL_FOUND)
   target_compile_options(segmentation_bench PRIVATE -Wno-pedantic -Wno-deprecated-declarations)
   c2c_warnings(segmentation_bench)
 endif()
+
+add_executable(solid_bench solid_bench.cpp)
+target_link_libraries(solid_bench PRIVATE c2c::pipeline c2c::synth c2c::eval)
+c2c_warnings(solid_bench)

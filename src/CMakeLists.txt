@@ -43,9 +43,9 @@ c2c_module(synth
 
 c2c_module(eval
   SOURCES eval/param_error.cpp eval/assignment.cpp eval/segmentation_metrics.cpp
-          eval/surface_distance.cpp
-  PUBLIC_DEPS c2c::fit
-  PRIVATE_DEPS c2c::neigh)
+          eval/surface_distance.cpp eval/solid_metrics.cpp
+  PUBLIC_DEPS c2c::fit c2c::brep
+  PRIVATE_DEPS c2c::neigh c2c::synth)
 
 c2c_module(report
   SOURCES report/surface_json.cpp report/conversion_report.cpp
@@ -54,3 +54,12 @@ c2c_module(report
 c2c_module(segment
   SOURCES segment/segmentation.cpp
   PUBLIC_DEPS c2c::fit c2c::neigh)
+
+c2c_module(snap
+  SOURCES snap/snap.cpp
+  PUBLIC_DEPS c2c::fit)
+
+c2c_module(pipeline
+  SOURCES pipeline/convert.cpp
+  PUBLIC_DEPS c2c::segment c2c::snap c2c::brep c2c::report
+  PRIVATE_DEPS c2c::neigh)

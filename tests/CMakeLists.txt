@@ -44,3 +44,6 @@ c2c_test(eval_test
 c2c_test(segment_test
   SOURCES segment/segmentation_test.cpp
   LIBS c2c::segment c2c::synth c2c::eval)
+c2c_test(snap_test
+  SOURCES snap/snap_test.cpp
+  LIBS c2c::snap c2c::synth)

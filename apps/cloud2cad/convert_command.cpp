@@ -1,23 +1,19 @@
 // cloud2cad convert SCAN -o OUT.step [--labels L.txt] [--report R.json] [--segments-ply S.ply]:
-// the primitive pipeline (neighbourhoods, normals, segmentation by surface fitting, one patch per
-// face), or with --faceted the seed's first milestone: the scan's triangles (or a triangulated
+// the primitive pipeline (pipeline/convert.h: segmentation, snapping, a closed solid or trimmed
+// faces), or with --faceted the seed's first milestone: the scan's triangles (or a triangulated
 // range grid) as planar faces, a solid when the mesh is closed.
 #include <chrono>
 #include <iostream>
+#include <sstream>
 
 #include "c2c/brep/faceted.h"
-#include "c2c/brep/patches.h"
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/io/atomic_file.h"
 #include "c2c/io/write_ply.h"
 #include "c2c/neigh/grid_mesh.h"
-#include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
-#include "c2c/neigh/normals.h"
-#include "c2c/neigh/scan_stats.h"
-#include "c2c/report/conversion_report.h"
-#include "c2c/segment/segmentation.h"
+#include "c2c/pipeline/convert.h"
 #include "commands.h"
 
 namespace c2c::cli {
@@ -30,6 +26,8 @@ struct ConvertArgs {
   bool faceted = false;
   bool force = false;
   bool reestimate_normals = false;
+  bool no_snap = false;
+  bool no_solid = false;
   double time_limit = 0;
   std::string unit = "MM";
 };
@@ -86,56 +84,19 @@ Rgb face_colour(int face) {
 
 void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cloud,
                     const ProgressFn& progress, double read_s) {
+  ConvertOptions opt;
+  opt.segment.time_limit_s = a.time_limit;
+  opt.reestimate_normals = a.reestimate_normals;
+  opt.snap = !a.no_snap;
+  opt.solid = !a.no_solid;
+  ConvertResult r = convert_scan(cloud, opt, progress);
+  r.timings.insert(r.timings.begin(), {"read", read_s});
   Stopwatch clock;
-  report::ConversionReport rep;
-  rep.timings.emplace_back("read", read_s);
-  const KnnIndex index(cloud.positions);
-  const ScanStats stats = compute_scan_stats(cloud.positions, index);
-  const Neighborhoods graph = cloud.grid ? grid_graph(cloud)
-                                         : knn_graph(cloud.positions, index, {.k = 12, .symmetric = true}, progress);
-  rep.timings.emplace_back("neighbourhoods", clock.lap());
-  // The file's normals, or PCA normals over enough neighbours to average the noise out (more
-  // than the adjacency has on noisy scans). Segmentation needs no orientation.
-  std::vector<Eigen::Vector3d> normals;
-  if (cloud.has_normals() && !a.reestimate_normals) {
-    normals = scan_normals(cloud, graph);
-  } else {
-    const int kn = normal_neighbours(stats);
-    normals = kn <= 12 || cloud.size() <= std::size_t(kn)
-                  ? estimate_normals(cloud.positions, graph, nullptr, progress)
-                  : estimate_normals(cloud.positions, index, kn, progress);
-  }
-  rep.timings.emplace_back("normals", clock.lap());
-  SegmentOptions sopt;
-  sopt.time_limit_s = a.time_limit;
-  const Segmentation seg = segment_by_fitting(cloud, graph, normals, stats, sopt, progress);
-  rep.timings.emplace_back("segmentation", clock.lap());
-
-  std::vector<Surface> surfaces;
-  std::vector<std::vector<Eigen::Vector3d>> face_points;
-  for (const SegmentFace& f : seg.faces) {
-    surfaces.push_back(*f.surface);
-    face_points.emplace_back();
-    for (PointId i : f.points) face_points.back().push_back(cloud.positions[i]);
-  }
-  const PatchResult patches = build_patches(surfaces, face_points);
-  rep.timings.emplace_back("patches", clock.lap());
   WriteShapeOptions wopt;
   wopt.unit = a.unit;
-  write_shape(a.output, patches.shape, wopt, progress);
-  rep.timings.emplace_back("export", clock.lap());
-
-  rep.points = cloud.size();
-  rep.spacing = stats.spacing;
-  rep.noise = stats.noise;
-  for (std::size_t f = 0; f < seg.faces.size(); ++f) {
-    const SegmentFace& sf = seg.faces[f];
-    rep.faces.push_back({sf.surface, sf.points.size(), sf.rms, sf.max_error, patches.areas[f], false});
-    rep.solid.area += patches.areas[f];
-  }
-  rep.solid.valid = patches.shape.summary().valid;
-  rep.solid.note = "faces are surface patches bounded by their points' outline; closed solids come "
-                   "with the B-rep milestone";
+  write_shape(a.output, r.model, wopt, progress);
+  r.timings.emplace_back("export", clock.lap());
+  const Segmentation& seg = r.segmentation;
   if (!a.labels.empty()) {
     io::AtomicFile out(a.labels);
     for (int l : seg.labels) out.stream() << l << '\n';
@@ -144,7 +105,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   if (!a.segments_ply.empty()) {
     PointCloud s;
     s.positions = cloud.positions;
-    s.normals = normals;
+    s.normals = r.normals;
     s.grid = cloud.grid;
     s.colors.reserve(cloud.size());
     auto& face = s.attributes["face"];
@@ -155,6 +116,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
     s.attributes["residual"] = seg.residuals;
     io::write_ply(a.segments_ply, s);
   }
+  const report::ConversionReport rep = conversion_report(r);
   if (!a.report.empty()) {
     io::AtomicFile out(a.report);
     out.stream() << report::report_json(rep).dump(2) << '\n';
@@ -162,9 +124,13 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   }
   std::size_t assigned = 0;
   for (int l : seg.labels) assigned += l >= 0;
-  info(g, "wrote " + a.output.string() + ": " + std::to_string(seg.faces.size()) + " faces from " +
-              std::to_string(cloud.size()) + " points (" +
-              std::to_string(100 * assigned / std::max<std::size_t>(1, cloud.size())) + "% assigned)");
+  std::ostringstream msg;
+  msg << "wrote " << a.output.string() << ": " << seg.faces.size() << " faces from " << cloud.size()
+      << " points (" << 100 * assigned / std::max<std::size_t>(1, cloud.size()) << "% assigned), "
+      << r.snap.relations.size() << " relations snapped, ";
+  if (rep.solid.closed) msg << "closed solid, volume " << rep.solid.volume;
+  else msg << "open faces: " << r.note;
+  info(g, msg.str());
 }
 
 void run_convert(const Globals& g, const ConvertArgs& a) {
@@ -196,6 +162,8 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   cmd->add_option("--report", a->report, "Write report.json (faces, parameters, errors, timings)");
   cmd->add_option("--segments-ply", a->segments_ply, "Write the points with face id, residual and colour");
   cmd->add_flag("--faceted", a->faceted, "Keep the scan's triangles as planar faces");
+  cmd->add_flag("--no-snap", a->no_snap, "Keep the fitted surfaces as they are (no relation snapping)");
+  cmd->add_flag("--no-solid", a->no_solid, "Write trimmed faces only (no closed solid)");
   cmd->add_flag("--reestimate-normals", a->reestimate_normals, "Ignore normals the scan carries");
   cmd->add_option("--time-limit", a->time_limit, "Stop segmenting after this many seconds (0: none)");
   cmd->add_flag("-f,--force", a->force, "Overwrite the output files if they exist");

@@ -8,7 +8,7 @@
 
 #include "c2c/core/error.h"
 #include "c2c/eval/segmentation_metrics.h"
-#include "c2c/eval/surface_distance.h"
+#include "c2c/eval/solid_metrics.h"
 #include "c2c/report/surface_json.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
@@ -91,19 +91,14 @@ void run_eval(const Globals& g, const EvalArgs& a) {
   if (!a.solid.empty()) {
     if (a.model.empty()) throw Error(ErrorCode::kUsage, "--solid needs --model (the original CAD model)");
     const Shape model = std::filesystem::exists(a.model) ? read_cad(a.model) : synth::build_model(a.model.string());
-    const Shape solid = read_cad(a.solid);
-    const ShapeSummary ms = model.summary(), ss = solid.summary();
-    const auto sa = synth::sample_model(model, {.points = 50000, .seed = 11});
-    const auto sb = synth::sample_model(solid, {.points = 50000, .seed = 12});
-    const eval::SurfaceDistance d = eval::two_sided_distance(sa.cloud.positions, sb.cloud.positions, sa.truth.diagonal);
-    const double volume_error = ms.volume > 0 ? std::abs(ss.volume - ms.volume) / ms.volume : 0;
-    out["solid"] = {{"valid", ss.valid}, {"closed", ss.closed}, {"faces", ss.faces},
-                    {"model_faces", ms.faces}, {"face_ratio", double(ss.faces) / ms.faces},
-                    {"volume_error", volume_error},
-                    {"distance", {{"mean", d.mean}, {"p95", d.p95}, {"max", d.max}}}};
-    line << "; solid " << (ss.valid ? "valid" : "INVALID") << (ss.closed ? " closed" : " open")
-         << ", faces " << ss.faces << "/" << ms.faces << ", volume error " << volume_error
-         << ", distance p95 " << d.p95;
+    const eval::SolidMetrics sm = eval::compare_solids(model, read_cad(a.solid));
+    out["solid"] = {{"valid", sm.valid}, {"closed", sm.closed}, {"faces", sm.faces},
+                    {"model_faces", sm.model_faces}, {"face_ratio", sm.face_ratio},
+                    {"volume_error", sm.volume_error},
+                    {"distance", {{"mean", sm.distance.mean}, {"p95", sm.distance.p95}, {"max", sm.distance.max}}}};
+    line << "; solid " << (sm.valid ? "valid" : "INVALID") << (sm.closed ? " closed" : " open")
+         << ", faces " << sm.faces << "/" << sm.model_faces << ", volume error " << sm.volume_error
+         << ", distance p95 " << sm.distance.p95;
   }
   if (a.json) std::cout << out.dump(2) << '\n';
   else std::cout << line.str() << '\n';

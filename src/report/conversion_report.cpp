@@ -24,15 +24,26 @@ nlohmann::json report_json(const ConversionReport& r) {
     total += s;
   }
   timings["total"] = total;
-  nlohmann::json solid = {{"closed", r.solid.closed}, {"valid", r.solid.valid},
-                          {"volume", r.solid.volume}, {"area", r.solid.area}};
+  nlohmann::json solid = {{"closed", r.solid.closed},
+                          {"valid", r.solid.valid},
+                          {"volume", r.solid.volume},
+                          {"area", r.solid.area},
+                          {"centroid", vector_json(r.solid.centroid)},
+                          {"principal_moments", vector_json(r.solid.principal_moments)}};
+  if (!r.solid.repair.empty()) solid["repair"] = r.solid.repair;
   if (!r.solid.note.empty()) solid["note"] = r.solid.note;
+  nlohmann::json relations = nlohmann::json::array();
+  for (const ReportRelation& x : r.relations)
+    relations.push_back({{"kind", x.kind}, {"faces", {x.a, x.b}}, {"rms_change", x.rms_change}});
+  nlohmann::json edges = nlohmann::json::array();
+  for (const ReportEdge& e : r.edges)
+    edges.push_back({{"faces", {e.a, e.b}}, {"kind", e.kind}, {"length", e.length}});
   return {{"points", r.points},
           {"spacing", r.spacing},
           {"noise", r.noise},
           {"faces", faces},
-          {"relations", nlohmann::json::array()},
-          {"edges", nlohmann::json::array()},
+          {"relations", relations},
+          {"edges", edges},
           {"solid", solid},
           {"timings", timings}};
 }

@@ -14,7 +14,11 @@ struct SurfaceDistance {
   double max = 0;
 };
 
+// With normals, the distance to the nearest sample's tangent plane: free of the sampling's own
+// spacing, which otherwise dominates the figure for surfaces that agree.
 SurfaceDistance two_sided_distance(const std::vector<Eigen::Vector3d>& a,
-                                   const std::vector<Eigen::Vector3d>& b, double diagonal);
+                                   const std::vector<Eigen::Vector3d>& b, double diagonal,
+                                   const std::vector<Eigen::Vector3d>& a_normals = {},
+                                   const std::vector<Eigen::Vector3d>& b_normals = {});
 
 }  // namespace c2c::eval

@@ -26,7 +26,20 @@ struct SolidReport {
   bool valid = false;
   double volume = 0;
   double area = 0;
-  std::string note;  // why there is no closed solid, when there is none
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d principal_moments = Eigen::Vector3d::Zero();  // unit density, about the centroid
+  std::string repair;  // what ShapeFix changed after the exact construction
+  std::string note;    // why there is no closed solid, when there is none
+};
+struct ReportRelation {
+  std::string kind;  // parallel, perpendicular, coplanar, coaxial, concentric, equal_radius, tangent
+  int a = -1, b = -1;
+  double rms_change = 0;  // largest growth of the two faces' rms the snap caused
+};
+struct ReportEdge {
+  int a = -1, b = -1;  // face ids; -1: the scan boundary
+  std::string kind;    // exact, tangent, approximate
+  double length = 0;
 };
 
 struct ConversionReport {
@@ -34,6 +47,8 @@ struct ConversionReport {
   double spacing = 0;
   double noise = 0;
   std::vector<ReportFace> faces;  // id = index
+  std::vector<ReportRelation> relations;
+  std::vector<ReportEdge> edges;
   SolidReport solid;
   std::vector<std::pair<std::string, double>> timings;  // seconds per stage, in order
 };

@@ -1,0 +1,167 @@
+// Relation snapping on the library's exact surfaces, perturbed as a noisy fit would leave them.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include <Eigen/Geometry>
+
+#include "c2c/snap/snap.h"
+#include "c2c/synth/model_library.h"
+#include "c2c/synth/sample_model.h"
+
+namespace c2c {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+struct Case {
+  std::vector<Surface> truth, perturbed;
+  std::vector<std::vector<Vec3>> points;
+  std::vector<std::pair<int, int>> adjacent;
+  double noise = 0;
+};
+
+Vec3 tilt(const Vec3& d, std::mt19937& rng, double deg) {
+  std::normal_distribution<double> n(0, 1);
+  const Vec3 axis = Vec3(n(rng), n(rng), n(rng)).normalized();
+  return Eigen::AngleAxisd(deg * 3.14159265358979 / 180, axis) * d;
+}
+
+// The model's surfaces (one per group) and noisy samples; every surface's direction tilted by
+// `deg` and positions moved by `shift` noise sigmas.
+Case make_case(const std::string& model, double noise_frac, double deg, double shift, unsigned seed) {
+  const synth::ModelScan scan = synth::sample_model(synth::build_model(model), {.points = 30000, .noise = noise_frac, .seed = seed});
+  Case c;
+  c.noise = noise_frac * scan.truth.diagonal;
+  std::map<int, int> of_group;
+  for (const FaceInfo& f : scan.truth.faces)
+    if (f.surface && !of_group.count(f.group)) {
+      of_group[f.group] = static_cast<int>(c.truth.size());
+      c.truth.push_back(*f.surface);
+    }
+  c.points.resize(c.truth.size());
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i)
+    if (scan.truth.group[i] >= 0 && of_group.count(scan.truth.group[i]))
+      c.points[of_group[scan.truth.group[i]]].push_back(scan.cloud.positions[i]);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, shift * c.noise);
+  for (const Surface& s : c.truth)
+    c.perturbed.push_back(std::visit(
+        [&](auto x) -> Surface {
+          using T = std::decay_t<decltype(x)>;
+          const Vec3 move(n(rng), n(rng), n(rng));
+          if constexpr (std::is_same_v<T, Plane>) {
+            x.normal = tilt(x.normal, rng, deg);
+            x.point += move;
+          } else if constexpr (std::is_same_v<T, Sphere>) {
+            x.center += move;
+          } else if constexpr (std::is_same_v<T, Cone>) {
+            x.axis_dir = tilt(x.axis_dir, rng, deg);
+            x.apex += move;
+          } else if constexpr (std::is_same_v<T, Cylinder>) {
+            x.axis_dir = tilt(x.axis_dir, rng, deg);
+            x.axis_point += move;
+            x.radius += n(rng);
+          } else {
+            x.axis_dir = tilt(x.axis_dir, rng, deg);
+            x.center += move;
+          }
+          return x;
+        },
+        s));
+  // Touching faces: all pairs whose samples come within 3% of the diagonal of each other.
+  for (std::size_t a = 0; a < c.points.size(); ++a)
+    for (std::size_t b = a + 1; b < c.points.size(); ++b) {
+      bool near = false;
+      for (std::size_t i = 0; i < c.points[a].size() && !near; i += 7)
+        for (std::size_t j = 0; j < c.points[b].size() && !near; j += 7)
+          near = (c.points[a][i] - c.points[b][j]).norm() < 0.03 * scan.truth.diagonal;
+      if (near) c.adjacent.emplace_back(static_cast<int>(a), static_cast<int>(b));
+    }
+  return c;
+}
+
+SnapResult run(const Case& c) {
+  std::vector<SnapFace> in;
+  for (std::size_t i = 0; i < c.truth.size(); ++i) in.push_back({c.perturbed[i], c.points[i]});
+  SnapOptions opt;
+  opt.noise = c.noise;
+  opt.adjacent = c.adjacent;
+  return snap_relations(in, opt);
+}
+
+Vec3 direction(const Surface& s) {
+  if (auto* p = std::get_if<Plane>(&s)) return p->normal;
+  if (auto* p = std::get_if<Cylinder>(&s)) return p->axis_dir;
+  if (auto* p = std::get_if<Cone>(&s)) return p->axis_dir;
+  if (auto* p = std::get_if<Torus>(&s)) return p->axis_dir;
+  return Vec3::Zero();
+}
+
+int count(const SnapResult& r, RelationKind k) {
+  return static_cast<int>(std::count_if(r.relations.begin(), r.relations.end(), [k](const Relation& x) { return x.kind == k; }));
+}
+
+TEST(Snap, BlockBecomesExactlyRectangular) {
+  const Case c = make_case("block", 0.002, 1.0, 0.5, 3);
+  const SnapResult r = run(c);
+  EXPECT_EQ(count(r, RelationKind::kParallel), 3);       // three pairs of opposite faces
+  EXPECT_EQ(count(r, RelationKind::kPerpendicular), 3);  // between the three directions
+  EXPECT_TRUE(r.dropped.empty());
+  for (std::size_t a = 0; a < r.surfaces.size(); ++a)
+    for (std::size_t b = a + 1; b < r.surfaces.size(); ++b) {
+      const double dot = std::abs(direction(r.surfaces[a]).dot(direction(r.surfaces[b])));
+      EXPECT_TRUE(dot < 1e-9 || dot > 1 - 1e-12) << a << " " << b << " " << dot;
+    }
+  for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
+    EXPECT_LT(r.rms_after[i], std::sqrt(std::pow(r.rms_before[i], 2) + std::pow(0.5 * c.noise, 2)));
+    // Closer to the truth than the perturbed input: the directions are the true ones.
+    EXPECT_GT(std::abs(direction(r.surfaces[i]).dot(direction(c.truth[i]))), 1 - 1e-5);
+  }
+}
+
+TEST(Snap, FilletsBecomeTangentToTheirPlanes) {
+  const Case c = make_case("filleted_block", 0.002, 0.5, 0.5, 4);
+  const SnapResult r = run(c);
+  EXPECT_GE(count(r, RelationKind::kTangent), 8);  // four fillets, two planes each
+  for (const Relation& rel : r.relations) {
+    if (rel.kind != RelationKind::kTangent) continue;
+    const auto& pl = std::get<Plane>(r.surfaces[rel.a]);
+    const auto& cy = std::get<Cylinder>(r.surfaces[rel.b]);
+    EXPECT_NEAR(std::abs(pl.normal.dot(cy.axis_point - pl.point)), cy.radius, 1e-9);
+    EXPECT_NEAR(pl.normal.dot(cy.axis_dir), 0, 1e-9);
+  }
+}
+
+TEST(Snap, CounterboreIsCoaxial) {
+  const Case c = make_case("counterbore", 0.002, 0.5, 0.5, 5);
+  const SnapResult r = run(c);
+  EXPECT_GE(count(r, RelationKind::kCoaxial), 1);
+}
+
+// A relation the points contradict is dropped: two planes 2.5 degrees apart over a long
+// extent cannot be made parallel without leaving their points.
+TEST(Snap, ContradictedRelationIsDropped) {
+  std::vector<Vec3> a, b;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0, 0.01);
+  const double t = std::tan(2.5 * 3.14159265358979 / 180);
+  for (int i = 0; i < 2000; ++i) {
+    const double x = (i % 50) * 2.0, y = (i / 50) * 2.0;
+    a.emplace_back(x, y, n(rng));
+    b.emplace_back(x, y, 10 + t * x + n(rng));
+  }
+  const Plane pa{{50, 40, 0}, {0, 0, 1}};
+  const Plane pb{{50, 40, 10 + 50 * t}, Vec3(-t, 0, 1).normalized()};
+  SnapOptions opt;
+  opt.noise = 0.01;
+  const SnapResult r = snap_relations({{pa, a}, {pb, b}}, opt);
+  EXPECT_TRUE(r.relations.empty());
+  ASSERT_EQ(r.dropped.size(), 1u);
+  EXPECT_EQ(r.dropped[0].kind, RelationKind::kParallel);
+  EXPECT_LE(r.rms_after[1], r.rms_before[1] + 1e-9);  // refitted, unconstrained
+}
+
+}  // namespace
+}  // namespace c2c
