@@ -7,10 +7,12 @@
 // volume error < 1%, 95th-percentile two-sided distance < 0.3% of the diagonal, no approximate
 // edge; uniform 1%: valid closed, volume error < 3%; 3-view 0.2%: valid closed; single view:
 // open faces whose scan-boundary edges are approximate.
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "c2c/eval/solid_metrics.h"
@@ -72,13 +74,16 @@ int main(int argc, char** argv) {
     double count = 0;
     for (std::size_t m = 0; m < models.size(); ++m) {
       const c2c::Shape model = c2c::synth::build_model(models[m]);
+      // The model's place in the library seeds its scan: the same scan whatever --models lists.
+      const auto& lib = c2c::synth::model_library();
+      const std::uint64_t seed = 1 + std::find_if(lib.begin(), lib.end(), [&](const auto& e) { return e.name == models[m]; }) - lib.begin();
       const int res = static_cast<int>(std::sqrt(double(points) / std::max(1, st.views) / 0.4));
       c2c::synth::ModelScan scan =
-          st.views == 0 ? c2c::synth::sample_model(model, {.points = points, .noise = st.noise, .seed = 1 + m})
+          st.views == 0 ? c2c::synth::sample_model(model, {.points = points, .noise = st.noise, .seed = seed})
                         : c2c::synth::scan_model(model,
                                                  st.views == 1 ? std::vector<c2c::synth::ScanView>{c2c::synth::turntable_views(3)[0]}
                                                                : c2c::synth::turntable_views(st.views),
-                                                 {.width = res, .height = res, .range_noise = st.noise, .seed = 1 + m});
+                                                 {.width = res, .height = res, .range_noise = st.noise, .seed = seed});
       c2c::PointCloud cloud;
       cloud.positions = std::move(scan.cloud.positions);  // positions only, as from a scanner
       cloud.grid = scan.cloud.grid;
@@ -120,9 +125,15 @@ int main(int argc, char** argv) {
           std::cerr << "  kept " << c2c::relation_name(x.kind) << " " << x.a << " " << x.b << "\n";
         for (const auto& x : r.snap.dropped)
           std::cerr << "  dropped " << c2c::relation_name(x.kind) << " " << x.a << " " << x.b << "\n";
-        for (std::size_t i = 0; i < r.snap.surfaces.size(); ++i)
-          std::cerr << "  face " << i << " " << c2c::kind_name(c2c::kind_of(r.snap.surfaces[i])) << " rms "
-                    << r.snap.rms_before[i] << " -> " << r.snap.rms_after[i] << "\n";
+        for (std::size_t i = 0; i < r.snap.surfaces.size(); ++i) {
+          // The true face most of its points lie on.
+          std::map<int, int> votes;
+          for (c2c::PointId p : r.segmentation.faces[i].points) ++votes[scan.truth.face[p]];
+          const auto top = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) { return a.second < b.second; });
+          std::cerr << "  face " << i << " " << c2c::kind_name(c2c::kind_of(r.snap.surfaces[i])) << " points "
+                    << r.segmentation.faces[i].points.size() << " (true face " << top->first << ": " << top->second
+                    << ") area " << r.face_area[i] << " rms " << r.snap.rms_before[i] << " -> " << r.snap.rms_after[i] << "\n";
+        }
         std::cerr << "  cells " << r.solid.cells << ", inside " << r.solid.inside_cells << "; timings:";
         for (const auto& [k, v] : r.timings) std::cerr << " " << k << " " << v;
         std::cerr << "\n";

@@ -1,6 +1,7 @@
 #include "c2c/segment/segmentation.h"
 
 #include <algorithm>
+#include <map>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -63,7 +64,9 @@ class Segmenter {
       report_progress(progress, "segmenting", std::max(double(assigned), double(visited)) / double(pts_.size()));
     }
     merge_faces();
+    merge_fragments();
     reassign_boundaries();
+    dissolve_explained_faces();
     report_progress(progress, "segmenting", 1.0);
     return finish();
   }
@@ -252,6 +255,56 @@ class Segmenter {
     }
   }
 
+  // Fragments of one small curved face, each fitted on too few points to recognise the others
+  // (a fillet cut into pieces with different radii): adjacent faces that meet smoothly and
+  // whose union one surface of any kind explains become one face. Smallest pairs first.
+  void merge_fragments() {
+    const std::size_t small = std::max<std::size_t>(min_face_, pts_.size() / 50);
+    for (bool merged = true; merged;) {
+      merged = false;
+      // Cross edges per face pair, and how smoothly the normals continue across them.
+      std::map<std::pair<int, int>, std::pair<int, double>> cross;
+      for (std::size_t i = 0; i < pts_.size(); ++i) {
+        const int a = label_[i];
+        if (a < 0) continue;
+        for (PointId q : graph_.of(i)) {
+          const int b = label_[q];
+          if (b <= a) continue;
+          auto& c = cross[{a, b}];
+          ++c.first;
+          c.second += std::abs(normals_[i].dot(normals_[q]));
+        }
+      }
+      std::vector<std::pair<std::size_t, std::pair<int, int>>> pairs;
+      for (const auto& [ab, c] : cross) {
+        const std::size_t na = faces_[ab.first].points.size(), nb = faces_[ab.second].points.size();
+        if (c.first < 5 || std::min(na, nb) > small || c.second / c.first < std::cos(20 * 3.14159265358979 / 180)) continue;
+        pairs.push_back({std::min(na, nb), ab});
+      }
+      std::sort(pairs.begin(), pairs.end());
+      for (const auto& [size, ab] : pairs) {
+        SegmentFace& fa = faces_[ab.first];
+        SegmentFace& fb = faces_[ab.second];
+        if (fa.points.empty() || fb.points.empty()) continue;
+        std::vector<PointId> both = fa.points;
+        both.insert(both.end(), fb.points.begin(), fb.points.end());
+        const auto sel = select(both);
+        if (!sel) continue;
+        const auto s = refine(*sel, both);
+        if (!s) continue;
+        std::size_t ok = 0;
+        for (PointId i : both) ok += accepts(*s, i);
+        if (ok < both.size() * 95 / 100) continue;
+        fa.surface = s;
+        fa.points = std::move(both);
+        fb.points.clear();
+        for (PointId i : fa.points) label_[i] = ab.first;
+        merged = true;
+        break;
+      }
+    }
+  }
+
   // Boundary points go to the neighbouring face that explains them best, ring after ring (a
   // region grown across a tangent edge gives its intruding points back); free points next to a
   // face that explains them join it.
@@ -316,6 +369,50 @@ class Segmenter {
       }
       if (joins.empty()) break;
       for (const auto& [i, l] : joins) label_[i] = l;
+    }
+  }
+
+  // A face whose points its neighbours' surfaces explain (a band along an edge where blurred
+  // normals stopped the neighbours' growth) is no face: its points go to the nearest of them.
+  // Smallest first, so that a dissolved band's points can settle a larger face's case.
+  void dissolve_explained_faces() {
+    std::vector<std::vector<PointId>> members(faces_.size());
+    for (std::size_t i = 0; i < pts_.size(); ++i)
+      if (label_[i] >= 0) members[label_[i]].push_back(static_cast<PointId>(i));
+    std::vector<std::size_t> order(faces_.size());
+    for (std::size_t f = 0; f < order.size(); ++f) order[f] = f;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return members[a].size() < members[b].size(); });
+    for (std::size_t f : order) {
+      if (members[f].empty() || !faces_[f].surface) continue;
+      std::vector<int> adjacent;
+      for (PointId i : members[f])
+        for (PointId q : graph_.of(i)) {
+          const int l = label_[q];
+          if (l >= 0 && l != static_cast<int>(f) && faces_[l].surface &&
+              std::find(adjacent.begin(), adjacent.end(), l) == adjacent.end())
+            adjacent.push_back(l);
+        }
+      if (adjacent.empty()) continue;
+      std::vector<int> to(members[f].size(), -1);
+      std::size_t explained = 0;
+      for (std::size_t k = 0; k < members[f].size(); ++k) {
+        double best = eps_;
+        for (int l : adjacent) {
+          const double d = std::abs(signed_distance(*faces_[l].surface, pts_[members[f][k]]));
+          if (d <= best) {
+            best = d;
+            to[k] = l;
+          }
+        }
+        explained += to[k] >= 0;
+      }
+      if (explained < members[f].size() * 9 / 10) continue;
+      for (std::size_t k = 0; k < members[f].size(); ++k) {
+        const PointId i = members[f][k];
+        label_[i] = to[k];
+        if (to[k] >= 0) members[to[k]].push_back(i);
+      }
+      members[f].clear();
     }
   }
 

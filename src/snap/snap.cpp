@@ -126,15 +126,24 @@ class Problem {
   }
 
   // Gauss-Newton on the weighted distances with the active constraints, through the KKT system.
+  // Faces no relation reads keep their fits.
   VectorXd solve(const std::vector<Constraint>& cons, bool& converged) const {
     VectorXd x = x0;
     const int n = static_cast<int>(x.size());
+    std::vector<bool> free(f.size(), false);
+    for (const Constraint& c : cons)
+      if (c.relation >= 0)
+        for (int i : c.faces) free[i] = true;
     converged = false;
     for (int it = 0; it < 30; ++it) {
       Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
       VectorXd grad = VectorXd::Zero(n);
       for (std::size_t i = 0; i < f.size(); ++i) {
         const FaceVars& fv = f[i];
+        if (!free[i]) {
+          h.block(fv.at, fv.at, fv.n, fv.n).setIdentity();
+          continue;
+        }
         const int m = static_cast<int>(fv.pts.size());
         Eigen::MatrixXd jac(m, fv.n);
         VectorXd r(m);
@@ -177,6 +186,8 @@ class Problem {
       }
       // Constraint rows scaled like the data block, so that the KKT matrix stays well conditioned.
       const double hmax = h.diagonal().cwiseAbs().maxCoeff() + 1e-300;
+      for (std::size_t i = 0; i < f.size(); ++i)
+        if (!free[i]) h.block(f[i].at, f[i].at, f[i].n, f[i].n) *= hmax;
       const double damp = 1e-9 * hmax;
       gj *= std::sqrt(hmax);
       g *= std::sqrt(hmax);
@@ -448,7 +459,7 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
     x = pb.solve(now, converged);
     int worst = -1;
     double excess = 0;
-    for (int i = 0; i < nf && converged; ++i) {
+    for (int i = 0; i < nf; ++i) {
       const double bound = std::sqrt(std::pow(out.rms_before[i], 2) + std::pow(opt.growth_sigmas * opt.noise, 2));
       const double r = pb.rms(x, i);
       if (r > bound && r / bound > excess) {
@@ -457,6 +468,18 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
       }
     }
     if (converged && worst < 0) break;
+    if (worst < 0) {  // no convergence: suspect the face the iteration moved most
+      for (int i = 0; i < nf; ++i) {
+        const double change = pb.rms(x, i) / std::max(out.rms_before[i], 1e-300);
+        const bool related = std::any_of(rel.begin(), rel.end(), [&](const Relation& q) {
+          return active[&q - rel.data()] && (q.a == i || q.b == i);
+        });
+        if (related && (worst < 0 || !(change <= excess))) {
+          excess = change;
+          worst = i;
+        }
+      }
+    }
     // The last-detected active relation on the worst face (or any, when the solve failed).
     int drop = -1;
     for (int k = static_cast<int>(rel.size()) - 1; k >= 0 && drop < 0; --k)
