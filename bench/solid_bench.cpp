@@ -5,7 +5,8 @@
 //
 // Per setting, the issue-6 criteria: uniform 0.2%: valid closed solid, face count within 10%,
 // volume error < 1%, 95th-percentile two-sided distance < 0.3% of the diagonal, no approximate
-// edge; uniform 1%: valid closed, volume error < 3%; 3-view 0.2%: valid closed; single view:
+// edge; uniform 1%: valid closed, volume error < 3%; 3-view 0.2%: valid closed, volume error
+// < 5% (a closed but wrong solid is no success); single view:
 // open faces whose scan-boundary edges are approximate.
 #include <algorithm>
 #include <chrono>
@@ -106,7 +107,7 @@ int main(int argc, char** argv) {
       else if (st.views == 0)
         ok = solid && sm.volume_error < 0.03;
       else if (st.views > 1)
-        ok = solid;
+        ok = solid && sm.volume_error < 0.05;
       else
         ok = !solid && sm.valid && n_approx > 0;
       pass += ok;
@@ -134,7 +135,8 @@ int main(int argc, char** argv) {
                     << r.segmentation.faces[i].points.size() << " (true face " << top->first << ": " << top->second
                     << ") area " << r.face_area[i] << " rms " << r.snap.rms_before[i] << " -> " << r.snap.rms_after[i] << "\n";
         }
-        std::cerr << "  cells " << r.solid.cells << ", inside " << r.solid.inside_cells << "; timings:";
+        std::cerr << "  cells " << r.solid.cells << ", inside " << r.solid.inside_cells << ", explained "
+                  << r.solid.explained << ", inferred planes " << r.inferred_faces.size() << "; timings:";
         for (const auto& [k, v] : r.timings) std::cerr << " " << k << " " << v;
         std::cerr << "\n";
       }

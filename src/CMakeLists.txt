@@ -16,7 +16,7 @@ c2c_module(neigh
 target_sources(c2c_neigh PRIVATE neigh/grid_mesh.cpp)
 
 set(C2C_OCCT_LIBS TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKPrim TKBO TKBool TKMesh
-    TKShHealing TKXSBase TKSTEP TKIGES TKSTL TKGeomAlgo TKFillet TKOffset TKLCAF TKXCAF TKXDESTEP)
+    TKShHealing TKXSBase TKSTEP TKIGES TKSTL TKGeomAlgo TKFillet TKOffset TKLCAF TKCAF TKXCAF TKXDESTEP)
 
 c2c_module(brep
   SOURCES brep/shape.cpp brep/faceted.cpp brep/face_analysis.cpp brep/patches.cpp

@@ -11,7 +11,8 @@ function(c2c_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     C2C_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
-    C2C_CLI="$<TARGET_FILE:cloud2cad>")
+    C2C_CLI="$<TARGET_FILE:cloud2cad>"
+    C2C_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   c2c_warnings(${name})
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -92,8 +92,15 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   ConvertResult r = convert_scan(cloud, opt, progress);
   r.timings.insert(r.timings.begin(), {"read", read_s});
   Stopwatch clock;
+  const report::ConversionReport rep0 = conversion_report(r);
   WriteShapeOptions wopt;
   wopt.unit = a.unit;
+  for (int id : r.model_face_ids) {
+    const bool known = id >= 0 && id < static_cast<int>(rep0.faces.size()) && rep0.faces[id].surface;
+    wopt.face_names.push_back("F" + std::to_string(id) + " " +
+                              (known ? kind_name(kind_of(*rep0.faces[id].surface)) : std::string("unknown")) +
+                              (known && rep0.faces[id].inferred ? " (inferred)" : ""));
+  }
   write_shape(a.output, r.model, wopt, progress);
   r.timings.emplace_back("export", clock.lap());
   const Segmentation& seg = r.segmentation;

@@ -19,6 +19,8 @@ class MinCut {
     adj_[b].push_back(static_cast<int>(arcs_.size()));
     arcs_.push_back({a, directed ? 0.0 : c});
   }
+  // Value of the cut found by source_side.
+  double flow() const { return flow_; }
   // Nodes on the source side of a minimum cut.
   std::vector<bool> source_side(int s, int t) {
     const int n = static_cast<int>(adj_.size());
@@ -43,6 +45,7 @@ class MinCut {
         arcs_[pred[x]].cap -= f;
         arcs_[pred[x] ^ 1].cap += f;
       }
+      flow_ += f;
     }
     std::vector<bool> side(n);
     for (int i = 0; i < n; ++i) side[i] = pred[i] != -1;
@@ -56,6 +59,7 @@ class MinCut {
   };
   std::vector<std::vector<int>> adj_;
   std::vector<Arc> arcs_;
+  double flow_ = 0;
 };
 
 }  // namespace c2c::detail

@@ -29,6 +29,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <limits>
 #include <numeric>
 
 #include <Eigen/Geometry>
@@ -56,15 +57,21 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 
 // The surface of f over its points' parameter range plus the margin (full turns for periodic
 // directions, whole spheres and tori): large enough to meet its neighbours across a gap.
-TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface)& g, double margin) {
+TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface)& g, double margin,
+                          const std::vector<Vec3>& corners, bool span_box) {
   double u0 = 0, u1 = kTwoPi, v0 = 0, v1 = kTwoPi;
   const SurfaceKind kind = kind_of(f.surface);
+  // A face spans its points plus the margin; with span_box (or without points) also the scan's
+  // bounding box, where an unseen neighbour may meet it.
+  std::vector<Vec3> extent;
+  if (span_box || f.points.empty()) extent = corners;
+  extent.insert(extent.end(), f.points.begin(), f.points.end());
   if (kind == SurfaceKind::kSphere) {
     v0 = -std::numbers::pi / 2;
     v1 = std::numbers::pi / 2;
   } else if (kind != SurfaceKind::kTorus) {
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
-    for (const Vec3& p : f.points) {
+    for (const Vec3& p : extent) {
       double uv[2];
       occt::surface_uv(g, p, uv[0], uv[1]);
       for (int k = 0; k < 2; ++k) {
@@ -153,13 +160,12 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
     out.note = "no faces";
     return out;
   }
-  double margin = opt.margin;
-  if (!(margin > 0)) {
-    Eigen::AlignedBox3d box;
-    for (const SolidFace& f : faces)
-      for (const Vec3& p : f.points) box.extend(p);
-    margin = 0.15 * box.diagonal().norm();
-  }
+  Eigen::AlignedBox3d box;
+  for (const SolidFace& f : faces)
+    for (const Vec3& p : f.points) box.extend(p);
+  std::vector<Vec3> corners;
+  for (int c = 0; c < 8; ++c) corners.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+  const double margin = opt.margin > 0 ? opt.margin : 0.15 * box.diagonal().norm();
   try {
     // 1. Extended surfaces and their arrangement.
     std::vector<Handle(Geom_Surface)> geoms;
@@ -168,7 +174,7 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
     for (std::size_t i = 0; i < faces.size(); ++i) {
       geoms.push_back(occt::geom_surface(faces[i].surface));
       origin_of_surface[geoms.back().get()] = static_cast<int>(i);
-      const TopoDS_Face f = extended_face(faces[i], geoms.back(), margin);
+      const TopoDS_Face f = extended_face(faces[i], geoms.back(), margin, corners, opt.span_box);
       if (!f.IsNull()) args.Append(f);
     }
     BOPAlgo_MakerVolume mv;
@@ -243,20 +249,57 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
       }
     }
     // 4. Inside/outside by a minimum cut: source = inside, sink = outside (and the exterior).
+    // sense[i] = -1 reads face i's normals reversed.
     const int S = cells, T = cells + 1;
-    detail::MinCut cut(cells + 2);
-    for (std::size_t s = 0; s < occ.size(); ++s) {
-      const PieceEvidence& e = ev[s];
-      const double missing = std::max(0.0, e.expected - e.points);
-      for (const Occurrence& o : occ[s]) {
-        const double w = o.face.Orientation() == TopAbs_REVERSED ? -e.agree : e.agree;
-        if (w > 0) cut.add(S, o.cell, w, true);
-        if (w < 0) cut.add(o.cell, T, -w, true);
+    auto label = [&](const std::vector<int>& sense, std::vector<bool>* inside) {
+      detail::MinCut cut(cells + 2);
+      for (std::size_t s = 0; s < occ.size(); ++s) {
+        const PieceEvidence& e = ev[s];
+        const double agree = origin[s] >= 0 ? sense[origin[s]] * e.agree : 0;
+        const double missing = std::max(0.0, e.expected - e.points);
+        for (const Occurrence& o : occ[s]) {
+          const double w = o.face.Orientation() == TopAbs_REVERSED ? -agree : agree;
+          if (w > 0) cut.add(S, o.cell, w, true);
+          if (w < 0) cut.add(o.cell, T, -w, true);
+        }
+        if (occ[s].size() == 2) cut.add(occ[s][0].cell, occ[s][1].cell, missing);
+        if (occ[s].size() == 1) cut.add(occ[s][0].cell, T, missing, true);
       }
-      if (occ[s].size() == 2) cut.add(occ[s][0].cell, occ[s][1].cell, missing);
-      if (occ[s].size() == 1) cut.add(occ[s][0].cell, T, missing, true);
+      const std::vector<bool> side = cut.source_side(S, T);
+      if (inside) *inside = side;
+      // Everything outside satisfies reversed evidence as well as inside-out: no alternative.
+      const bool any = std::find(side.begin(), side.begin() + cells, true) != side.begin() + cells;
+      return any ? cut.flow() : std::numeric_limits<double>::infinity();
+    };
+    // Normals oriented by propagation can come out reversed on a whole face (across a sharp
+    // edge): flip a face's sense, largest faces first, while that makes the evidence more
+    // consistent with some labelling.
+    std::vector<int> sense(faces.size(), 1);
+    double energy = label(sense, nullptr);
+    std::vector<int> by_size(faces.size());
+    std::iota(by_size.begin(), by_size.end(), 0);
+    std::stable_sort(by_size.begin(), by_size.end(), [&](int a, int b) { return faces[a].points.size() > faces[b].points.size(); });
+    // One face at a time: all faces flipped together read the evidence inside out, which a
+    // partial scan's unsupported boundary can make look cheaper, and the orientation's overall
+    // sense is trusted.
+    for (int round = 0; round < 3; ++round) {
+      bool changed = false;
+      for (int f : by_size) {
+        if (faces[f].points.empty()) continue;
+        sense[f] = -sense[f];
+        const double e = label(sense, nullptr);
+        if (e < 0.98 * energy) {
+          energy = e;
+          changed = true;
+        } else {
+          sense[f] = -sense[f];
+        }
+      }
+      if (!changed) break;
     }
-    const std::vector<bool> inside = cut.source_side(S, T);
+    for (int x : sense) out.flipped_faces += x < 0;
+    std::vector<bool> inside;
+    label(sense, &inside);
     // 5. The boundary of the inside cells, one shell per connected component.
     std::vector<TopoDS_Face> boundary;
     std::vector<int> boundary_piece;
@@ -272,6 +315,10 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
       boundary_piece.push_back(static_cast<int>(s));
     }
     for (int c = 0; c < cells; ++c) out.inside_cells += inside[c];
+    double seen = 0, on_boundary = 0;
+    for (const SolidFace& f : faces) seen += static_cast<double>(f.points.size());
+    for (int s : boundary_piece) on_boundary += ev[s].points;
+    out.explained = seen > 0 ? std::min(1.0, on_boundary / seen) : 0;
     if (boundary.empty()) {
       out.note = "no cell of the arrangement is supported as inside by the oriented points";
       return out;
@@ -321,18 +368,27 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
     }
     const TopoDS_Shape raw = n_solids == 1 ? single : TopoDS_Shape(solids);
     // 6. Merge pieces of one surface; map the result's faces back to inputs and evidence.
-    ShapeUpgrade_UnifySameDomain unify(raw, Standard_True, Standard_True, Standard_False);
-    unify.Build();
-    TopoDS_Shape result = unify.Shape();
+    // ShapeUpgrade_UnifySameDomain (OCCT 7.6) can run for minutes on a few hundred pieces of
+    // spheres and tori: beyond kMaxUnify pieces the solid keeps them, and says so.
+    constexpr std::size_t kMaxUnify = 150;
+    TopoDS_Shape result = raw;
     std::vector<std::pair<TopoDS_Shape, int>> piece_images;  // result face, boundary index
-    const Handle(BRepTools_History) hist = unify.History();
-    for (std::size_t k = 0; k < boundary.size(); ++k) {
-      const TopTools_ListOfShape& mod = hist->Modified(boundary[k]);
-      if (!mod.IsEmpty()) {
-        for (const TopoDS_Shape& m : mod) piece_images.emplace_back(m, static_cast<int>(k));
-      } else if (!hist->IsRemoved(boundary[k])) {
-        piece_images.emplace_back(boundary[k], static_cast<int>(k));
+    if (boundary.size() <= kMaxUnify) {
+      ShapeUpgrade_UnifySameDomain unify(raw, Standard_True, Standard_True, Standard_False);
+      unify.Build();
+      result = unify.Shape();
+      const Handle(BRepTools_History) hist = unify.History();
+      for (std::size_t k = 0; k < boundary.size(); ++k) {
+        const TopTools_ListOfShape& mod = hist->Modified(boundary[k]);
+        if (!mod.IsEmpty()) {
+          for (const TopoDS_Shape& m : mod) piece_images.emplace_back(m, static_cast<int>(k));
+        } else if (!hist->IsRemoved(boundary[k])) {
+          piece_images.emplace_back(boundary[k], static_cast<int>(k));
+        }
       }
+    } else {
+      for (std::size_t k = 0; k < boundary.size(); ++k) piece_images.emplace_back(boundary[k], static_cast<int>(k));
+      out.repair = "faces of one surface left unmerged (" + std::to_string(boundary.size()) + " pieces)";
     }
     BRepCheck_Analyzer check(result);
     out.valid = check.IsValid();
@@ -341,7 +397,7 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
       fix.Perform();
       result = fix.Shape();
       out.valid = BRepCheck_Analyzer(result).IsValid();
-      out.repair = std::string("ShapeFix_Shape after the exact construction: ") +
+      out.repair += std::string(out.repair.empty() ? "" : "; ") + "ShapeFix_Shape after the exact construction: " +
                    (out.valid ? "valid after repair" : "still invalid");
     }
     out.closed = closed;

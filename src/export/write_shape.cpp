@@ -10,7 +10,18 @@
 #include <IGESControl_Controller.hxx>
 #include <IGESControl_Writer.hxx>
 #include <Interface_Static.hxx>
-#include <STEPControl_Writer.hxx>
+#include <BRepAdaptor_Surface.hxx>
+#include <Quantity_Color.hxx>
+#include <STEPCAFControl_Writer.hxx>
+#include <TDataStd_Name.hxx>
+#include <TDocStd_Document.hxx>
+#include <TopExp.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopoDS.hxx>
+#include <XCAFApp_Application.hxx>
+#include <XCAFDoc_ColorTool.hxx>
+#include <XCAFDoc_DocumentTool.hxx>
+#include <XCAFDoc_ShapeTool.hxx>
 #include <Standard_Failure.hxx>
 #include <StlAPI_Writer.hxx>
 #include <cmath>
@@ -46,6 +57,18 @@ class ProgressBridge : public Message_ProgressIndicator {
   ProgressFn fn_;
 };
 
+// A face's surface kind and the colour STEP gives it (the HTML report's palette).
+std::pair<std::string, Quantity_Color> kind_style(const TopoDS_Face& f) {
+  switch (BRepAdaptor_Surface(f, Standard_False).GetType()) {
+    case GeomAbs_Plane: return {"plane", Quantity_Color(0.62, 0.70, 0.80, Quantity_TOC_RGB)};
+    case GeomAbs_Cylinder: return {"cylinder", Quantity_Color(0.90, 0.62, 0.25, Quantity_TOC_RGB)};
+    case GeomAbs_Cone: return {"cone", Quantity_Color(0.55, 0.80, 0.45, Quantity_TOC_RGB)};
+    case GeomAbs_Sphere: return {"sphere", Quantity_Color(0.85, 0.45, 0.55, Quantity_TOC_RGB)};
+    case GeomAbs_Torus: return {"torus", Quantity_Color(0.65, 0.50, 0.85, Quantity_TOC_RGB)};
+    default: return {"bspline", Quantity_Color(0.60, 0.60, 0.60, Quantity_TOC_RGB)};
+  }
+}
+
 }  // namespace
 
 void write_shape(const std::filesystem::path& path, const Shape& shape,
@@ -60,13 +83,36 @@ void write_shape(const std::filesystem::path& path, const Shape& shape,
   try {
     switch (format) {
       case CadFormat::kStep: {
-        STEPControl_Writer writer;
+        // Through XDE, so that every face carries its name and its kind's colour.
+        Handle(TDocStd_Document) doc;
+        XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
+        const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
+        const Handle(XCAFDoc_ColorTool) colours = XCAFDoc_DocumentTool::ColorTool(doc->Main());
+        const TDF_Label root = shapes->AddShape(s, Standard_False);
+        TDataStd_Name::Set(root, "cloud2cad model");
+        TopTools_IndexedMapOfShape faces;
+        TopExp::MapShapes(s, TopAbs_FACE, faces);
+        for (int i = 1; i <= faces.Extent(); ++i) {
+          const TDF_Label l = shapes->AddSubShape(root, faces(i));
+          if (l.IsNull()) continue;
+          const auto [kind, colour] = kind_style(TopoDS::Face(faces(i)));
+          const std::string name = static_cast<std::size_t>(i - 1) < options.face_names.size()
+                                       ? options.face_names[i - 1]
+                                       : kind + " " + std::to_string(i - 1);
+          TDataStd_Name::Set(l, name.c_str());
+          colours->SetColor(l, colour, XCAFDoc_ColorSurf);
+        }
+        STEPCAFControl_Writer writer;  // registers the stepcaf parameters
+        Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1);  // face names too
+        writer.SetColorMode(Standard_True);
+        writer.SetNameMode(Standard_True);
         Interface_Static::SetCVal("write.step.schema", "AP214IS");
         Interface_Static::SetCVal("write.step.unit", options.unit.c_str());
         Interface_Static::SetCVal("write.step.product.name", "cloud2cad");
         Handle(ProgressBridge) bridge = new ProgressBridge(progress);
-        ok = writer.Transfer(s, STEPControl_AsIs, Standard_True, bridge->Start()) == IFSelect_RetDone &&
+        ok = writer.Transfer(doc, STEPControl_AsIs, nullptr, bridge->Start()) &&
              writer.Write(tmp.c_str()) == IFSelect_RetDone;
+        XCAFApp_Application::GetApplication()->Close(doc);
         break;
       }
       case CadFormat::kIges: {

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <map>
 
+#include <Eigen/Geometry>
+
 #include "c2c/brep/patches.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
@@ -69,6 +71,70 @@ std::vector<Eigen::Vector3d> oriented_normals(const PointCloud& cloud, const Nei
   return n;
 }
 
+bool usable(const SolidResult& s) { return !s.shape.is_null() && s.closed && s.valid; }
+
+double inferred_fraction(const SolidResult& s) {
+  double all = 0, inferred = 0;
+  for (const SolidResultFace& f : s.faces) {
+    all += f.area;
+    if (f.inferred) inferred += f.area;
+  }
+  return all > 0 ? inferred / all : 1;
+}
+
+// Candidate faces for what the scan did not see: the six planes that bound the points in the
+// part's own frame (its largest plane's normal, the direction most perpendicular to it among
+// the other planes and axes, and their cross product), where no fitted plane already bounds.
+std::vector<Plane> closing_planes(const std::vector<Surface>& surfaces, const std::vector<std::size_t>& sizes,
+                                  const std::vector<Eigen::Vector3d>& points, double diagonal) {
+  std::vector<std::pair<double, Eigen::Vector3d>> dirs;  // (points, direction); planes first
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t i = 0; i < surfaces.size(); ++i) {
+      const auto* p = std::get_if<Plane>(&surfaces[i]);
+      const auto* c = std::get_if<Cylinder>(&surfaces[i]);
+      if (pass == 0 && p) dirs.push_back({double(sizes[i]), p->normal});
+      if (pass == 1 && c) dirs.push_back({double(sizes[i]), c->axis_dir});
+    }
+  if (dirs.empty()) return {};
+  // The largest plane's normal (a cylinder's axis when there is no plane).
+  Eigen::Vector3d d1 = dirs.front().second;
+  double most = -1;
+  const bool planes = std::any_of(surfaces.begin(), surfaces.end(), [](const Surface& s) { return std::holds_alternative<Plane>(s); });
+  for (std::size_t i = 0; i < surfaces.size(); ++i)
+    if ((std::holds_alternative<Plane>(surfaces[i]) || (!planes && std::holds_alternative<Cylinder>(surfaces[i]))) &&
+        double(sizes[i]) > most) {
+      most = double(sizes[i]);
+      d1 = std::holds_alternative<Plane>(surfaces[i]) ? std::get<Plane>(surfaces[i]).normal : std::get<Cylinder>(surfaces[i]).axis_dir;
+    }
+  Eigen::Vector3d d2, d3;
+  orthonormal_frame(d1, d2, d3);
+  double best = 1;
+  for (const auto& [w, d] : dirs)
+    if (std::abs(d.dot(d1)) < best && std::abs(d.dot(d1)) < std::sin(5 * 3.14159265358979 / 180)) {
+      best = std::abs(d.dot(d1));
+      d2 = (d - d.dot(d1) * d1).normalized();
+    }
+  d3 = d1.cross(d2);
+  std::vector<Plane> out;
+  for (const Eigen::Vector3d& axis : {d1, d2, d3})
+    for (double sense : {1.0, -1.0}) {
+      const Eigen::Vector3d n = sense * axis;
+      double far = -1e300;
+      for (const auto& p : points) far = std::max(far, n.dot(p));
+      bool bounded = false;
+      for (const Surface& s : surfaces)
+        if (const auto* p = std::get_if<Plane>(&s))
+          bounded = bounded || (std::abs(p->normal.dot(n)) > std::cos(5 * 3.14159265358979 / 180) &&
+                                std::abs(n.dot(p->point) - far) < 0.02 * diagonal);
+      if (bounded) continue;
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (const auto& p : points) c += p;
+      c /= static_cast<double>(points.size());
+      out.push_back({c + (far - n.dot(c)) * n, n});
+    }
+  return out;
+}
+
 }  // namespace
 
 ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, const ProgressFn& progress) {
@@ -109,6 +175,7 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
 
   r.face_area.assign(seg.faces.size(), 0);
   r.face_inferred.assign(seg.faces.size(), false);
+  std::vector<Plane> closing;
   if (opt.solid && !known.empty()) {
     // Each point's normal, made consistent over its face: the face's majority sense along the
     // fitted surface's normal, applied to the exact surface normal (robust to local flips).
@@ -126,26 +193,62 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
     // Points per unit area for Poisson-like sampling at the measured median spacing.
     sopt.density = std::log(2.0) / (3.14159265358979 * r.stats.spacing * r.stats.spacing);
     r.solid = build_solid(sf, sopt);
+    // A solid that leaves seen faces out explains the scan badly: what the scan did not see may
+    // close it better, with planes bounding the points in the part's frame.
+    if (!usable(r.solid) || r.solid.explained < 0.95) {
+      std::vector<std::size_t> sizes;
+      for (int f : known) sizes.push_back(seg.faces[f].points.size());
+      closing = closing_planes(r.snap.surfaces, sizes, cloud.positions, r.stats.bbox.diagonal());
+      for (const Plane& p : closing) sf.push_back({p, {}, {}});
+      // Seen faces must reach the closing planes; spanning the whole box multiplies the cells,
+      // which only small face sets afford.
+      sopt.span_box = sf.size() <= 20;
+      SolidResult retry = closing.empty() ? SolidResult{} : build_solid(sf, sopt);
+      const double inferred = inferred_fraction(retry);
+      const bool better = usable(retry) && (!usable(r.solid) || retry.explained > r.solid.explained + 0.02);
+      if (better && inferred <= opt.max_inferred_area) {
+        r.solid = std::move(retry);
+      } else {
+        if (better)
+          r.solid.note = "the scan covers too little of the part: " + std::to_string(std::lround(100 * inferred)) +
+                         "% of a closed solid's area would be inferred (at most " +
+                         std::to_string(std::lround(100 * opt.max_inferred_area)) + "% allowed)";
+        closing.clear();
+      }
+    }
     r.timings.emplace_back("solid", clock.lap());
   }
-  if (!r.solid.shape.is_null() && r.solid.closed && r.solid.valid) {
+  if (usable(r.solid)) {
     r.model = r.solid.shape;
+    // Report ids: the segmentation's faces, then the closing planes the solid uses.
+    std::vector<int> id(known.begin(), known.end());
+    for (std::size_t c = 0; c < closing.size(); ++c) {
+      double area = 0;
+      for (const SolidResultFace& f : r.solid.faces)
+        if (f.source == static_cast<int>(known.size() + c)) area += f.area;
+      id.push_back(area > 0 ? static_cast<int>(r.face_area.size()) : -1);
+      if (area > 0) {
+        r.inferred_faces.push_back(closing[c]);
+        r.face_area.push_back(0);
+        r.face_inferred.push_back(true);
+      }
+    }
     for (const SolidResultFace& f : r.solid.faces) {
+      r.model_face_ids.push_back(f.source >= 0 ? id[f.source] : -1);
       if (f.source < 0) continue;
-      const int face = known[f.source];
+      const int face = id[f.source];
       r.face_area[face] += f.area;
       r.face_inferred[face] = r.face_inferred[face] || f.inferred;
     }
     for (SolidEdge e : r.solid.edges) {
-      e.face_a = e.face_a >= 0 ? known[e.face_a] : -1;
-      e.face_b = e.face_b >= 0 ? known[e.face_b] : -1;
+      e.face_a = e.face_a >= 0 ? id[e.face_a] : -1;
+      e.face_b = e.face_b >= 0 ? id[e.face_b] : -1;
       r.edges.push_back(e);
     }
   } else {
     r.note = !r.solid.note.empty() ? r.solid.note
              : !opt.solid          ? "solid construction was not asked for"
                                    : "the solid built was not valid and closed";
-    if (!r.solid.shape.is_null() && !r.solid.closed) r.note = "the inside cells' boundary is not closed";
     const PatchResult patches = build_patches(r.snap.surfaces, [&] {
       std::vector<std::vector<Eigen::Vector3d>> v;
       for (int f : known) v.push_back(pts[f]);
@@ -154,6 +257,7 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
     r.model = patches.shape;
     for (std::size_t k = 0; k < known.size(); ++k) {
       r.face_area[known[k]] = patches.areas[k];
+      if (patches.areas[k] > 0) r.model_face_ids.push_back(known[k]);
       // Each patch is bounded by its points' outline: one approximate boundary per face.
       if (patches.areas[k] > 0) r.edges.push_back({known[k], -1, EdgeKind::kApproximate, 0});
     }
@@ -185,6 +289,13 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
     rf.max_error = sf.max_error;
     rf.area = r.face_area[f];
     rf.inferred = r.face_inferred[f];
+    rep.faces.push_back(rf);
+  }
+  for (std::size_t c = 0; c < r.inferred_faces.size(); ++c) {
+    report::ReportFace rf;
+    rf.surface = r.inferred_faces[c];
+    rf.area = r.face_area[seg.faces.size() + c];
+    rf.inferred = true;
     rep.faces.push_back(rf);
   }
   for (const Relation& rel : r.snap.relations) {

@@ -223,5 +223,56 @@ TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
   EXPECT_NE(r.err.find("5000 ground-truth labels but 2 predicted"), std::string::npos) << r.err;
 }
 
+// The main job end to end: a scan of a counterbored block becomes one closed, valid solid with
+// exact edges and snapped relations; the report says so; FreeCAD opens the STEP and agrees.
+TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
+  test::TempDir dir;
+  const auto scan = dir / "cb.ply";
+  CliRun r = run("synth counterbore -o " + scan.string() + " --points 40000 --noise 0.002 --seed 5", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto truth = nlohmann::json::parse(std::ifstream(dir / "cb.gt.json"));
+  const double volume = truth["volume"].get<double>();
+  const auto step = dir / "cb.step", report = dir / "cb.json", labels = dir / "cb.labels";
+  r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() + " --labels " +
+              labels.string() + " --reestimate-normals", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rep = nlohmann::json::parse(std::ifstream(report));
+  EXPECT_TRUE(rep["solid"]["closed"].get<bool>()) << rep["solid"].dump();
+  EXPECT_TRUE(rep["solid"]["valid"].get<bool>());
+  EXPECT_NEAR(rep["solid"]["volume"].get<double>(), volume, 0.01 * volume);
+  EXPECT_EQ(rep["faces"].size(), 9u);
+  EXPECT_GE(rep["relations"].size(), 8u);  // parallel and perpendicular walls, coaxial bores
+  ASSERT_FALSE(rep["edges"].empty());
+  for (const auto& e : rep["edges"]) EXPECT_NE(e["kind"].get<std::string>(), "approximate");
+  for (const char* stage : {"read", "segmentation", "snapping", "solid", "export", "total"})
+    EXPECT_TRUE(rep["timings"].contains(stage)) << stage;
+  EXPECT_EQ(rep["solid"]["principal_moments"].size(), 3u);
+  // Faces named and coloured by kind in the STEP file (XDE).
+  std::ifstream in(step);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("'F0 "), std::string::npos);
+  EXPECT_NE(text.find("COLOUR_RGB"), std::string::npos);
+  // A real client: FreeCAD (Debian's freecad, installed by scripts/setup).
+  const std::string fc = "C2C_STEP=" + step.string() + " freecadcmd " + C2C_SOURCE_DIR +
+                         "/tests/cli/freecad_check.py 2>&1";
+  FILE* p = ::popen(fc.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  std::array<char, 4096> buf;
+  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  ::pclose(p);
+  const auto at = out.find("C2C_RESULT");
+  ASSERT_NE(at, std::string::npos) << "freecadcmd printed: " << out;
+  std::istringstream line(out.substr(at + 10));
+  int solids = 0, valid = 0, closed = 0, faces = 0;
+  double fc_volume = 0;
+  line >> solids >> valid >> closed >> fc_volume >> faces;
+  EXPECT_EQ(solids, 1);
+  EXPECT_EQ(valid, 1);
+  EXPECT_EQ(closed, 1);
+  EXPECT_NEAR(fc_volume, volume, 0.01 * volume);
+  EXPECT_EQ(faces, 9);
+}
+
 }  // namespace
 }  // namespace c2c

@@ -15,6 +15,8 @@
 
 namespace c2c {
 
+// A surface and its oriented points; a face without points is a candidate the scan did not see
+// (a closing plane): it spans the scan's bounding box, and any of it the solid keeps is inferred.
 struct SolidFace {
   Surface surface;
   std::vector<Eigen::Vector3d> points;
@@ -24,6 +26,7 @@ struct SolidFace {
 struct SolidOptions {
   double density = 0;        // scan points per unit area (required)
   double margin = 0;         // extension of each surface beyond its points; default 15% of the diagonal
+  bool span_box = false;     // extend every surface over the scan's whole bounding box too
   std::size_t max_points_per_face = 1500;  // evidence is gathered on an even subsample
   double min_support = 0.2;  // a face piece with fewer points than this fraction of its expected count is unsupported
 };
@@ -57,6 +60,8 @@ struct SolidResult {
   std::string repair;      // what ShapeFix changed after the exact construction; empty when nothing
   std::string note;        // why no solid was made, when none was
   int cells = 0, inside_cells = 0;
+  double explained = 0;    // fraction of the faces' points that lie on the solid's boundary
+  int flipped_faces = 0;   // faces whose normals the labelling read reversed
   std::vector<SolidResultFace> faces;
   std::vector<SolidEdge> edges;
   MassProperties mass;

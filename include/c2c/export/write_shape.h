@@ -1,9 +1,10 @@
-// Writes a Shape as STEP AP214 (.step/.stp), IGES (.iges/.igs), BREP (.brep) or STL (.stl),
+// Writes a Shape as STEP AP214 (.step/.stp, through XDE: faces named and coloured by kind), IGES (.iges/.igs), BREP (.brep) or STL (.stl),
 // chosen by the extension, through a temporary file so that no partial file is ever left.
 #pragma once
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "c2c/brep/shape.h"
 #include "c2c/core/progress.h"
@@ -19,6 +20,9 @@ struct WriteShapeOptions {
   // Length unit the coordinates are in, written into STEP/IGES headers ("MM", "M", "INCH", ...).
   std::string unit = "MM";
   double stl_deflection = 0;  // STL tessellation tolerance; 0 means 0.1% of the diagonal
+  // STEP: face names, in the shape's face order (TopExp::MapShapes); default "<kind> <index>".
+  // Faces are coloured by surface kind.
+  std::vector<std::string> face_names;
 };
 
 // Reports the translation to `progress` as stage "writing".

@@ -23,6 +23,9 @@ struct ConvertOptions {
   bool reestimate_normals = false;  // ignore normals the scan carries
   bool snap = true;                 // snap near-relations to exact ones
   bool solid = true;                // try a closed solid (else trimmed faces only)
+  // A solid closed by faces the scan did not see is kept while those cover at most this much
+  // of its area; beyond, the scan is too partial and the result is open faces.
+  double max_inferred_area = 0.45;
 };
 
 struct ConvertResult {
@@ -32,9 +35,13 @@ struct ConvertResult {
   SnapResult snap;                       // surfaces after snapping (input order = faces)
   SolidResult solid;                     // shape null when no solid was made
   Shape model;                           // the solid, or the open set of trimmed faces
-  std::vector<double> face_area;         // per segmentation face, in the model
-  std::vector<bool> face_inferred;       // per face: no point supports it in the model
+  std::vector<Surface> inferred_faces;   // closing planes the solid uses (no points saw them)
+  // Per segmentation face, then per inferred face: area in the model, and whether no point
+  // supports it there.
+  std::vector<double> face_area;
+  std::vector<bool> face_inferred;
   std::vector<SolidEdge> edges;          // of the model
+  std::vector<int> model_face_ids;       // report face id of each model face (TopExp order)
   std::string note;                      // why the model is not a closed solid, when it is not
   std::vector<std::pair<std::string, double>> timings;  // seconds per stage
 };
