@@ -152,7 +152,10 @@ MassProperties mass_properties(const Shape& shape) {
   return m;
 }
 
-SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions& opt) {
+namespace {
+
+// One construction; fuzzy > 0 lets the boolean treat entities that close as coincident.
+SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOptions& opt, double fuzzy) {
   silence_occt_messages();
   if (!(opt.density > 0)) throw Error(ErrorCode::kInternal, "build_solid: density must be positive");
   SolidResult out;
@@ -182,6 +185,7 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
     mv.SetRunParallel(true);
     mv.SetIntersect(true);
     mv.SetAvoidInternalShapes(true);  // dangling pieces inside a cell bound nothing
+    if (fuzzy > 0) mv.SetFuzzyValue(fuzzy);
     mv.Perform();
     if (mv.HasErrors()) {
       out.note = "the boolean arrangement of the extended surfaces failed";
@@ -373,23 +377,32 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
     constexpr std::size_t kMaxUnify = 150;
     TopoDS_Shape result = raw;
     std::vector<std::pair<TopoDS_Shape, int>> piece_images;  // result face, boundary index
+    bool unified = false;
     if (boundary.size() <= kMaxUnify) {
-      ShapeUpgrade_UnifySameDomain unify(raw, Standard_True, Standard_True, Standard_False);
-      unify.Build();
-      result = unify.Shape();
-      const Handle(BRepTools_History) hist = unify.History();
-      for (std::size_t k = 0; k < boundary.size(); ++k) {
-        const TopTools_ListOfShape& mod = hist->Modified(boundary[k]);
-        if (!mod.IsEmpty()) {
-          for (const TopoDS_Shape& m : mod) piece_images.emplace_back(m, static_cast<int>(k));
-        } else if (!hist->IsRemoved(boundary[k])) {
-          piece_images.emplace_back(boundary[k], static_cast<int>(k));
+      try {
+        ShapeUpgrade_UnifySameDomain unify(raw, Standard_True, Standard_True, Standard_False);
+        unify.Build();
+        const Handle(BRepTools_History) hist = unify.History();
+        for (std::size_t k = 0; k < boundary.size(); ++k) {
+          const TopTools_ListOfShape& mod = hist->Modified(boundary[k]);
+          if (!mod.IsEmpty()) {
+            for (const TopoDS_Shape& m : mod) piece_images.emplace_back(m, static_cast<int>(k));
+          } else if (!hist->IsRemoved(boundary[k])) {
+            piece_images.emplace_back(boundary[k], static_cast<int>(k));
+          }
         }
+        result = unify.Shape();
+        unified = true;
+      } catch (const Standard_Failure& e) {
+        piece_images.clear();
+        out.repair = std::string("faces of one surface left unmerged (UnifySameDomain failed: ") +
+                     e.GetMessageString() + ")";
       }
     } else {
-      for (std::size_t k = 0; k < boundary.size(); ++k) piece_images.emplace_back(boundary[k], static_cast<int>(k));
       out.repair = "faces of one surface left unmerged (" + std::to_string(boundary.size()) + " pieces)";
     }
+    if (!unified)
+      for (std::size_t k = 0; k < boundary.size(); ++k) piece_images.emplace_back(boundary[k], static_cast<int>(k));
     BRepCheck_Analyzer check(result);
     out.valid = check.IsValid();
     if (!out.valid) {
@@ -459,6 +472,24 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
     out.note = std::string("OCCT failed while building the solid: ") + e.GetMessageString();
   }
   return out;
+}
+
+}  // namespace
+
+SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions& opt) {
+  SolidResult r = build_solid_once(faces, opt, 0);
+  if (!r.shape.is_null() && r.valid && r.closed) return r;
+  // Near-coincident intersections (noisy fits meeting at grazing angles) can defeat the exact
+  // boolean: once more with a fuzzy tolerance of 1e-5 of the scan's size.
+  Eigen::AlignedBox3d box;
+  for (const SolidFace& f : faces)
+    for (const Vec3& p : f.points) box.extend(p);
+  SolidResult fuzzy = build_solid_once(faces, opt, 1e-5 * box.diagonal().norm());
+  if (!fuzzy.shape.is_null() && fuzzy.valid && fuzzy.closed) {
+    fuzzy.repair += std::string(fuzzy.repair.empty() ? "" : "; ") + "boolean with a fuzzy tolerance (" + r.note + ")";
+    return fuzzy;
+  }
+  return r;
 }
 
 }  // namespace c2c

@@ -99,8 +99,23 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
       for (double e : r.residuals) rss += std::min(e * e, cap);
     }
     sel.scores.push_back(rss / sigma2 + parameter_count(kind_of(r.surface)) * std::log(n));
-    if (sel.scores[i] < sel.scores[best]) best = i;  // strict: ties keep the lower order
   }
+  // A kind whose surface departs from a lower kind's by less than the noise anywhere over these
+  // points is the lower kind in disguise (a 1000-mm sphere over a 30-mm face that a few
+  // neighbouring points bent): it may not win, however it scores.
+  const double sigma = std::sqrt(sigma2);
+  auto resolvable = [&](std::size_t i) {
+    for (std::size_t j = 0; j < sel.candidates.size(); ++j) {
+      if (kind_of(sel.candidates[j].surface) >= kind_of(sel.candidates[i].surface)) continue;
+      double dev = 0;
+      for (const Eigen::Vector3d& p : in.points)
+        dev = std::max(dev, std::abs(signed_distance(sel.candidates[j].surface, project(sel.candidates[i].surface, p))));
+      if (dev < sigma) return false;
+    }
+    return true;
+  };
+  for (std::size_t i = 1; i < sel.candidates.size(); ++i)
+    if (sel.scores[i] < sel.scores[best] && resolvable(i)) best = i;  // strict: ties keep the lower order
   sel.best = sel.candidates[best];
   if (in.points.size() != total) {
     if (options.method == FitMethod::kGeometric) {

@@ -71,6 +71,12 @@ std::vector<Eigen::Vector3d> oriented_normals(const PointCloud& cloud, const Nei
   return n;
 }
 
+std::string too_partial(double inferred, double allowed) {
+  return "the scan covers too little of the part: " + std::to_string(std::lround(100 * inferred)) +
+         "% of a closed solid's area would be inferred (at most " + std::to_string(std::lround(100 * allowed)) +
+         "% allowed)";
+}
+
 bool usable(const SolidResult& s) { return !s.shape.is_null() && s.closed && s.valid; }
 
 double inferred_fraction(const SolidResult& s) {
@@ -193,9 +199,16 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
     // Points per unit area for Poisson-like sampling at the measured median spacing.
     sopt.density = std::log(2.0) / (3.14159265358979 * r.stats.spacing * r.stats.spacing);
     r.solid = build_solid(sf, sopt);
+    if (usable(r.solid) && inferred_fraction(r.solid) > opt.max_inferred_area) {
+      r.solid.note = too_partial(inferred_fraction(r.solid), opt.max_inferred_area);
+      r.solid.shape = Shape();
+    }
     // A solid that leaves seen faces out explains the scan badly: what the scan did not see may
-    // close it better, with planes bounding the points in the part's frame.
-    if (!usable(r.solid) || r.solid.explained < 0.95) {
+    // close it better, with planes bounding the points in the part's frame. Not for a single
+    // range image, which shows one side of the part: its back is not there to infer.
+    if (cloud.grid && !usable(r.solid) && r.solid.note.empty())
+      r.solid.note = "a single range image shows one side of the part: no closed solid is supported";
+    if (!cloud.grid && (!usable(r.solid) || r.solid.explained < 0.95)) {
       std::vector<std::size_t> sizes;
       for (int f : known) sizes.push_back(seg.faces[f].points.size());
       closing = closing_planes(r.snap.surfaces, sizes, cloud.positions, r.stats.bbox.diagonal());
@@ -209,10 +222,7 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
       if (better && inferred <= opt.max_inferred_area) {
         r.solid = std::move(retry);
       } else {
-        if (better)
-          r.solid.note = "the scan covers too little of the part: " + std::to_string(std::lround(100 * inferred)) +
-                         "% of a closed solid's area would be inferred (at most " +
-                         std::to_string(std::lround(100 * opt.max_inferred_area)) + "% allowed)";
+        if (better) r.solid.note = too_partial(inferred, opt.max_inferred_area);
         closing.clear();
       }
     }

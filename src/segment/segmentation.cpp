@@ -257,7 +257,8 @@ class Segmenter {
 
   // Fragments of one small curved face, each fitted on too few points to recognise the others
   // (a fillet cut into pieces with different radii): adjacent faces that meet smoothly and
-  // whose union one surface of any kind explains become one face. Smallest pairs first.
+  // (their fitted normals agree across the boundary) and whose union one surface explains
+  // become one face. Smallest pairs first.
   void merge_fragments() {
     const std::size_t small = std::max<std::size_t>(min_face_, pts_.size() / 50);
     for (bool merged = true; merged;) {
@@ -266,13 +267,14 @@ class Segmenter {
       std::map<std::pair<int, int>, std::pair<int, double>> cross;
       for (std::size_t i = 0; i < pts_.size(); ++i) {
         const int a = label_[i];
-        if (a < 0) continue;
+        if (a < 0 || !faces_[a].surface) continue;
         for (PointId q : graph_.of(i)) {
           const int b = label_[q];
-          if (b <= a) continue;
+          if (b <= a || !faces_[b].surface) continue;
+          // The fitted surfaces' normals, not the points' (blurred across any edge).
           auto& c = cross[{a, b}];
           ++c.first;
-          c.second += std::abs(normals_[i].dot(normals_[q]));
+          c.second += std::abs(surface_normal(*faces_[a].surface, pts_[i]).dot(surface_normal(*faces_[b].surface, pts_[q])));
         }
       }
       std::vector<std::pair<std::size_t, std::pair<int, int>>> pairs;

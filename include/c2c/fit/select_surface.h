@@ -4,7 +4,8 @@
 //   score_k = RSS_k / sigma^2 + p_k ln N,   sigma = the given noise, or else the smallest
 //   RSS_k / (N - p_k) over the kinds (floored at 1e-9 of the points' extent)
 // A plane explained to within the noise is never upgraded to a large-radius cylinder: the
-// cylinder must lower RSS / sigma^2 by more than 2 ln N.
+// cylinder must lower RSS / sigma^2 by more than 2 ln N; and a kind whose surface stays within
+// sigma of a lower kind's over all the points cannot win at all (curvature the noise hides).
 #pragma once
 
 #include <optional>
