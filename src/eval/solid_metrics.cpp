@@ -31,6 +31,10 @@ SolidMetrics compare_solids(const Shape& model, const Shape& result, std::size_t
   m.model_faces = model_faces;
   m.face_ratio = model_faces > 0 ? double(result_faces) / model_faces : 0;
   m.volume_error = ms.volume > 0 && rs.volume > 0 ? std::abs(rs.volume - ms.volume) / ms.volume : 1;
+  if (rs.faces == 0 || !(rs.area > 0)) {  // nothing to sample: as far as can be
+    m.distance = {1, 1, 1};
+    return m;
+  }
   const auto sa = synth::sample_model(model, {.points = samples, .seed = 11});
   const auto sb = synth::sample_model(result, {.points = samples, .seed = 12});
   m.distance = two_sided_distance(sa.cloud.positions, sb.cloud.positions, sa.truth.diagonal,

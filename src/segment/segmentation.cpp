@@ -290,7 +290,10 @@ class Segmenter {
         if (fa.points.empty() || fb.points.empty()) continue;
         std::vector<PointId> both = fa.points;
         both.insert(both.end(), fb.points.begin(), fb.points.end());
-        const auto sel = select(both);
+        // A large face's kind is settled: a fragment joins it as that kind (a sliver of a
+        // tangent sphere turns no cylinder into a torus); fragments among themselves may be any.
+        const SegmentFace& larger = fa.points.size() >= fb.points.size() ? fa : fb;
+        const auto sel = larger.points.size() > small ? larger.surface : select(both);
         if (!sel) continue;
         const auto s = refine(*sel, both);
         if (!s) continue;
