@@ -48,3 +48,6 @@ c2c_test(segment_test
 c2c_test(snap_test
   SOURCES snap/snap_test.cpp
   LIBS c2c::snap c2c::synth)
+c2c_test(pipeline_test
+  SOURCES pipeline/convert_test.cpp
+  LIBS c2c::pipeline c2c::synth c2c::eval)

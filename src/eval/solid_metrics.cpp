@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "c2c/brep/face_analysis.h"
+#include "c2c/core/error.h"
 #include "c2c/synth/sample_model.h"
 
 namespace c2c::eval {
@@ -36,9 +37,13 @@ SolidMetrics compare_solids(const Shape& model, const Shape& result, std::size_t
     return m;
   }
   const auto sa = synth::sample_model(model, {.points = samples, .seed = 11});
-  const auto sb = synth::sample_model(result, {.points = samples, .seed = 12});
-  m.distance = two_sided_distance(sa.cloud.positions, sb.cloud.positions, sa.truth.diagonal,
-                                  sa.cloud.normals, sb.cloud.normals);
+  try {
+    const auto sb = synth::sample_model(result, {.points = samples, .seed = 12});
+    m.distance = two_sided_distance(sa.cloud.positions, sb.cloud.positions, sa.truth.diagonal,
+                                    sa.cloud.normals, sb.cloud.normals);
+  } catch (const Error&) {
+    m.distance = {1, 1, 1};  // a result OCCT cannot even sample (degenerate faces) is as far as can be
+  }
   return m;
 }
 

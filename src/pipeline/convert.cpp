@@ -226,6 +226,13 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
         closing.clear();
       }
     }
+    // A closed solid that most of the scan's surface points are not on is the wrong model.
+    if (usable(r.solid) && r.solid.explained < opt.min_explained) {
+      r.solid.note = "no closed solid explains the scan: the best one has only " +
+                     std::to_string(std::lround(100 * r.solid.explained)) + "% of the points on its faces";
+      r.solid.shape = Shape();
+      closing.clear();
+    }
     r.timings.emplace_back("solid", clock.lap());
   }
   if (usable(r.solid)) {

@@ -26,6 +26,8 @@ struct ConvertOptions {
   // A solid closed by faces the scan did not see is kept while those cover at most this much
   // of its area; beyond, the scan is too partial and the result is open faces.
   double max_inferred_area = 0.45;
+  // ... and while at least this fraction of the faces' points lie on its boundary.
+  double min_explained = 0.8;
 };
 
 struct ConvertResult {
