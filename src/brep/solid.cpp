@@ -1,6 +1,8 @@
 #include "c2c/brep/solid.h"
 
 #include <BOPAlgo_MakerVolume.hxx>
+#include <Message_ProgressIndicator.hxx>
+#include <Message_ProgressScope.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepCheck_Analyzer.hxx>
@@ -26,6 +28,7 @@
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -118,6 +121,21 @@ Vec3 normal_at_edge(const TopoDS_Edge& e, const TopoDS_Face& face) {
   return {n.X(), n.Y(), n.Z()};
 }
 
+// Lets the boolean give up past a time limit (0: none).
+class Deadline : public Message_ProgressIndicator {
+ public:
+  explicit Deadline(double seconds)
+      : end_(std::chrono::steady_clock::now() +
+             std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds))),
+        limited_(seconds > 0) {}
+  Standard_Boolean UserBreak() override { return limited_ && std::chrono::steady_clock::now() > end_; }
+  void Show(const Message_ProgressScope&, const Standard_Boolean) override {}
+
+ private:
+  std::chrono::steady_clock::time_point end_;
+  bool limited_;
+};
+
 struct Occurrence {
   int cell;
   TopoDS_Face face;  // oriented as in the cell's shell: its normal points out of the cell
@@ -186,9 +204,11 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
     mv.SetIntersect(true);
     mv.SetAvoidInternalShapes(true);  // dangling pieces inside a cell bound nothing
     if (fuzzy > 0) mv.SetFuzzyValue(fuzzy);
-    mv.Perform();
+    const Handle(Deadline) deadline = new Deadline(opt.time_limit_s);
+    mv.Perform(deadline->Start());
     if (mv.HasErrors()) {
-      out.note = "the boolean arrangement of the extended surfaces failed";
+      out.note = deadline->UserBreak() ? "the boolean arrangement ran out of time"
+                                       : "the boolean arrangement of the extended surfaces failed";
       return out;
     }
     // 2. Cells and their faces ("pieces"), each piece on one input surface.

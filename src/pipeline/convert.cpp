@@ -172,17 +172,39 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
   so.noise = std::max(r.stats.noise, 1e-6 * r.stats.bbox.diagonal());
   for (auto [a, b] : face_adjacency(graph, seg.labels))
     if (local[a] >= 0 && local[b] >= 0) so.adjacent.emplace_back(local[a], local[b]);
-  if (opt.snap) {
+  // Stages after segmentation share what is left of the time limit (else their own defaults).
+  const auto started = std::chrono::steady_clock::now();
+  double spent = 0;
+  for (const auto& [stage, s] : r.timings) spent += s;
+  auto remaining = [&](double fallback) {
+    if (opt.segment.time_limit_s <= 0) return fallback;
+    const double now = spent + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return std::max(0.1, opt.segment.time_limit_s - now);
+  };
+  // A scan that engineering surfaces mostly do not explain (foliage, a random walk) is no part.
+  std::size_t assigned = 0;
+  for (int l : seg.labels) assigned += l >= 0;
+  const double explained = static_cast<double>(assigned) / std::max<std::size_t>(1, seg.labels.size());
+  const bool part = explained >= 0.5;
+  so.time_limit_s = remaining(so.time_limit_s);
+  if (opt.snap && part) {
     r.snap = snap_relations(snap_in, so);
   } else {
-    for (const SnapFace& f : snap_in) r.snap.surfaces.push_back(f.surface);
+    for (std::size_t k = 0; k < snap_in.size(); ++k) {
+      r.snap.surfaces.push_back(snap_in[k].surface);
+      r.snap.rms_before.push_back(seg.faces[known[k]].rms);
+      r.snap.rms_after.push_back(seg.faces[known[k]].rms);
+    }
   }
   r.timings.emplace_back("snapping", clock.lap());
 
   r.face_area.assign(seg.faces.size(), 0);
   r.face_inferred.assign(seg.faces.size(), false);
   std::vector<Plane> closing;
-  if (opt.solid && !known.empty()) {
+  if (opt.solid && !known.empty() && !part)
+    r.solid.note = "only " + std::to_string(std::lround(100 * explained)) +
+                   "% of the points lie on engineering surfaces: no solid is attempted";
+  if (opt.solid && !known.empty() && part) {
     // Each point's normal, made consistent over its face: the face's majority sense along the
     // fitted surface's normal, applied to the exact surface normal (robust to local flips).
     std::vector<SolidFace> sf;
@@ -196,6 +218,7 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
       sf.push_back(std::move(s));
     }
     SolidOptions sopt;
+    sopt.time_limit_s = remaining(sopt.time_limit_s);
     // Points per unit area for Poisson-like sampling at the measured median spacing.
     sopt.density = std::log(2.0) / (3.14159265358979 * r.stats.spacing * r.stats.spacing);
     r.solid = build_solid(sf, sopt);

@@ -1,6 +1,7 @@
 #include "c2c/snap/snap.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -135,7 +136,7 @@ class Problem {
       if (c.relation >= 0)
         for (int i : c.faces) free[i] = true;
     converged = false;
-    for (int it = 0; it < 30; ++it) {
+    for (int it = 0; it < 15; ++it) {
       Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
       VectorXd grad = VectorXd::Zero(n);
       for (std::size_t i = 0; i < f.size(); ++i) {
@@ -451,7 +452,14 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
   // Solve; while a face's residual grows past its bound, drop that face's weakest relation.
   std::vector<bool> active(rel.size(), true);
   VectorXd x = x0;
+  const auto start = std::chrono::steady_clock::now();
   for (;;) {
+    if (opt.time_limit_s > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > opt.time_limit_s) {
+      x = x0;  // out of time: the fits stay as they were, no relation is claimed
+      std::fill(active.begin(), active.end(), false);
+      break;
+    }
     std::vector<Constraint> now = base;
     for (const Constraint& c : cons)
       if (active[c.relation]) now.push_back(c);

@@ -57,7 +57,9 @@ TEST_P(ExactSolid, ClosedValidWithTheModelsVolume) {
   for (const SolidResultFace& f : r.faces) {
     EXPECT_GE(f.source, 0);
     // Every face has points, but CAD slivers (the cone pocket's 1-micron tip disk) too few.
-    if (f.area > 1e-5 * in.truth.area) EXPECT_FALSE(f.inferred) << "face on input " << f.source << ", area " << f.area;
+    if (f.area > 1e-5 * in.truth.area) {
+      EXPECT_FALSE(f.inferred) << "face on input " << f.source << ", area " << f.area;
+    }
   }
   for (const SolidEdge& e : r.edges) EXPECT_NE(e.kind, EdgeKind::kApproximate);
 }

@@ -2,6 +2,8 @@
 // inferred faces from a turntable, open faces with approximate edges from one range image.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "c2c/eval/solid_metrics.h"
 #include "c2c/pipeline/convert.h"
 #include "c2c/synth/model_library.h"
@@ -56,6 +58,25 @@ TEST(Convert, SingleViewGivesOpenFacesWithApproximateEdges) {
   const report::ConversionReport rep = conversion_report(r);
   EXPECT_FALSE(rep.solid.closed);
   EXPECT_FALSE(rep.solid.note.empty());
+}
+
+// A random walk has no surfaces: a few chance planes at most, no snapping, no solid attempted,
+// and the report says why (no run-away on fractal input).
+TEST(Convert, RandomWalkIsNoPart) {
+  PointCloud c;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> step(0, 1);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 20000; ++i) c.positions.push_back(p += Eigen::Vector3d(step(rng), step(rng), step(rng)));
+  ConvertOptions opt;
+  opt.segment.time_limit_s = 10;
+  const ConvertResult r = convert_scan(c, opt);
+  EXPECT_TRUE(r.snap.relations.empty());
+  EXPECT_TRUE(r.solid.shape.is_null());
+  EXPECT_NE(r.note.find("engineering surfaces"), std::string::npos) << r.note;
+  std::size_t assigned = 0;
+  for (int l : r.segmentation.labels) assigned += l >= 0;
+  EXPECT_LT(assigned, c.size() / 2);
 }
 
 // Same input, same output.

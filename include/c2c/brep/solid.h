@@ -27,6 +27,7 @@ struct SolidOptions {
   double density = 0;        // scan points per unit area (required)
   double margin = 0;         // extension of each surface beyond its points; default 15% of the diagonal
   bool span_box = false;     // extend every surface over the scan's whole bounding box too
+  double time_limit_s = 60;  // the boolean gives up past it (0: none)
   std::size_t max_points_per_face = 1500;  // evidence is gathered on an even subsample
   double min_support = 0.2;  // a face piece with fewer points than this fraction of its expected count is unsupported
 };

@@ -46,6 +46,8 @@ struct SnapOptions {
   double growth_sigmas = 0.5;
   std::size_t max_points_per_face = 800;  // the fit uses an even subsample
   std::vector<std::pair<int, int>> adjacent;  // face pairs that touch: tangency is only sought there
+  // Past this many seconds of re-fitting, no relation is snapped and the fits stay as they were.
+  double time_limit_s = 20;
 };
 
 struct SnapResult {
