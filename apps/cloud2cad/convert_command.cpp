@@ -172,7 +172,8 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   cmd->add_flag("--no-snap", a->no_snap, "Keep the fitted surfaces as they are (no relation snapping)");
   cmd->add_flag("--no-solid", a->no_solid, "Write trimmed faces only (no closed solid)");
   cmd->add_flag("--reestimate-normals", a->reestimate_normals, "Ignore normals the scan carries");
-  cmd->add_option("--time-limit", a->time_limit, "Stop segmenting after this many seconds (0: none)");
+  cmd->add_option("--time-limit", a->time_limit,
+                  "Seconds for segmentation; snapping and the solid get what is left (0: no limit)");
   cmd->add_flag("-f,--force", a->force, "Overwrite the output files if they exist");
   cmd->add_option("--unit", a->unit, "Length unit of the scan's coordinates (MM, M, INCH, ...)")
       ->default_val("MM");
