@@ -8,6 +8,7 @@
 
 #include "c2c/brep/faceted.h"
 #include "c2c/core/error.h"
+#include "c2c/core/stopwatch.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/io/atomic_file.h"
 #include "c2c/io/write_ply.h"
@@ -30,19 +31,6 @@ struct ConvertArgs {
   bool no_solid = false;
   double time_limit = 0;
   std::string unit = "MM";
-};
-
-class Stopwatch {
- public:
-  double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return s;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
 void run_faceted(const Globals& g, const ConvertArgs& a, PointCloud cloud, const ProgressFn& progress) {

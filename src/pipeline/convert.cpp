@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "c2c/brep/patches.h"
+#include "c2c/core/stopwatch.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/neigh/normals.h"
@@ -14,19 +15,6 @@
 namespace c2c {
 
 namespace {
-
-class Stopwatch {
- public:
-  double lap() {
-    const auto now = std::chrono::steady_clock::now();
-    const double s = std::chrono::duration<double>(now - last_).count();
-    last_ = now;
-    return s;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 
 // Face pairs that share graph edges, with at least a few of them (boundary points whose
 // neighbours belong to the other face).
@@ -93,34 +81,34 @@ double inferred_fraction(const SolidResult& s) {
 // the other planes and axes, and their cross product), where no fitted plane already bounds.
 std::vector<Plane> closing_planes(const std::vector<Surface>& surfaces, const std::vector<std::size_t>& sizes,
                                   const std::vector<Eigen::Vector3d>& points, double diagonal) {
-  std::vector<std::pair<double, Eigen::Vector3d>> dirs;  // (points, direction); planes first
-  for (int pass = 0; pass < 2; ++pass)
-    for (std::size_t i = 0; i < surfaces.size(); ++i) {
-      const auto* p = std::get_if<Plane>(&surfaces[i]);
-      const auto* c = std::get_if<Cylinder>(&surfaces[i]);
-      if (pass == 0 && p) dirs.push_back({double(sizes[i]), p->normal});
-      if (pass == 1 && c) dirs.push_back({double(sizes[i]), c->axis_dir});
-    }
-  if (dirs.empty()) return {};
-  // The largest plane's normal (a cylinder's axis when there is no plane).
-  Eigen::Vector3d d1 = dirs.front().second;
-  double most = -1;
-  const bool planes = std::any_of(surfaces.begin(), surfaces.end(), [](const Surface& s) { return std::holds_alternative<Plane>(s); });
+  // Plane normals and cylinder axes; the first direction is the largest plane's normal (the
+  // largest cylinder's axis when there is no plane).
+  std::vector<Eigen::Vector3d> dirs;
+  std::size_t most_plane = 0, most_cylinder = 0;
+  Eigen::Vector3d plane_dir = Eigen::Vector3d::Zero(), cylinder_dir = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < surfaces.size(); ++i)
-    if ((std::holds_alternative<Plane>(surfaces[i]) || (!planes && std::holds_alternative<Cylinder>(surfaces[i]))) &&
-        double(sizes[i]) > most) {
-      most = double(sizes[i]);
-      d1 = std::holds_alternative<Plane>(surfaces[i]) ? std::get<Plane>(surfaces[i]).normal : std::get<Cylinder>(surfaces[i]).axis_dir;
+    if (const auto* p = std::get_if<Plane>(&surfaces[i])) {
+      dirs.push_back(p->normal);
+      if (sizes[i] > most_plane) most_plane = sizes[i], plane_dir = p->normal;
+    } else if (const auto* c = std::get_if<Cylinder>(&surfaces[i])) {
+      dirs.push_back(c->axis_dir);
+      if (sizes[i] > most_cylinder) most_cylinder = sizes[i], cylinder_dir = c->axis_dir;
     }
+  const Eigen::Vector3d d1 = plane_dir.isZero() ? cylinder_dir : plane_dir;
+  if (d1.isZero()) return {};
+  const double near_square = std::sin(5 * 3.14159265358979 / 180);
   Eigen::Vector3d d2, d3;
   orthonormal_frame(d1, d2, d3);
-  double best = 1;
-  for (const auto& [w, d] : dirs)
-    if (std::abs(d.dot(d1)) < best && std::abs(d.dot(d1)) < std::sin(5 * 3.14159265358979 / 180)) {
+  double best = near_square;
+  for (const Eigen::Vector3d& d : dirs)
+    if (std::abs(d.dot(d1)) < best) {
       best = std::abs(d.dot(d1));
       d2 = (d - d.dot(d1) * d1).normalized();
     }
   d3 = d1.cross(d2);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : points) c += p;
+  c /= static_cast<double>(points.size());
   std::vector<Plane> out;
   for (const Eigen::Vector3d& axis : {d1, d2, d3})
     for (double sense : {1.0, -1.0}) {
@@ -132,11 +120,7 @@ std::vector<Plane> closing_planes(const std::vector<Surface>& surfaces, const st
         if (const auto* p = std::get_if<Plane>(&s))
           bounded = bounded || (std::abs(p->normal.dot(n)) > std::cos(5 * 3.14159265358979 / 180) &&
                                 std::abs(n.dot(p->point) - far) < 0.02 * diagonal);
-      if (bounded) continue;
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (const auto& p : points) c += p;
-      c /= static_cast<double>(points.size());
-      out.push_back({c + (far - n.dot(c)) * n, n});
+      if (!bounded) out.push_back({c + (far - n.dot(c)) * n, n});
     }
   return out;
 }

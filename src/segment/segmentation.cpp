@@ -223,6 +223,25 @@ class Segmenter {
     return face;
   }
 
+  // Faces a and b become face a when one surface, refined from `start` over both, accepts 95%
+  // of their points.
+  bool merge_if_explained(int a, int b, const Surface& start) {
+    SegmentFace& fa = faces_[a];
+    SegmentFace& fb = faces_[b];
+    std::vector<PointId> both = fa.points;
+    both.insert(both.end(), fb.points.begin(), fb.points.end());
+    const auto s = refine(start, both);
+    if (!s) return false;
+    std::size_t ok = 0;
+    for (PointId i : both) ok += accepts(*s, i);
+    if (ok < both.size() * 95 / 100) return false;
+    fa.surface = s;
+    fa.points = std::move(both);
+    fb.points.clear();
+    for (PointId i : fa.points) label_[i] = a;
+    return true;
+  }
+
   // Faces of one kind that one surface explains (adjacent or not) become one face.
   void merge_faces() {
     bool merged = true;
@@ -239,18 +258,7 @@ class Segmenter {
           const std::vector<Vec3> sample = subset(fb.points, false);
           for (const Vec3& p : sample) near += std::abs(signed_distance(*fa.surface, p)) <= eps_;
           if (near < sample.size() * 8 / 10) continue;
-          std::vector<PointId> both = fa.points;
-          both.insert(both.end(), fb.points.begin(), fb.points.end());
-          const auto s = refine(*fa.surface, both);
-          if (!s) continue;
-          std::size_t ok = 0;
-          for (PointId i : both) ok += accepts(*s, i);
-          if (ok < both.size() * 95 / 100) continue;
-          fa.surface = s;
-          fa.points = std::move(both);
-          fb.points.clear();
-          for (PointId i : fa.points) label_[i] = static_cast<int>(a);
-          merged = true;
+          merged = merge_if_explained(static_cast<int>(a), static_cast<int>(b), *fa.surface);
         }
     }
   }
@@ -288,24 +296,19 @@ class Segmenter {
         SegmentFace& fa = faces_[ab.first];
         SegmentFace& fb = faces_[ab.second];
         if (fa.points.empty() || fb.points.empty()) continue;
-        std::vector<PointId> both = fa.points;
-        both.insert(both.end(), fb.points.begin(), fb.points.end());
         // A large face's kind is settled: a fragment joins it as that kind (a sliver of a
         // tangent sphere turns no cylinder into a torus); fragments among themselves may be any.
         const SegmentFace& larger = fa.points.size() >= fb.points.size() ? fa : fb;
-        const auto sel = larger.points.size() > small ? larger.surface : select(both);
-        if (!sel) continue;
-        const auto s = refine(*sel, both);
-        if (!s) continue;
-        std::size_t ok = 0;
-        for (PointId i : both) ok += accepts(*s, i);
-        if (ok < both.size() * 95 / 100) continue;
-        fa.surface = s;
-        fa.points = std::move(both);
-        fb.points.clear();
-        for (PointId i : fa.points) label_[i] = ab.first;
-        merged = true;
-        break;
+        std::optional<Surface> start = larger.surface;
+        if (larger.points.size() <= small) {
+          std::vector<PointId> both = fa.points;
+          both.insert(both.end(), fb.points.begin(), fb.points.end());
+          start = select(both);
+        }
+        if (start && merge_if_explained(ab.first, ab.second, *start)) {
+          merged = true;
+          break;
+        }
       }
     }
   }

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <numeric>
 
@@ -219,6 +220,18 @@ struct UnionFind {
     return x;
   }
   void join(int a, int b) { p[find(a)] = find(b); }
+  // Per member: its class's member with the most points (among those `eligible`), or -1.
+  template <class Size, class Eligible>
+  std::vector<int> largest(const Size& size_of, const Eligible& eligible) {
+    std::vector<int> best(p.size(), -1), out(p.size(), -1);
+    for (int i = 0; i < static_cast<int>(p.size()); ++i) {
+      if (!eligible(i)) continue;
+      const int c = find(i);
+      if (best[c] < 0 || size_of(i) > size_of(best[c])) best[c] = i;
+    }
+    for (int i = 0; i < static_cast<int>(p.size()); ++i) out[i] = best[find(i)];
+    return out;
+  }
 };
 
 }  // namespace
@@ -312,13 +325,8 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
   for (int a = 0; a < nf; ++a)
     for (int b = a + 1; b < nf; ++b)
       if (has_dir(a) && has_dir(b) && pb.dir(x0, a).cross(pb.dir(x0, b)).norm() < sin_tol) par.join(a, b);
-  std::vector<int> root(nf, -1);
-  for (int i = 0; i < nf; ++i)
-    if (has_dir(i)) {
-      const int c = par.find(i);
-      if (root[c] < 0 || size_of(i) > size_of(root[c])) root[c] = i;
-    }
-  auto class_root = [&](int i) { return root[par.find(i)]; };
+  const std::vector<int> root = par.largest(size_of, has_dir);
+  auto class_root = [&](int i) { return root[i]; };
   for (int i = 0; i < nf; ++i)
     if (has_dir(i) && class_root(i) != i) add(RelationKind::kParallel, class_root(i), i, parallel_g(class_root(i), i));
   std::vector<int> roots;
@@ -341,18 +349,18 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
           std::abs(pb.offset(x0, a) - pb.offset(x0, b)) < dtol)
         grp.join(a, b);
       if (axial(a) && axial(b)) {
-        double rmin = 1e300;
-        for (int i : {a, b}) rmin = std::min(rmin, is(i, SurfaceKind::kCone) ? 1e300 : pb.scalar(x0, i, 6));
-        if (axis_line_distance(a, b) < dtol + 0.05 * std::min(rmin, 1e300)) grp.join(a, b);
+        // Slack of 5% of the smaller radius among them (a cone's parameter 6 is an angle).
+        double rmin = std::numeric_limits<double>::infinity();
+        for (int i : {a, b})
+          if (!is(i, SurfaceKind::kCone)) rmin = std::min(rmin, pb.scalar(x0, i, 6));
+        const double slack = std::isfinite(rmin) ? 0.05 * rmin : 0;
+        if (axis_line_distance(a, b) < dtol + slack) grp.join(a, b);
       }
     }
-  std::vector<int> groot(nf, -1);
+  const auto any = [](int) { return true; };
+  const std::vector<int> groot = grp.largest(size_of, any);
   for (int i = 0; i < nf; ++i) {
-    const int c = grp.find(i);
-    if (groot[c] < 0 || size_of(i) > size_of(groot[c])) groot[c] = i;
-  }
-  for (int i = 0; i < nf; ++i) {
-    const int r = groot[grp.find(i)];
+    const int r = groot[i];
     if (r == i) continue;
     if (is(i, SurfaceKind::kPlane))
       add(RelationKind::kCoplanar, r, i, [&pb, r, i](const VectorXd& x) {
@@ -371,13 +379,9 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
       if (is(a, SurfaceKind::kSphere) && is(b, SurfaceKind::kSphere) && (pb.pos(x0, a) - pb.pos(x0, b)).norm() < dtol)
         add(RelationKind::kConcentric, a, b, [&pb, a, b](const VectorXd& x) -> VectorXd { return pb.pos(x, a) - pb.pos(x, b); });
     }
-  std::vector<int> eroot(nf, -1);
+  const std::vector<int> eroot = eq.largest(size_of, any);
   for (int i = 0; i < nf; ++i) {
-    const int c = eq.find(i);
-    if (eroot[c] < 0 || size_of(i) > size_of(eroot[c])) eroot[c] = i;
-  }
-  for (int i = 0; i < nf; ++i) {
-    const int r = eroot[eq.find(i)];
+    const int r = eroot[i];
     if (r != i && is(i, SurfaceKind::kCylinder))
       add(RelationKind::kEqualRadius, r, i, [&pb, r, i](const VectorXd& x) {
         return VectorXd::Constant(1, pb.scalar(x, i, 6) - pb.scalar(x, r, 6));
