@@ -20,7 +20,7 @@ set(C2C_OCCT_LIBS TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKPrim TKBO T
 
 c2c_module(brep
   SOURCES brep/shape.cpp brep/faceted.cpp brep/face_analysis.cpp brep/patches.cpp
-          brep/occt_geometry.cpp brep/solid.cpp
+          brep/occt_geometry.cpp brep/solid.cpp brep/tessellation.cpp
   PUBLIC_DEPS c2c::core c2c::fit
   PRIVATE_DEPS ${C2C_OCCT_LIBS})
 target_include_directories(c2c_brep SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})
@@ -47,9 +47,12 @@ c2c_module(eval
   PUBLIC_DEPS c2c::fit c2c::brep
   PRIVATE_DEPS c2c::neigh c2c::synth)
 
+include(${PROJECT_SOURCE_DIR}/cmake/report_viewer.cmake)
 c2c_module(report
-  SOURCES report/surface_json.cpp report/conversion_report.cpp
-  PUBLIC_DEPS c2c::fit nlohmann_json::nlohmann_json)
+  SOURCES report/surface_json.cpp report/conversion_report.cpp report/scan_hints.cpp
+          report/html_report.cpp ${C2C_REPORT_TEMPLATE_SOURCE}
+  PUBLIC_DEPS c2c::fit c2c::brep nlohmann_json::nlohmann_json)
+target_include_directories(c2c_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/report)
 
 c2c_module(segment
   SOURCES segment/segmentation.cpp

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -39,5 +40,13 @@ void verbose(const Globals& g, const std::string& message);  // shown with --ver
 // inputs (whatever force says).
 void check_output(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,
                   bool force);
+
+// Text inputs beside the scan: the integer in `column` (0-based) of every non-empty, non-#
+// line (labels, ground truth), and a JSON document. Errors name the file and line.
+std::vector<int> read_int_column(const std::filesystem::path& p, int column);
+nlohmann::json read_json(const std::filesystem::path& p);
+
+// Writes `text` to `path` through a temporary file (no partial file on failure).
+void write_text(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace c2c::cli

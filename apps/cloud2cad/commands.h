@@ -12,5 +12,6 @@ void add_convert_command(CLI::App& app, const Globals& g);
 void add_fit_command(CLI::App& app, const Globals& g);
 void add_synth_command(CLI::App& app, const Globals& g);
 void add_eval_command(CLI::App& app, const Globals& g);
+void add_report_command(CLI::App& app, const Globals& g);
 
 }  // namespace c2c::cli

@@ -1,4 +1,5 @@
-// cloud2cad convert SCAN -o OUT.step [--labels L.txt] [--report R.json] [--segments-ply S.ply]:
+// cloud2cad convert SCAN -o OUT.step [--labels L.txt] [--report R.json] [--segments-ply S.ply]
+// [--html R.html]:
 // the primitive pipeline (pipeline/convert.h: segmentation, snapping, a closed solid or trimmed
 // faces), or with --faceted the seed's first milestone: the scan's triangles (or a triangulated
 // range grid) as planar faces, a solid when the mesh is closed.
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "c2c/brep/faceted.h"
+#include "c2c/brep/tessellation.h"
 #include "c2c/core/error.h"
 #include "c2c/core/stopwatch.h"
 #include "c2c/export/write_shape.h"
@@ -15,6 +17,8 @@
 #include "c2c/neigh/grid_mesh.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/pipeline/convert.h"
+#include "c2c/report/html_report.h"
+#include "c2c/report/scan_hints.h"
 #include "commands.h"
 
 namespace c2c::cli {
@@ -23,7 +27,7 @@ namespace {
 
 struct ConvertArgs {
   ScanInput input;
-  std::filesystem::path output, labels, report, segments_ply;
+  std::filesystem::path output, labels, report, segments_ply, html;
   bool faceted = false;
   bool force = false;
   bool reestimate_normals = false;
@@ -111,11 +115,19 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
     s.attributes["residual"] = seg.residuals;
     io::write_ply(a.segments_ply, s);
   }
-  const report::ConversionReport rep = conversion_report(r);
-  if (!a.report.empty()) {
-    io::AtomicFile out(a.report);
-    out.stream() << report::report_json(rep).dump(2) << '\n';
-    out.commit();
+  report::ConversionReport rep = conversion_report(r);
+  auto absolute = [](const std::filesystem::path& p) { return p.empty() ? std::string() : std::filesystem::absolute(p).string(); };
+  rep.files = {absolute(a.input.path), absolute(a.output), absolute(a.labels), a.unit};
+  if (!a.report.empty() || !a.html.empty()) {
+    const ShapeMesh mesh = tessellate(r.model);
+    rep.rescan = report::scan_hints(cloud.positions, seg.labels, seg.residuals, rep, mesh, r.model_face_ids);
+    const nlohmann::json json = report::report_json(rep);
+    if (!a.report.empty()) write_text(a.report, json.dump(2) + "\n");
+    if (!a.html.empty()) {
+      const report::HtmlScene scene{a.input.path.filename().string(), a.unit, cloud.positions, seg.labels,
+                                    seg.residuals, &mesh, r.model_face_ids};
+      write_text(a.html, report::html_report(json, scene));
+    }
   }
   std::size_t assigned = 0;
   for (int l : seg.labels) assigned += l >= 0;
@@ -130,15 +142,16 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
 
 void run_convert(const Globals& g, const ConvertArgs& a) {
   cad_format_from_extension(a.output);  // reject a bad extension before any work
-  for (const auto& out : {a.output, a.labels, a.report, a.segments_ply})
+  for (const auto& out : {a.output, a.labels, a.report, a.segments_ply, a.html})
     if (!out.empty()) check_output(out, {a.input.path}, a.force);
   Stopwatch clock;
   PointCloud cloud = a.input.read(g);
   const double read_s = clock.lap();
   const ProgressFn progress = progress_bar(g);
   if (a.faceted) {
-    if (!a.labels.empty() || !a.report.empty() || !a.segments_ply.empty())
-      throw Error(ErrorCode::kUsage, "--labels, --report and --segments-ply need the primitive pipeline (no --faceted)");
+    if (!a.labels.empty() || !a.report.empty() || !a.segments_ply.empty() || !a.html.empty())
+      throw Error(ErrorCode::kUsage,
+                  "--labels, --report, --segments-ply and --html need the primitive pipeline (no --faceted)");
     run_faceted(g, a, std::move(cloud), progress);
   } else {
     run_primitives(g, a, cloud, progress, read_s);
@@ -156,6 +169,7 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   cmd->add_option("--labels", a->labels, "Write the face id of every point (-1: unassigned)");
   cmd->add_option("--report", a->report, "Write report.json (faces, parameters, errors, timings)");
   cmd->add_option("--segments-ply", a->segments_ply, "Write the points with face id, residual and colour");
+  cmd->add_option("--html", a->html, "Write the HTML report: 3D view, face table, where to scan more");
   cmd->add_flag("--faceted", a->faceted, "Keep the scan's triangles as planar faces");
   cmd->add_flag("--no-snap", a->no_snap, "Keep the fitted surfaces as they are (no relation snapping)");
   cmd->add_flag("--no-solid", a->no_solid, "Write trimmed faces only (no closed solid)");

@@ -23,38 +23,6 @@ struct EvalArgs {
   bool json = false;
 };
 
-std::ifstream open_text(const std::filesystem::path& p) {
-  if (!std::filesystem::exists(p)) throw Error(ErrorCode::kFileNotFound, p.string() + ": no such file");
-  std::ifstream in(p);
-  if (!in) throw Error(ErrorCode::kIo, p.string() + ": cannot open");
-  return in;
-}
-
-// The integer in `column` (0-based) of every non-empty line.
-std::vector<int> read_column(const std::filesystem::path& p, int column) {
-  std::ifstream in = open_text(p);
-  std::vector<int> out;
-  std::string line;
-  for (std::int64_t n = 1; std::getline(in, line); ++n) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    long v = 0;
-    for (int c = 0; c <= column; ++c)
-      if (!(ss >> v)) throw_format_error(p, n, "expected an integer in column " + std::to_string(column + 1));
-    out.push_back(static_cast<int>(v));
-  }
-  return out;
-}
-
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in = open_text(p);
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCode::kFormat, p.string() + ": not valid JSON: " + e.what());
-  }
-}
-
 void run_eval(const Globals& g, const EvalArgs& a) {
   std::filesystem::path truth_json = a.truth_json;
   if (truth_json.empty()) {
@@ -63,11 +31,11 @@ void run_eval(const Globals& g, const EvalArgs& a) {
     truth_json = s;
   }
   eval::Labelled truth, pred;
-  truth.labels = read_column(a.truth, 1);  // "face group": the group column
+  truth.labels = read_int_column(a.truth, 1);  // "face group": the group column
   const nlohmann::json tj = read_json(truth_json);
   for (const auto& f : tj.at("faces")) truth.surfaces[f.at("group").get<int>()] = report::surface_from_json(f, truth_json.string());
   const double diagonal = tj.at("diagonal").get<double>();
-  pred.labels = read_column(a.labels, 0);
+  pred.labels = read_int_column(a.labels, 0);
   if (!a.report.empty()) {
     const nlohmann::json rj = read_json(a.report);
     for (const auto& f : rj.at("faces")) pred.surfaces[f.at("id").get<int>()] = report::surface_from_json(f, a.report.string());

@@ -340,6 +340,7 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
   rep.solid.repair = r.solid.repair;
   rep.solid.note = r.note;
   rep.timings = r.timings;
+  rep.model_faces = r.model_face_ids;
   return rep;
 }
 

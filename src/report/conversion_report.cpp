@@ -38,6 +38,18 @@ nlohmann::json report_json(const ConversionReport& r) {
   nlohmann::json edges = nlohmann::json::array();
   for (const ReportEdge& e : r.edges)
     edges.push_back({{"faces", {e.a, e.b}}, {"kind", e.kind}, {"length", e.length}});
+  nlohmann::json rescan = nlohmann::json::array();
+  for (const ScanHint& h : r.rescan)
+    rescan.push_back({{"kind", h.kind},
+                      {"face", h.face},
+                      {"center", vector_json(h.center)},
+                      {"radius", h.radius},
+                      {"points", h.points},
+                      {"note", h.note}});
+  const nlohmann::json files = {{"scan", r.files.scan},
+                                {"model", r.files.model},
+                                {"labels", r.files.labels},
+                                {"unit", r.files.unit}};
   return {{"points", r.points},
           {"spacing", r.spacing},
           {"noise", r.noise},
@@ -45,7 +57,10 @@ nlohmann::json report_json(const ConversionReport& r) {
           {"relations", relations},
           {"edges", edges},
           {"solid", solid},
-          {"timings", timings}};
+          {"timings", timings},
+          {"rescan", rescan},
+          {"files", files},
+          {"model_faces", r.model_faces}};
 }
 
 }  // namespace c2c::report

@@ -1,5 +1,6 @@
 // report.json of a conversion, in the contract of ARCHITECTURE.md: points, spacing, noise, faces
-// (id, type, params, points, rms, max_error, area, inferred), relations, edges, solid, timings.
+// (id, type, params, points, rms, max_error, area, inferred), relations, edges, solid, timings;
+// and beyond it: rescan (where more scanning would help), files, model_faces.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -42,6 +43,24 @@ struct ReportEdge {
   double length = 0;
 };
 
+// A place where more scanning would help: points no face explains well (high_residual), no
+// surface at all (unexplained), a face with far fewer points than its area needs (low_density),
+// or a face no point saw (inferred).
+struct ScanHint {
+  std::string kind;  // high_residual, unexplained, low_density, inferred
+  int face = -1;     // the face concerned, -1 for none
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0;
+  std::size_t points = 0;  // points concerned (0 for an inferred face)
+  std::string note;        // one line for a person
+};
+
+// Where the conversion's inputs and outputs are, so that `cloud2cad report` can rebuild views.
+struct ReportFiles {
+  std::string scan, model, labels;  // absolute paths; empty when not written
+  std::string unit = "MM";
+};
+
 struct ConversionReport {
   std::size_t points = 0;
   double spacing = 0;
@@ -51,6 +70,9 @@ struct ConversionReport {
   std::vector<ReportEdge> edges;
   SolidReport solid;
   std::vector<std::pair<std::string, double>> timings;  // seconds per stage, in order
+  std::vector<ScanHint> rescan;
+  ReportFiles files;
+  std::vector<int> model_faces;  // report face id of each model face, in the model's face order
 };
 
 nlohmann::json report_json(const ConversionReport& r);

@@ -1,0 +1,115 @@
+// The side panel: solid summary, the face table, rescan hints, relations and timings.
+import { KIND_COLOURS, css } from './colours.js';
+
+export function fmt(x, digits = 4) {
+  if (typeof x !== 'number') return String(x);
+  if (x === 0) return '0';
+  const a = Math.abs(x);
+  if (a >= 1e6 || a < 1e-3) return x.toExponential(digits - 1);
+  return String(Number(x.toPrecision(digits)));
+}
+
+function vec(v) {
+  return `[${v.map((c) => fmt(c)).join(', ')}]`;
+}
+
+export function paramText(params) {
+  return Object.entries(params || {})
+    .map(([k, v]) => {
+      if (Array.isArray(v)) return `${k} ${vec(v)}`;
+      if (k === 'half_angle') return `${k} ${fmt((v * 180) / Math.PI)}\u00b0`;
+      return `${k} ${fmt(v)}`;
+    })
+    .join('; ');
+}
+
+function cell(tr, text, cls) {
+  const td = document.createElement('td');
+  td.textContent = text;
+  if (cls) td.className = cls;
+  tr.appendChild(td);
+  return td;
+}
+
+function rows(table, items, fill) {
+  const body = document.querySelector(`#${table} tbody`);
+  body.innerHTML = '';
+  items.forEach((item, i) => {
+    const tr = document.createElement('tr');
+    fill(tr, item, i);
+    body.appendChild(tr);
+  });
+  return body;
+}
+
+export function buildTables(report, scene, onPickFace, onPickHint) {
+  document.getElementById('title').textContent = `cloud2cad report: ${scene.title}`;
+  const shown = scene.positions.length / 3;
+  document.getElementById('summary').textContent =
+    `${report.points.toLocaleString()} points` +
+    (shown < report.points ? ` (${shown.toLocaleString()} shown)` : '') +
+    `, spacing ${fmt(report.spacing)} ${scene.unit}, noise ${fmt(report.noise)} ${scene.unit}, ` +
+    `${report.faces.length} faces`;
+
+  const s = report.solid || {};
+  const status = (ok, yes, no) => `<span class="${ok ? 'ok' : 'bad'}">${ok ? yes : no}</span>`;
+  const solidRows = [
+    ['closed', status(s.closed, 'closed solid', 'open faces')],
+    ['valid (BRepCheck)', status(s.valid, 'valid', 'not valid')],
+    ['volume', s.closed ? `${fmt(s.volume)} ${scene.unit}\u00b3` : '\u2013'],
+    ['area', `${fmt(s.area)} ${scene.unit}\u00b2`],
+    ['centroid', s.centroid ? vec(s.centroid) : '\u2013'],
+    ['principal moments', s.principal_moments ? vec(s.principal_moments) : '\u2013'],
+  ];
+  if (s.repair) solidRows.push(['repair', s.repair]);
+  if (s.note) solidRows.push(['why not closed', s.note]);
+  rows('solid-table', solidRows, (tr, [k, v]) => {
+    cell(tr, k, 'muted');
+    cell(tr, '').innerHTML = v;
+  });
+
+  const faceBody = rows('face-table', report.faces, (tr, f) => {
+    tr.className = 'pick';
+    tr.dataset.face = f.id;
+    cell(tr, f.id, 'num');
+    const kind = cell(tr, '');
+    kind.innerHTML = `<span class="swatch" style="background:${css(KIND_COLOURS[f.type] || KIND_COLOURS.unknown)}"></span>${f.type}`;
+    cell(tr, paramText(f.params), 'params');
+    cell(tr, f.points.toLocaleString(), 'num');
+    cell(tr, fmt(f.rms, 3), 'num');
+    cell(tr, fmt(f.max_error, 3), 'num');
+    cell(tr, fmt(f.area, 3), 'num');
+    cell(tr, f.inferred ? 'inferred' : '');
+    tr.addEventListener('click', () => onPickFace(f.id));
+  });
+
+  rows('hint-table', report.rescan || [], (tr, h, i) => {
+    tr.className = 'pick';
+    tr.dataset.hint = i;
+    cell(tr, h.note);
+    cell(tr, vec(h.center), 'params');
+    cell(tr, h.points.toLocaleString(), 'num');
+    tr.addEventListener('click', () => onPickHint(i));
+  });
+  rows('relation-table', report.relations || [], (tr, r) => {
+    cell(tr, r.kind);
+    cell(tr, r.faces.join(', '));
+    cell(tr, fmt(r.rms_change ?? 0, 3), 'num');
+  });
+  rows('timing-table', Object.entries(report.timings || {}), (tr, [k, v]) => {
+    cell(tr, k);
+    cell(tr, fmt(v, 3), 'num');
+  });
+  return faceBody;
+}
+
+export function faceInfoHtml(face, unit) {
+  const params = Object.entries(face.params || {})
+    .map(([k, v]) => `<tr><td class="muted">${k}</td><td class="params">${Array.isArray(v) ? vec(v) : k === 'half_angle' ? fmt((v * 180) / Math.PI) + '\u00b0' : fmt(v)}</td></tr>`)
+    .join('');
+  return `<b>Face ${face.id}: ${face.type}</b>${face.inferred ? ' <i>(inferred: no point saw it)</i>' : ''}
+    <table>${params}
+    <tr><td class="muted">points</td><td>${face.points.toLocaleString()}</td></tr>
+    <tr><td class="muted">rms / max error</td><td>${fmt(face.rms, 3)} / ${fmt(face.max_error, 3)} ${unit}</td></tr>
+    <tr><td class="muted">area</td><td>${fmt(face.area, 4)} ${unit}\u00b2</td></tr></table>`;
+}
