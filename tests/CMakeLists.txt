@@ -26,13 +26,14 @@ c2c_test(neigh_test
           neigh/grid_test.cpp
   LIBS c2c::neigh c2c::io)
 c2c_test(brep_test
-  SOURCES brep/faceted_test.cpp brep/solid_test.cpp
+  SOURCES brep/faceted_test.cpp brep/solid_test.cpp brep/tessellation_test.cpp
   LIBS c2c::brep c2c::export c2c::neigh c2c::synth)
 c2c_test(cli_test
-  SOURCES cli/cli_test.cpp
+  SOURCES cli/cli_test.cpp cli/report_cli_test.cpp
   LIBS c2c::brep c2c::io c2c::synth nlohmann_json::nlohmann_json
   LABEL integration)
 add_dependencies(cli_test cloud2cad)
+target_compile_definitions(cli_test PRIVATE C2C_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/test-artifacts")
 c2c_test(fit_test
   SOURCES fit/surface_test.cpp fit/geometric_fit_test.cpp fit/quadric_test.cpp fit/select_test.cpp
   LIBS c2c::fit c2c::neigh c2c::synth c2c::eval)
@@ -51,3 +52,6 @@ c2c_test(snap_test
 c2c_test(pipeline_test
   SOURCES pipeline/convert_test.cpp
   LIBS c2c::pipeline c2c::synth c2c::eval)
+c2c_test(report_test
+  SOURCES report/scan_hints_test.cpp report/html_report_test.cpp
+  LIBS c2c::report)

@@ -92,6 +92,12 @@ void check_output(const std::filesystem::path& out, const std::vector<std::files
     throw Error(ErrorCode::kIo, out.string() + ": folder " + dir.string() + " does not exist");
 }
 
+std::optional<Eigen::Vector3d> scanner_position(const PointCloud& cloud) {
+  if (cloud.sensor_origin) return cloud.sensor_origin;
+  if (cloud.grid) return Eigen::Vector3d::Zero();
+  return std::nullopt;
+}
+
 namespace {
 
 std::ifstream open_text(const std::filesystem::path& p) {

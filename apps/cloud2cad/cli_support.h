@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <filesystem>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -40,6 +41,10 @@ void verbose(const Globals& g, const std::string& message);  // shown with --ver
 // inputs (whatever force says).
 void check_output(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,
                   bool force);
+
+// Where the scanner stood: the file's sensor origin, else the origin for a range grid (the
+// convention the readers follow), else unknown.
+std::optional<Eigen::Vector3d> scanner_position(const PointCloud& cloud);
 
 // Text inputs beside the scan: the integer in `column` (0-based) of every non-empty, non-#
 // line (labels, ground truth), and a JSON document. Errors name the file and line.

@@ -125,7 +125,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
     if (!a.report.empty()) write_text(a.report, json.dump(2) + "\n");
     if (!a.html.empty()) {
       const report::HtmlScene scene{a.input.path.filename().string(), a.unit, cloud.positions, seg.labels,
-                                    seg.residuals, &mesh, r.model_face_ids};
+                                    seg.residuals, &mesh, r.model_face_ids, scanner_position(cloud)};
       write_text(a.html, report::html_report(json, scene));
     }
   }

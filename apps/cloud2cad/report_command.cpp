@@ -72,7 +72,7 @@ void run_report(const Globals& g, const ReportArgs& args) {
   }
   const std::string unit = report.contains("files") ? report["files"].value("unit", "MM") : "MM";
   const report::HtmlScene scene{a.scan.path.filename().string(), unit, cloud.positions, labels, residuals,
-                                &mesh, model_faces};
+                                &mesh, model_faces, scanner_position(cloud)};
   write_text(a.html, report::html_report(report, scene));
   info(g, "wrote " + a.html.string());
 }

@@ -128,7 +128,10 @@ std::string html_report(const nlohmann::json& report, const HtmlScene& sc, const
         {"normals", base64(mesh_normals)},
         {"indices", base64(indices)},
         {"vertex_face", base64(vertex_face)}}},
-      {"edges", edges}};
+      {"edges", edges},
+      {"view_from", sc.view_from ? nlohmann::json{sc.view_from->x() - origin.x(), sc.view_from->y() - origin.y(),
+                                                   sc.view_from->z() - origin.z()}
+                                 : nlohmann::json()}};
 
   const std::string data = "<script id=\"c2c-report\" type=\"application/json\">" + script_json(report) +
                            "</script>\n<script id=\"c2c-scene\" type=\"application/json\">" +

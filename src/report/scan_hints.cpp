@@ -20,7 +20,8 @@ struct Cell {
 };
 
 // Flagged points grouped into clusters: cells (of size `cell`) where at least `fraction` of the
-// candidate points (and 5 or more) are flagged, joined across their 26 neighbours.
+// candidate points (and 5 or more) are flagged, joined across their 26 neighbours, with the
+// flagged points of the cells around them.
 std::vector<std::vector<int>> clusters(std::span<const Eigen::Vector3d> positions, const Eigen::Vector3d& lo,
                                        double cell, double fraction,
                                        const std::function<int(std::size_t)>& state) {
@@ -52,9 +53,14 @@ std::vector<std::vector<int>> clusters(std::span<const Eigen::Vector3d> position
           for (long long dz = -1; dz <= 1; ++dz) {
             const Key nk{k[0] + dx, k[1] + dy, k[2] + dz};
             const auto it = cells.find(nk);
-            if (it == cells.end() || !hot(it->second) || seen[nk]) continue;
+            if (it == cells.end() || seen[nk]) continue;
             seen[nk] = true;
-            stack.push_back(nk);
+            if (hot(it->second)) {
+              stack.push_back(nk);
+            } else {  // the cluster's rim: its flagged points belong to it, the cell grows nothing
+              const auto& rim = it->second.flagged;
+              members.insert(members.end(), rim.begin(), rim.end());
+            }
           }
     }
     std::sort(members.begin(), members.end());
@@ -67,10 +73,13 @@ void place(ScanHint& h, std::span<const Eigen::Vector3d> positions, const std::v
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (int i : ids) c += positions[i];
   c /= static_cast<double>(ids.size());
-  double r = 0;
-  for (int i : ids) r = std::max(r, (positions[i] - c).norm());
+  // Radius: the 90th percentile distance (a stray noisy point at the rim does not widen it).
+  std::vector<double> d;
+  for (int i : ids) d.push_back((positions[i] - c).norm());
+  const auto at = d.begin() + static_cast<std::ptrdiff_t>(0.9 * (d.size() - 1));
+  std::nth_element(d.begin(), at, d.end());
   h.center = c;
-  h.radius = r;
+  h.radius = *at;
   h.points = ids.size();
 }
 

@@ -10,31 +10,11 @@
 #include "c2c/io/read_scan.h"
 #include "c2c/io/write_ply.h"
 #include "c2c/synth/sample_surface.h"
+#include "cli/cli_run.h"
 #include "test_util.h"
 
 namespace c2c {
 namespace {
-
-struct CliRun {
-  int code;
-  std::string out;
-  std::string err;
-};
-
-CliRun run(const std::string& args, const test::TempDir& dir) {
-  const auto err_file = dir / "stderr.txt";
-  const std::string cmd = std::string(C2C_CLI) + " " + args + " 2>" + err_file.string();
-  CliRun r{};
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  std::filesystem::remove(err_file);
-  return r;
-}
 
 std::string cube_off() {
   return "OFF\n8 12 0\n0 0 0\n2 0 0\n0 3 0\n2 3 0\n0 0 4\n2 0 4\n0 3 4\n2 3 4\n"
@@ -253,14 +233,8 @@ TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
   EXPECT_NE(text.find("'F0 "), std::string::npos);
   EXPECT_NE(text.find("COLOUR_RGB"), std::string::npos);
   // A real client: FreeCAD (Debian's freecad, installed by scripts/setup).
-  const std::string fc = "C2C_STEP=" + step.string() + " freecadcmd " + C2C_SOURCE_DIR +
-                         "/tests/cli/freecad_check.py 2>&1";
-  FILE* p = ::popen(fc.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  ::pclose(p);
+  const std::string out = shell_output("C2C_STEP=" + step.string() + " freecadcmd " + C2C_SOURCE_DIR +
+                                       "/tests/cli/freecad_check.py");
   const auto at = out.find("C2C_RESULT");
   ASSERT_NE(at, std::string::npos) << "freecadcmd printed: " << out;
   std::istringstream line(out.substr(at + 10));

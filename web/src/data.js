@@ -25,6 +25,7 @@ export function loadReport() {
     title: s.title,
     unit: UNIT_SYMBOLS[String(s.unit).toUpperCase()] ?? s.unit,
     origin: s.origin,
+    viewFrom: s.view_from,
     totalPoints: s.total_points,
     positions: decode(s.points.positions, Float32Array),
     labels: decode(s.points.labels, Int32Array),

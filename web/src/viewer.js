@@ -220,8 +220,18 @@ new ResizeObserver(resize).observe(view);
 const centre = pointGeometry.boundingSphere.center.clone();
 camera.near = radius * 1e-3;
 camera.far = radius * 100;
-camera.position.copy(centre).add(new THREE.Vector3(1.3, -2.0, 1.4).multiplyScalar(radius * 1.25));
-camera.up.set(0, 0, 1);
+// First view: from the scanner when the scan says where it stood (up: the axis most across the
+// line of sight, -y first as range images have it), else an isometric view with z up.
+if (data.viewFrom) {
+  const dir = new THREE.Vector3(...data.viewFrom).sub(centre).normalize();
+  const up = [new THREE.Vector3(0, -1, 0), new THREE.Vector3(0, 0, 1)].reduce((a, b) =>
+    Math.abs(a.dot(dir)) <= Math.abs(b.dot(dir)) ? a : b);
+  camera.up.copy(up);
+  camera.position.copy(centre).addScaledVector(dir, radius * 2.1);
+} else {
+  camera.up.set(0, 0, 1);
+  camera.position.copy(centre).add(new THREE.Vector3(1.3, -2.0, 1.4).multiplyScalar(radius * 1.25));
+}
 controls.target.copy(centre);
 controls.update();
 resize();

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -21,6 +22,7 @@ struct HtmlScene {
   std::span<const double> residuals;  // signed distance to the face per point
   const ShapeMesh* mesh = nullptr;   // the model, or null for none
   std::span<const int> model_faces;  // report face id of each mesh face
+  std::optional<Eigen::Vector3d> view_from;  // where the scanner stood, when known: the first view
 };
 
 struct HtmlOptions {

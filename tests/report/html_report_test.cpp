@@ -1,0 +1,131 @@
+// The HTML page: self-contained (the viewer inlined, no address to fetch), the report embedded
+// unchanged even when it holds "</script>", the points and mesh recoverable from the page
+// exactly as given (relative to the page's origin), edges sorted by kind, big scans subsampled.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <regex>
+
+#include "c2c/core/error.h"
+#include "c2c/report/html_report.h"
+
+namespace c2c::report {
+namespace {
+
+std::vector<unsigned char> unbase64(const std::string& s) {
+  std::vector<unsigned char> out;
+  unsigned v = 0;
+  int bits = 0;
+  for (char c : s) {
+    int d = c >= 'A' && c <= 'Z' ? c - 'A' : c >= 'a' && c <= 'z' ? c - 'a' + 26 : c >= '0' && c <= '9' ? c - '0' + 52
+            : c == '+' ? 62 : c == '/' ? 63 : -1;
+    if (d < 0) continue;
+    v = v << 6 | d;
+    if ((bits += 6) >= 8) out.push_back(static_cast<unsigned char>(v >> (bits -= 8)));
+  }
+  return out;
+}
+
+template <class T>
+std::vector<T> decode(const nlohmann::json& j) {
+  const auto bytes = unbase64(j.get<std::string>());
+  std::vector<T> out(bytes.size() / sizeof(T));
+  std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
+  return out;
+}
+
+nlohmann::json embedded(const std::string& page, const std::string& id) {
+  const std::string open = "<script id=\"" + id + "\" type=\"application/json\">";
+  const auto at = page.find(open);
+  EXPECT_NE(at, std::string::npos) << id;
+  const auto end = page.find("</script>", at);
+  return nlohmann::json::parse(page.substr(at + open.size(), end - at - open.size()));
+}
+
+struct Fixture {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<int> labels;
+  std::vector<double> residuals;
+  ShapeMesh mesh;
+  std::vector<int> model_faces{4, 7};  // mesh face 0 is report face 4, mesh face 1 report face 7
+  nlohmann::json report;
+
+  Fixture() {
+    for (int i = 0; i < 1000; ++i) {
+      positions.push_back({1000.0 + i, 2000.0 - i, 0.25 * i});
+      labels.push_back(i % 3 - 1);
+      residuals.push_back(0.001 * i);
+    }
+    mesh.vertices = {{1000, 2000, 0}, {1010, 2000, 0}, {1000, 2010, 0}, {1000, 2000, 10}};
+    mesh.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {1, 0, 0}};
+    mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+    mesh.triangle_face = {0, 1};
+    mesh.faces = 2;
+    mesh.edges = {{0, 1, {{1000, 2000, 0}, {1000, 2010, 0}}},       // between faces 4 and 7
+                  {0, -1, {{1000, 2000, 0}, {1010, 2000, 0}, {1005, 2005, 0}}},  // free boundary
+                  {1, 0, {{1000, 2010, 0}, {1000, 2000, 10}}}};  // listed as tangent below
+    report = {{"points", 1000},
+              {"faces", nlohmann::json::array()},
+              {"edges", {{{"faces", {7, 4}}, {"kind", "tangent"}}}},
+              {"solid", {{"closed", false}, {"note", "a note with </script><!-- in it"}}}};
+  }
+  HtmlScene scene() const { return {"part.ply", "MM", positions, labels, residuals, &mesh, model_faces, {}}; }
+};
+
+TEST(HtmlReport, IsSelfContainedAndEmbedsTheReportUnchanged) {
+  const Fixture f;
+  const std::string page = html_report(f.report, f.scene());
+  EXPECT_EQ(page.find("<!--C2C-DATA-->"), std::string::npos);
+  EXPECT_EQ(page.find("<!--C2C-VIEWER-->"), std::string::npos);
+  EXPECT_NE(page.find("Copyright 2010-2026 Three.js Authors"), std::string::npos) << "three.js and its licence inlined";
+  // Nothing to fetch: no external script, stylesheet or URL the browser would load.
+  EXPECT_FALSE(std::regex_search(page, std::regex(R"(<script[^>]*\ssrc=|<link[^>]*href=|https?://[a-z0-9.-]+/[^\s"']*\.(js|css|json))")));
+  EXPECT_EQ(embedded(page, "c2c-report"), f.report);
+}
+
+TEST(HtmlReport, PointsAndMeshComeBackAsGiven) {
+  const Fixture f;
+  const nlohmann::json scene = embedded(html_report(f.report, f.scene()), "c2c-scene");
+  const Eigen::Vector3d origin(scene["origin"][0], scene["origin"][1], scene["origin"][2]);
+  EXPECT_EQ(scene["total_points"], 1000);
+  const auto pos = decode<float>(scene["points"]["positions"]);
+  const auto labels = decode<std::int32_t>(scene["points"]["labels"]);
+  const auto res = decode<float>(scene["points"]["residuals"]);
+  ASSERT_EQ(pos.size(), 3000u);
+  for (int i = 0; i < 1000; ++i) {
+    EXPECT_NEAR(pos[3 * i] + origin.x(), f.positions[i].x(), 1e-4);
+    EXPECT_NEAR(pos[3 * i + 2] + origin.z(), f.positions[i].z(), 1e-4);
+    EXPECT_EQ(labels[i], f.labels[i]);
+    EXPECT_FLOAT_EQ(res[i], static_cast<float>(f.residuals[i]));
+  }
+  EXPECT_EQ(decode<std::uint32_t>(scene["mesh"]["indices"]), (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
+  // Vertex 3 is only in mesh face 1 (report face 7); vertices 0 and 2 last in face 1 too.
+  EXPECT_EQ(decode<std::int32_t>(scene["mesh"]["vertex_face"]), (std::vector<std::int32_t>{7, 4, 7, 7}));
+  // Edges by kind, as segments (2 points each): the 4-7 edge the report calls tangent (both
+  // orders), the free boundary approximate (2 segments).
+  EXPECT_EQ(decode<float>(scene["edges"]["tangent"]).size(), 2u * 2 * 3);
+  EXPECT_EQ(decode<float>(scene["edges"]["approximate"]).size(), 2u * 2 * 3);
+  EXPECT_TRUE(decode<float>(scene["edges"]["exact"]).empty());
+}
+
+TEST(HtmlReport, SubsamplesLargeScansEvenly) {
+  const Fixture f;
+  HtmlOptions opt;
+  opt.max_points = 100;
+  const nlohmann::json scene = embedded(html_report(f.report, f.scene(), opt), "c2c-scene");
+  EXPECT_EQ(scene["total_points"], 1000);
+  const auto labels = decode<std::int32_t>(scene["points"]["labels"]);
+  const auto pos = decode<float>(scene["points"]["positions"]);
+  ASSERT_EQ(labels.size(), 100u);
+  const double x0 = scene["origin"][0];
+  for (int k = 0; k < 100; ++k) EXPECT_NEAR(pos[3 * k] + x0, 1000.0 + 10 * k, 1e-3);  // every tenth
+}
+
+TEST(HtmlReport, RefusesLabelsThatDoNotMatchThePoints) {
+  Fixture f;
+  f.labels.pop_back();
+  EXPECT_THROW(html_report(f.report, f.scene()), Error);
+}
+
+}  // namespace
+}  // namespace c2c::report
