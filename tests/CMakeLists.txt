@@ -26,7 +26,7 @@ c2c_test(neigh_test
           neigh/grid_test.cpp
   LIBS c2c::neigh c2c::io)
 c2c_test(brep_test
-  SOURCES brep/faceted_test.cpp brep/solid_test.cpp brep/tessellation_test.cpp
+  SOURCES brep/faceted_test.cpp brep/solid_test.cpp brep/tessellation_test.cpp brep/read_cad_test.cpp
   LIBS c2c::brep c2c::export c2c::neigh c2c::synth)
 c2c_test(cli_test
   SOURCES cli/cli_test.cpp cli/report_cli_test.cpp

@@ -34,6 +34,7 @@ struct ConvertArgs {
   bool no_snap = false;
   bool no_solid = false;
   double time_limit = 0;
+  std::size_t html_points = report::HtmlOptions{}.max_points;
   std::string unit = "MM";
 };
 
@@ -126,7 +127,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
     if (!a.html.empty()) {
       const report::HtmlScene scene{a.input.path.filename().string(), a.unit, cloud.positions, seg.labels,
                                     seg.residuals, &mesh, r.model_face_ids, scanner_position(cloud)};
-      write_text(a.html, report::html_report(json, scene));
+      write_text(a.html, report::html_report(json, scene, {a.html_points}));
     }
   }
   std::size_t assigned = 0;
@@ -170,6 +171,8 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   cmd->add_option("--report", a->report, "Write report.json (faces, parameters, errors, timings)");
   cmd->add_option("--segments-ply", a->segments_ply, "Write the points with face id, residual and colour");
   cmd->add_option("--html", a->html, "Write the HTML report: 3D view, face table, where to scan more");
+  cmd->add_option("--html-points", a->html_points, "Points the HTML report draws at most (an even subsample)")
+      ->capture_default_str();
   cmd->add_flag("--faceted", a->faceted, "Keep the scan's triangles as planar faces");
   cmd->add_flag("--no-snap", a->no_snap, "Keep the fitted surfaces as they are (no relation snapping)");
   cmd->add_flag("--no-solid", a->no_solid, "Write trimmed faces only (no closed solid)");

@@ -15,6 +15,7 @@ struct ReportArgs {
   std::filesystem::path report, html, model, labels;
   ScanInput scan;
   bool force = false;
+  std::size_t html_points = report::HtmlOptions{}.max_points;
 };
 
 std::filesystem::path recorded(const nlohmann::json& report, const char* key) {
@@ -58,10 +59,11 @@ void run_report(const Globals& g, const ReportArgs& args) {
     if (f >= 0 && surfaces[f]) residuals[i] = signed_distance(*surfaces[f], cloud.positions[i]);
   }
 
+  const std::string unit = report.contains("files") ? report["files"].value("unit", "MM") : "MM";
   ShapeMesh mesh;
   std::vector<int> model_faces = report.value("model_faces", std::vector<int>{});
   if (!a.model.empty() && std::filesystem::exists(a.model)) {
-    mesh = tessellate(read_cad(a.model));
+    mesh = tessellate(read_cad(a.model, unit));
     if (static_cast<int>(model_faces.size()) != mesh.faces) {
       info(g, "warning: " + a.model.string() + " has " + std::to_string(mesh.faces) + " faces, the report " +
                   std::to_string(model_faces.size()) + ": the model is shown without face ids");
@@ -70,10 +72,9 @@ void run_report(const Globals& g, const ReportArgs& args) {
   } else if (!a.model.empty()) {
     info(g, "warning: " + a.model.string() + " is gone: the page shows the points only");
   }
-  const std::string unit = report.contains("files") ? report["files"].value("unit", "MM") : "MM";
   const report::HtmlScene scene{a.scan.path.filename().string(), unit, cloud.positions, labels, residuals,
                                 &mesh, model_faces, scanner_position(cloud)};
-  write_text(a.html, report::html_report(report, scene));
+  write_text(a.html, report::html_report(report, scene, {a.html_points}));
   info(g, "wrote " + a.html.string());
 }
 
@@ -89,6 +90,8 @@ void add_report_command(CLI::App& app, const Globals& g) {
   cmd->add_option("--grid", a->scan.grid, "Treat the points as a row-major W,H range grid");
   cmd->add_option("--labels", a->labels, "Face id per point (default: the file report.json records)");
   cmd->add_option("--model", a->model, "The model (default: the one report.json records, when it exists)");
+  cmd->add_option("--html-points", a->html_points, "Points the page draws at most (an even subsample)")
+      ->capture_default_str();
   cmd->add_flag("-f,--force", a->force, "Overwrite the page if it exists");
   cmd->callback([&g, a] { run_report(g, *a); });
 }

@@ -6,6 +6,7 @@
 #include <GProp_GProps.hxx>
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESControl_Reader.hxx>
+#include <Interface_Static.hxx>
 #include <STEPControl_Reader.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -82,7 +83,7 @@ ShapeSummary Shape::summary() const {
   return s;
 }
 
-Shape read_cad(const std::filesystem::path& path) {
+Shape read_cad(const std::filesystem::path& path, const std::string& unit) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
@@ -92,13 +93,15 @@ Shape read_cad(const std::filesystem::path& path) {
   TopoDS_Shape shape;
   try {
     if (ext == ".step" || ext == ".stp") {
-      STEPControl_Reader reader;
+      STEPControl_Reader reader;  // registers the xstep parameters
+      Interface_Static::SetCVal("xstep.cascade.unit", unit.c_str());
       if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone)
         throw Error(ErrorCode::kFormat, path.string() + ": not a readable STEP file");
       reader.TransferRoots();
       shape = reader.OneShape();
     } else if (ext == ".iges" || ext == ".igs") {
       IGESControl_Reader reader;
+      Interface_Static::SetCVal("xstep.cascade.unit", unit.c_str());
       if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone)
         throw Error(ErrorCode::kFormat, path.string() + ": not a readable IGES file");
       reader.TransferRoots();

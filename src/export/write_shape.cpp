@@ -9,6 +9,9 @@
 #include <Message_ProgressScope.hxx>
 #include <IGESControl_Controller.hxx>
 #include <IGESControl_Writer.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
+#include <gp_Trsf.hxx>
+#include <UnitsMethods.hxx>
 #include <Interface_Static.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <Quantity_Color.hxx>
@@ -117,8 +120,20 @@ void write_shape(const std::filesystem::path& path, const Shape& shape,
       }
       case CadFormat::kIges: {
         IGESControl_Controller::Init();
+        // The IGES writer takes the shape to be in millimetres and scales it to the file's
+        // unit; the coordinates are in that unit already, so scale them to millimetres first.
+        const UnitsMethods_LengthUnit unit = UnitsMethods::LengthUnitFromString(options.unit.c_str(), false);
+        const double mm = unit == UnitsMethods_LengthUnit_Undefined
+                              ? 1.0
+                              : UnitsMethods::GetLengthUnitScale(unit, UnitsMethods_LengthUnit_Millimeter);
+        TopoDS_Shape in_mm = s;
+        if (std::abs(mm - 1.0) > 1e-12) {
+          gp_Trsf scale;
+          scale.SetScale(gp_Pnt(0, 0, 0), mm);
+          in_mm = BRepBuilderAPI_Transform(s, scale, /*copy=*/Standard_True).Shape();
+        }
         IGESControl_Writer writer(options.unit.c_str(), /*modecr=*/1);  // BRep mode
-        ok = writer.AddShape(s);
+        ok = writer.AddShape(in_mm);
         writer.ComputeModel();
         ok = ok && writer.Write(tmp.c_str());
         break;

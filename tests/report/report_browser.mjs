@@ -4,13 +4,15 @@
 // drew more than one colour. Saves a screenshot. Prints "C2C_RESULT {...}" and exits 0, or
 // prints "C2C_FAIL why" and exits 1.
 //   node report_browser.mjs PAGE.html EXPECTED_FACES SCREENSHOT.png
-// Environment: C2C_WEB_DIR (where web/node_modules is), C2C_CHROMIUM (default /usr/bin/chromium).
+// Environment: C2C_WEB_DIR (web/ with its node_modules; default: beside tests/), C2C_CHROMIUM
+// (default /usr/bin/chromium).
 import { createRequire } from 'node:module';
 import path from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 
 const [pagePath, expectedFaces, screenshot] = process.argv.slice(2);
-const require = createRequire(path.join(process.env.C2C_WEB_DIR ?? 'web', 'package.json'));
+const web = process.env.C2C_WEB_DIR ?? path.join(path.dirname(fileURLToPath(import.meta.url)), '..', '..', 'web');
+const require = createRequire(path.resolve(web, 'package.json'));
 const { chromium } = require('playwright-core');
 
 function fail(why) {
@@ -43,8 +45,10 @@ try {
   await page.waitForSelector('body[data-ready="true"]', { timeout: 30000 });
   const openMs = Date.now() - started;
 
-  // Distinct colours the WebGL canvas shows (quantised to 5 bits a channel).
-  const colours = () => page.evaluate(() => {
+  // Distinct colours the WebGL canvas shows (quantised to 5 bits a channel), once the frames
+  // asked for so far are drawn.
+  const colours = () => page.evaluate(async () => {
+    await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
     const gl = document.querySelector('#view canvas');
     const c = document.createElement('canvas');
     c.width = gl.width; c.height = gl.height;

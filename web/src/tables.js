@@ -31,9 +31,15 @@ function cell(tr, text, cls) {
   return td;
 }
 
-function rows(table, items, fill) {
+function rows(table, items, fill, none) {
   const body = document.querySelector(`#${table} tbody`);
   body.innerHTML = '';
+  if (!items.length && none) {
+    const tr = document.createElement('tr');
+    const td = cell(tr, none, 'muted');
+    td.colSpan = 9;
+    body.appendChild(tr);
+  }
   items.forEach((item, i) => {
     const tr = document.createElement('tr');
     fill(tr, item, i);
@@ -58,8 +64,8 @@ export function buildTables(report, scene, onPickFace, onPickHint) {
     ['valid (BRepCheck)', status(s.valid, 'valid', 'not valid')],
     ['volume', s.closed ? `${fmt(s.volume)} ${scene.unit}\u00b3` : '\u2013'],
     ['area', `${fmt(s.area)} ${scene.unit}\u00b2`],
-    ['centroid', s.centroid ? vec(s.centroid) : '\u2013'],
-    ['principal moments', s.principal_moments ? vec(s.principal_moments) : '\u2013'],
+    ['centroid', s.closed && s.centroid ? vec(s.centroid) : '\u2013'],
+    ['principal moments', s.closed && s.principal_moments ? vec(s.principal_moments) : '\u2013'],
   ];
   if (s.repair) solidRows.push(['repair', s.repair]);
   if (s.note) solidRows.push(['why not closed', s.note]);
@@ -90,12 +96,12 @@ export function buildTables(report, scene, onPickFace, onPickHint) {
     cell(tr, vec(h.center), 'params');
     cell(tr, h.points.toLocaleString(), 'num');
     tr.addEventListener('click', () => onPickHint(i));
-  });
+  }, 'nothing stands out: every face is covered and explained');
   rows('relation-table', report.relations || [], (tr, r) => {
     cell(tr, r.kind);
     cell(tr, r.faces.join(', '));
     cell(tr, fmt(r.rms_change ?? 0, 3), 'num');
-  });
+  }, 'none');
   rows('timing-table', Object.entries(report.timings || {}), (tr, [k, v]) => {
     cell(tr, k);
     cell(tr, fmt(v, 3), 'num');

@@ -39,7 +39,8 @@ if (n === 0) {  // a report without points: frame the model
   pointGeometry.boundingSphere = g.boundingSphere;
 }
 const radius = pointGeometry.boundingSphere.radius || 1;
-const pointSize = Math.max(report.spacing * 1.6, radius * 2e-3);
+// Points as big as the scan's spacing (wider when the page shows a subsample).
+const pointSize = Math.max(report.spacing * 1.6 * Math.sqrt(Math.max(1, data.totalPoints / Math.max(n, 1))), radius * 2e-3);
 const points = new THREE.Points(pointGeometry, new THREE.PointsMaterial({ size: pointSize, vertexColors: true }));
 scene.add(points);
 
@@ -66,8 +67,8 @@ function faceMesh(wantInferred) {
   g.setAttribute('normal', new THREE.BufferAttribute(mesh.normals, 3));
   g.setAttribute('color', new THREE.BufferAttribute(new Float32Array(mesh.positions.length), 3));
   g.setIndex(idx);
-  const m = new THREE.MeshStandardMaterial({
-    vertexColors: true, roughness: 0.65, metalness: 0.05, side: THREE.DoubleSide,
+  const m = new THREE.MeshLambertMaterial({
+    vertexColors: true, side: THREE.DoubleSide,
     polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1,
     transparent: wantInferred, opacity: wantInferred ? 0.3 : 1, depthWrite: !wantInferred,
   });
@@ -203,9 +204,20 @@ document.getElementById('colour-mode').addEventListener('change', (e) => {
   recolour();
 });
 
+// Draws at the next animation frame, once however many changes asked for it.
+let framePending = false;
 function render() {
-  sun.position.copy(camera.position).add(new THREE.Vector3(radius, radius * 2, radius));
-  renderer.render(scene, camera);
+  if (framePending) return;
+  framePending = true;
+  requestAnimationFrame(() => {
+    framePending = false;
+    sun.position.copy(camera.position).add(new THREE.Vector3(radius, radius * 2, radius));
+    renderer.render(scene, camera);
+    if (!document.body.dataset.ready) {
+      window.c2cReport.firstDrawMs = performance.now();
+      document.body.dataset.ready = 'true';
+    }
+  });
 }
 function resize() {
   const w = view.clientWidth, h = view.clientHeight;
@@ -241,7 +253,7 @@ recolour();
 window.c2cReport = {
   faces: faces.length,
   shownPoints: n,
-  firstDrawMs: performance.now(),
+  firstDrawMs: null,  // set when the first frame is drawn
   selected: () => selected,
   // Screen position (client pixels) of a visible point of `face` on the model, or null.
   faceScreenPosition(face) {
@@ -259,4 +271,3 @@ window.c2cReport = {
     return null;
   },
 };
-document.body.dataset.ready = 'true';

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <string>
 
 namespace c2c {
 
@@ -39,7 +40,8 @@ class Shape {
   std::unique_ptr<Impl> impl_;
 };
 
-// Reads a STEP, IGES or BREP model (by extension). Throws c2c::Error naming the file on failure.
-Shape read_cad(const std::filesystem::path& path);
+// Reads a STEP, IGES or BREP model (by extension), with STEP/IGES coordinates converted to
+// `unit` (MM, M, INCH, ...; a BREP file has none). Throws c2c::Error naming the file on failure.
+Shape read_cad(const std::filesystem::path& path, const std::string& unit = "MM");
 
 }  // namespace c2c

@@ -27,8 +27,8 @@ struct HtmlScene {
 
 struct HtmlOptions {
   // Larger scans are shown through an even subsample of this many points (the tables keep
-  // the full counts).
-  std::size_t max_points = 1'000'000;
+  // the full counts): enough to cover a screen, few enough for a software-rendered browser.
+  std::size_t max_points = 250'000;
 };
 
 // `report` is report.json's content (report_json()); edge kinds come from its "edges".

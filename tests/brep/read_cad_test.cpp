@@ -1,0 +1,28 @@
+// A model written in metres reads back in metres when asked, and in millimetres by default:
+// what `cloud2cad report` relies on to draw a model beside its scan.
+#include <gtest/gtest.h>
+
+#include "c2c/export/write_shape.h"
+#include "c2c/synth/model_library.h"
+#include "test_util.h"
+
+namespace c2c {
+namespace {
+
+TEST(ReadCad, ConvertsToTheUnitAsked) {
+  test::TempDir dir;
+  const Shape block = synth::build_model("block");  // 60 x 40 x 20
+  const double volume = block.summary().volume;
+  for (const char* ext : {".step", ".iges"}) {
+    SCOPED_TRACE(ext);
+    const auto path = dir / (std::string("block_in_metres") + ext);
+    WriteShapeOptions opt;
+    opt.unit = "M";
+    write_shape(path, block, opt);
+    EXPECT_NEAR(read_cad(path, "M").summary().volume, volume, 1e-6 * volume);
+    EXPECT_NEAR(read_cad(path).summary().volume, 1e9 * volume, 1e3 * volume);
+  }
+}
+
+}  // namespace
+}  // namespace c2c
