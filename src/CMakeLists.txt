@@ -1,5 +1,5 @@
 c2c_module(core
-  SOURCES core/error.cpp core/point_cloud.cpp
+  SOURCES core/error.cpp core/point_cloud.cpp core/base64.cpp
   PUBLIC_DEPS Eigen3::Eigen)
 
 c2c_module(io
@@ -61,6 +61,11 @@ c2c_module(segment
 c2c_module(snap
   SOURCES snap/snap.cpp
   PUBLIC_DEPS c2c::fit)
+
+c2c_module(retrieve
+  SOURCES retrieve/features.cpp retrieve/model_index.cpp retrieve/search.cpp
+  PUBLIC_DEPS c2c::fit c2c::brep
+  PRIVATE_DEPS c2c::neigh c2c::io c2c::report nlohmann_json::nlohmann_json)
 
 c2c_module(pipeline
   SOURCES pipeline/convert.cpp

@@ -17,6 +17,9 @@ function(c2c_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+c2c_test(core_test
+  SOURCES core/base64_test.cpp
+  LIBS c2c::core)
 c2c_test(io_test
   SOURCES io/ply_test.cpp io/xyz_test.cpp io/pcd_test.cpp io/mesh_formats_test.cpp
           io/read_scan_test.cpp io/malformed_input_test.cpp io/real_scans_test.cpp

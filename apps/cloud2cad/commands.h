@@ -13,5 +13,7 @@ void add_fit_command(CLI::App& app, const Globals& g);
 void add_synth_command(CLI::App& app, const Globals& g);
 void add_eval_command(CLI::App& app, const Globals& g);
 void add_report_command(CLI::App& app, const Globals& g);
+void add_index_command(CLI::App& app, const Globals& g);
+void add_search_command(CLI::App& app, const Globals& g);
 
 }  // namespace c2c::cli

@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   c2c::cli::add_synth_command(app, g);
   c2c::cli::add_eval_command(app, g);
   c2c::cli::add_report_command(app, g);
+  c2c::cli::add_index_command(app, g);
+  c2c::cli::add_search_command(app, g);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

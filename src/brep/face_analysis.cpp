@@ -5,6 +5,7 @@
 #include <BRepTools.hxx>
 #include <GProp_GProps.hxx>
 #include <TopExp.hxx>
+#include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <gp_Cone.hxx>
@@ -13,6 +14,7 @@
 #include <gp_Sphere.hxx>
 #include <gp_Torus.hxx>
 #include <numeric>
+#include <set>
 
 #include <Eigen/Geometry>
 
@@ -127,6 +129,23 @@ std::vector<FaceInfo> analyze_faces(const Shape& shape, double tolerance) {
         parent[find(static_cast<int>(j))] = find(static_cast<int>(i));
   for (FaceInfo& f : out) f.group = find(f.id);
   return out;
+}
+
+std::vector<std::pair<int, int>> face_adjacency(const Shape& shape) {
+  TopTools_IndexedMapOfShape faces;
+  TopExp::MapShapes(shape.impl().shape, TopAbs_FACE, faces);
+  TopTools_IndexedDataMapOfShapeListOfShape edge_faces;
+  TopExp::MapShapesAndAncestors(shape.impl().shape, TopAbs_EDGE, TopAbs_FACE, edge_faces);
+  std::set<std::pair<int, int>> pairs;
+  for (int e = 1; e <= edge_faces.Extent(); ++e) {
+    std::vector<int> ids;
+    for (const TopoDS_Shape& f : edge_faces(e)) ids.push_back(faces.FindIndex(f) - 1);
+    for (std::size_t i = 0; i < ids.size(); ++i)
+      for (std::size_t j = i + 1; j < ids.size(); ++j)
+        if (ids[i] != ids[j] && ids[i] >= 0 && ids[j] >= 0)
+          pairs.insert({std::min(ids[i], ids[j]), std::max(ids[i], ids[j])});
+  }
+  return {pairs.begin(), pairs.end()};
 }
 
 }  // namespace c2c

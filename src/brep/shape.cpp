@@ -1,3 +1,4 @@
+#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
 #include <BRepTools.hxx>
@@ -13,6 +14,7 @@
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
+#include <gp_Trsf.hxx>
 #include <Message.hxx>
 #include <Message_Messenger.hxx>
 #include <Message_Printer.hxx>
@@ -81,6 +83,17 @@ ShapeSummary Shape::summary() const {
     s.valid = false;
   }
   return s;
+}
+
+Shape scaled_shape(const Shape& shape, double factor) {
+  if (shape.is_null()) return shape;
+  gp_Trsf t;
+  t.SetScale(gp_Pnt(0, 0, 0), factor);
+  try {
+    return make_shape(BRepBuilderAPI_Transform(shape.impl().shape, t, Standard_True).Shape());
+  } catch (const Standard_Failure& f) {
+    throw Error(ErrorCode::kInternal, std::string("scaling a shape failed: ") + f.GetMessageString());
+  }
 }
 
 Shape read_cad(const std::filesystem::path& path, const std::string& unit) {

@@ -37,6 +37,7 @@ struct Header {
   std::size_t body_offset = 0;
   std::int64_t body_line = 0;  // line number of the first body line (ascii)
   std::optional<int> num_cols, num_rows;
+  std::optional<Eigen::Vector3d> sensor_origin;  // obj_info sensor_origin X Y Z
 };
 
 Header parse_header(const std::filesystem::path& path, std::string_view data) {
@@ -65,6 +66,13 @@ Header parse_header(const std::filesystem::path& path, std::string_view data) {
       have_format = true;
     } else if (key == "obj_info") {
       const std::string_view what = detail::next_token(rest);
+      if (what == "sensor_origin") {
+        const auto x = detail::parse_double(detail::next_token(rest)), y = detail::parse_double(detail::next_token(rest)),
+                   z = detail::parse_double(detail::next_token(rest));
+        if (!x || !y || !z) fail("obj_info sensor_origin needs three numbers");
+        h.sensor_origin = Eigen::Vector3d(*x, *y, *z);
+        continue;
+      }
       const auto value = detail::parse_int(detail::next_token(rest));
       if (value && *value > 0 && *value < (1 << 24)) {
         if (what == "num_cols") h.num_cols = static_cast<int>(*value);
@@ -380,6 +388,7 @@ PointCloud parse_ply(const std::filesystem::path& path, std::string_view data,
     for (std::size_t i = 0; i < cloud.size(); ++i) keep[i] = cloud.positions[i].allFinite();
     detail::keep_points(cloud, keep);
   }
+  cloud.sensor_origin = h.sensor_origin;
   return cloud;
 }
 

@@ -75,6 +75,12 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud, PlyEn
   if (cloud.grid)
     os << "obj_info num_cols " << cloud.grid->width << "\nobj_info num_rows " << cloud.grid->height
        << "\n";
+  if (cloud.sensor_origin) {
+    const std::streamsize precision = os.precision(17);
+    os << "obj_info sensor_origin " << cloud.sensor_origin->x() << ' ' << cloud.sensor_origin->y() << ' '
+       << cloud.sensor_origin->z() << '\n';
+    os.precision(precision);
+  }
   os << "element vertex " << cloud.size() << "\nproperty double x\nproperty double y\nproperty double z\n";
   if (cloud.has_normals()) os << "property float nx\nproperty float ny\nproperty float nz\n";
   if (cloud.has_colors()) os << "property uchar red\nproperty uchar green\nproperty uchar blue\n";

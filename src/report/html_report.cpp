@@ -4,35 +4,13 @@
 #include <cstring>
 #include <map>
 
+#include "c2c/core/base64.h"
 #include "c2c/core/error.h"
 #include "report_template.h"
 
 namespace c2c::report {
 
 namespace {
-
-// Little-endian bytes of a typed array as base64 (what the page decodes into typed arrays).
-template <class T>
-std::string base64(const std::vector<T>& values) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  const auto* b = reinterpret_cast<const unsigned char*>(values.data());
-  const std::size_t n = values.size() * sizeof(T);
-  std::string out;
-  out.reserve((n + 2) / 3 * 4);
-  std::size_t i = 0;
-  for (; i + 2 < n; i += 3) {
-    const unsigned v = b[i] << 16 | b[i + 1] << 8 | b[i + 2];
-    out += {kAlphabet[v >> 18], kAlphabet[v >> 12 & 63], kAlphabet[v >> 6 & 63], kAlphabet[v & 63]};
-  }
-  if (i + 1 == n) {
-    const unsigned v = b[i] << 16;
-    out += {kAlphabet[v >> 18], kAlphabet[v >> 12 & 63], '=', '='};
-  } else if (i + 2 == n) {
-    const unsigned v = b[i] << 16 | b[i + 1] << 8;
-    out += {kAlphabet[v >> 18], kAlphabet[v >> 12 & 63], kAlphabet[v >> 6 & 63], '='};
-  }
-  return out;
-}
 
 void push(std::vector<float>& out, const Eigen::Vector3d& p, const Eigen::Vector3d& origin) {
   const Eigen::Vector3d q = p - origin;
@@ -116,18 +94,18 @@ std::string html_report(const nlohmann::json& report, const HtmlScene& sc, const
   }
 
   nlohmann::json edges = nlohmann::json::object();
-  for (const auto& [kind, v] : segments) edges[kind] = base64(v);
+  for (const auto& [kind, v] : segments) edges[kind] = base64_of(v);
   const nlohmann::json scene = {
       {"title", sc.title},
       {"unit", sc.unit},
       {"origin", {origin.x(), origin.y(), origin.z()}},
       {"total_points", n},
-      {"points", {{"positions", base64(positions)}, {"labels", base64(labels)}, {"residuals", base64(residuals)}}},
+      {"points", {{"positions", base64_of(positions)}, {"labels", base64_of(labels)}, {"residuals", base64_of(residuals)}}},
       {"mesh",
-       {{"positions", base64(mesh_positions)},
-        {"normals", base64(mesh_normals)},
-        {"indices", base64(indices)},
-        {"vertex_face", base64(vertex_face)}}},
+       {{"positions", base64_of(mesh_positions)},
+        {"normals", base64_of(mesh_normals)},
+        {"indices", base64_of(indices)},
+        {"vertex_face", base64_of(vertex_face)}}},
       {"edges", edges},
       {"view_from", sc.view_from ? nlohmann::json{sc.view_from->x() - origin.x(), sc.view_from->y() - origin.y(),
                                                    sc.view_from->z() - origin.z()}

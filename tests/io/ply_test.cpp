@@ -51,10 +51,11 @@ TEST_P(PlyRoundTrip, KeepsEveryPerPointArrayAndTriangles) {
   expect_same(c, back);
 }
 
-TEST_P(PlyRoundTrip, KeepsRangeGrid) {
+TEST_P(PlyRoundTrip, KeepsRangeGridAndSensorOrigin) {
   TempDir dir;
   PointCloud c;
   c.grid = GridShape{4, 3, {}};
+  c.sensor_origin = Eigen::Vector3d(0.1, -123.456789012345, 1e6 / 3);
   for (int px : {0, 1, 2, 5, 6, 11}) {  // the other cells are missing returns
     c.positions.emplace_back(px % 4, px / 4, 1.0 + 0.01 * px);
     c.grid->pixel.push_back(px);
@@ -66,6 +67,8 @@ TEST_P(PlyRoundTrip, KeepsRangeGrid) {
   EXPECT_EQ(back.grid->height, 3);
   EXPECT_EQ(back.grid->pixel, c.grid->pixel);
   EXPECT_EQ(back.positions, c.positions);
+  ASSERT_TRUE(back.sensor_origin);
+  EXPECT_EQ(*back.sensor_origin, *c.sensor_origin);  // 17 digits: exact
 }
 
 INSTANTIATE_TEST_SUITE_P(Encodings, PlyRoundTrip,

@@ -6,32 +6,18 @@
 #include <cstring>
 #include <regex>
 
+#include "c2c/core/base64.h"
 #include "c2c/core/error.h"
 #include "c2c/report/html_report.h"
 
 namespace c2c::report {
 namespace {
 
-std::vector<unsigned char> unbase64(const std::string& s) {
-  std::vector<unsigned char> out;
-  unsigned v = 0;
-  int bits = 0;
-  for (char c : s) {
-    int d = c >= 'A' && c <= 'Z' ? c - 'A' : c >= 'a' && c <= 'z' ? c - 'a' + 26 : c >= '0' && c <= '9' ? c - '0' + 52
-            : c == '+' ? 62 : c == '/' ? 63 : -1;
-    if (d < 0) continue;
-    v = v << 6 | d;
-    if ((bits += 6) >= 8) out.push_back(static_cast<unsigned char>(v >> (bits -= 8)));
-  }
-  return out;
-}
-
 template <class T>
 std::vector<T> decode(const nlohmann::json& j) {
-  const auto bytes = unbase64(j.get<std::string>());
-  std::vector<T> out(bytes.size() / sizeof(T));
-  std::memcpy(out.data(), bytes.data(), out.size() * sizeof(T));
-  return out;
+  const auto v = values_of_base64<T>(j.get<std::string>());
+  EXPECT_TRUE(v.has_value());
+  return v.value_or(std::vector<T>{});
 }
 
 nlohmann::json embedded(const std::string& page, const std::string& id) {

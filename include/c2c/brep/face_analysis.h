@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "c2c/brep/shape.h"
@@ -20,5 +21,9 @@ struct FaceInfo {
 
 // `tolerance` (in the model's units) decides when two faces lie on the same surface.
 std::vector<FaceInfo> analyze_faces(const Shape& shape, double tolerance = 1e-6);
+
+// Pairs (a < b) of faces (FaceInfo ids) that share an edge; a seam (one face on both sides)
+// gives none.
+std::vector<std::pair<int, int>> face_adjacency(const Shape& shape);
 
 }  // namespace c2c

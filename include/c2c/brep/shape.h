@@ -40,6 +40,9 @@ class Shape {
   std::unique_ptr<Impl> impl_;
 };
 
+// The shape scaled by `factor` about the origin (exact: analytic surfaces stay analytic).
+Shape scaled_shape(const Shape& shape, double factor);
+
 // Reads a STEP, IGES or BREP model (by extension), with STEP/IGES coordinates converted to
 // `unit` (MM, M, INCH, ...; a BREP file has none). Throws c2c::Error naming the file on failure.
 Shape read_cad(const std::filesystem::path& path, const std::string& unit = "MM");

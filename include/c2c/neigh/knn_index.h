@@ -19,6 +19,7 @@ struct Neighbor {
 class KnnIndex {
  public:
   // Keeps a reference to `points`: they must outlive the index and stay unchanged.
+  // Keeps a reference to `points`: they must outlive the index and stay where they are.
   explicit KnnIndex(const std::vector<Eigen::Vector3d>& points);
   ~KnnIndex();
   KnnIndex(KnnIndex&&) noexcept;
