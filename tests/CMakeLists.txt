@@ -32,7 +32,7 @@ c2c_test(brep_test
   SOURCES brep/faceted_test.cpp brep/solid_test.cpp brep/tessellation_test.cpp brep/read_cad_test.cpp
   LIBS c2c::brep c2c::export c2c::neigh c2c::synth)
 c2c_test(cli_test
-  SOURCES cli/cli_test.cpp cli/report_cli_test.cpp
+  SOURCES cli/cli_test.cpp cli/report_cli_test.cpp cli/retrieve_cli_test.cpp
   LIBS c2c::brep c2c::io c2c::synth nlohmann_json::nlohmann_json
   LABEL integration)
 add_dependencies(cli_test cloud2cad)
@@ -58,3 +58,6 @@ c2c_test(pipeline_test
 c2c_test(report_test
   SOURCES report/scan_hints_test.cpp report/html_report_test.cpp
   LIBS c2c::report)
+c2c_test(retrieve_test
+  SOURCES retrieve/retrieve_test.cpp
+  LIBS c2c::retrieve c2c::pipeline c2c::synth c2c::export c2c::neigh)

@@ -163,9 +163,13 @@ MassProperties mass_properties(const Shape& shape) {
     m.volume = vol.Mass();
     const gp_Pnt c = vol.CentreOfMass();
     m.centroid = {c.X(), c.Y(), c.Z()};
+    const GProp_PrincipalProps pp = vol.PrincipalProperties();
     double i1, i2, i3;
-    vol.PrincipalProperties().Moments(i1, i2, i3);
+    pp.Moments(i1, i2, i3);
     m.principal_moments = {i1, i2, i3};
+    int col = 0;
+    for (const gp_Vec& a : {pp.FirstAxisOfInertia(), pp.SecondAxisOfInertia(), pp.ThirdAxisOfInertia()})
+      m.principal_axes.col(col++) = Eigen::Vector3d(a.X(), a.Y(), a.Z()).normalized();
   }
   return m;
 }

@@ -55,10 +55,18 @@ void sample_surface(IndexedModel& m, const ShapeMesh& mesh, const std::vector<in
   }
 }
 
-// All features about one axis: cylinders, cones and tori on it, spheres centred on it, planes
-// across it.
+// Concentric spheres only (spherical), or all features about one axis: cylinders, cones and tori
+// on it, spheres centred on it, planes across it (axisymmetric).
 void find_axis(IndexedModel& m) {
   const double tol = 1e-4 * m.diagonal;
+  if (!m.features.empty() && std::all_of(m.features.begin(), m.features.end(), [&](const Feature& f) {
+        return std::holds_alternative<Sphere>(f.surface) &&
+               (std::get<Sphere>(f.surface).center - std::get<Sphere>(m.features[0].surface).center).norm() < tol;
+      })) {
+    m.spherical = true;
+    m.axis_point = std::get<Sphere>(m.features[0].surface).center;
+    return;
+  }
   std::optional<Eigen::Vector3d> dir, point;
   for (const Feature& f : m.features)
     if (!std::holds_alternative<Plane>(f.surface) && !std::holds_alternative<Sphere>(f.surface)) {
@@ -114,6 +122,7 @@ nlohmann::json model_json(const IndexedModel& m) {
             {"features", features},
             {"relations", relations},
             {"axisymmetric", m.axisymmetric},
+            {"spherical", m.spherical},
             {"axis", {report::vector_json(m.axis_point), report::vector_json(m.axis_dir)}},
             {"samples", base64_of(samples)},
             {"sample_features", base64_of(m.sample_feature)}});
@@ -144,6 +153,7 @@ IndexedModel model_from_json(const nlohmann::json& j, const std::string& where) 
     m.relations.push_back({r.at(0).get<int>(), r.at(1).get<int>(), r.at(2).get<double>(), r.at(3).get<double>(),
                            r.at(4).get<bool>()});
   m.axisymmetric = j.at("axisymmetric").get<bool>();
+  m.spherical = j.at("spherical").get<bool>();
   m.axis_point = vec(j.at("axis").at(0));
   m.axis_dir = vec(j.at("axis").at(1));
   const auto samples = values_of_base64<float>(j.at("samples").get<std::string>());

@@ -40,7 +40,7 @@ double feature_size(const Surface& s) {
 }
 
 // Same kind and size, and no more of it seen than the model has (planes: the area the points
-// span, with slack for noise and the outline's hull).
+// covered, with slack for noise and the cells along its outline).
 bool compatible(const Feature& scan, const Feature& model, const Prepared& pm, double angle_tol) {
   const double tol = pm.size_tol + 0.03 * std::max(feature_size(scan.surface), feature_size(model.surface));
   if (!same_size(scan.surface, model.surface, tol, angle_tol)) return false;
@@ -88,12 +88,16 @@ void add_constraints(const Surface& scan, const Surface& model, const Eigen::Mat
 
 // Least-squares t; directions the rows leave free take `fallback`'s component. Returns the
 // number of free directions.
-int solve_translation(const std::vector<V>& rows, const std::vector<double>& rhs, const V& fallback, V& t) {
+int solve_translation(const std::vector<V>& rows, const std::vector<double>& rhs, const V& fallback, V& t,
+                      Eigen::Matrix3Xd* free_basis = nullptr) {
   Eigen::MatrixXd A(rows.size(), 3);
   Eigen::VectorXd b(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) A.row(i) = rows[i].transpose(), b[i] = rhs[i];
   t = fallback;
-  if (rows.empty()) return 3;
+  if (rows.empty()) {
+    if (free_basis) *free_basis = Eigen::Matrix3d::Identity();
+    return 3;
+  }
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeFullV);
   const auto& sv = svd.singularValues();
   int rank = 0;
@@ -108,6 +112,7 @@ int solve_translation(const std::vector<V>& rows, const std::vector<double>& rhs
     solution += v * v.dot(fallback);
   }
   t = solution;
+  if (free_basis) *free_basis = svd.matrixV().rightCols(3 - rank);
   return 3 - rank;
 }
 
@@ -159,26 +164,37 @@ Hypothesis complete(const Context& c, const Prepared& pm, const Eigen::Matrix3d&
   std::vector<double> rhs;
   for (const auto& [s, m] : seeds) add_constraints(c.q.features[s].surface, mf[m].surface, R, rows, rhs);
   V t;
-  solve_translation(rows, rhs, fallback, t);
+  Eigen::Matrix3Xd free;
+  solve_translation(rows, rhs, fallback, t, &free);
   Hypothesis h;
   h.pairs = seeds;
+  // Every other scan surface joins the model surface that, with the translation still free
+  // where it is free, lands closest to it; each one added fixes more of t.
   for (int s : c.scan_features) {
     if (std::any_of(seeds.begin(), seeds.end(), [s](const auto& p) { return p.first == s; })) continue;
-    Pose T = Pose::Identity();
-    T.linear() = R;
-    T.translation() = t;
     int best = -1;
-    double best_d = pm.distance_tol * 3;
+    double best_d = pm.distance_tol;
     for (int m = 0; m < pm.features; ++m) {
       if (!compatible(c.q.features[s], mf[m], pm, c.opt.angle_tol_deg) ||
           !aligned(c.q.features[s].surface, mf[m].surface, R, 2 * c.opt.angle_tol_deg))
         continue;
-      const double d = anchor_distance(transformed(mf[m].surface, T), c.q.features[s].surface);
+      std::vector<V> cr;
+      std::vector<double> cb;
+      add_constraints(c.q.features[s].surface, mf[m].surface, R, cr, cb);
+      Eigen::MatrixXd A(cr.size(), 3);
+      Eigen::VectorXd e(cr.size());
+      for (std::size_t i = 0; i < cr.size(); ++i) A.row(i) = cr[i].transpose(), e[i] = cr[i].dot(t) - cb[i];
+      if (free.cols() > 0) {
+        const Eigen::MatrixXd AN = A * free;
+        e -= AN * AN.completeOrthogonalDecomposition().solve(e);
+      }
+      const double d = e.norm() / std::sqrt(static_cast<double>(cr.size()));
       if (d < best_d) best_d = d, best = m;
     }
     if (best < 0) continue;
     h.pairs.push_back({s, best});
     add_constraints(c.q.features[s].surface, mf[best].surface, R, rows, rhs);
+    solve_translation(rows, rhs, fallback, t, &free);
   }
   h.free_directions = solve_translation(rows, rhs, fallback, t);
   h.pose.linear() = R;
@@ -198,7 +214,8 @@ Hypothesis complete(const Context& c, const Prepared& pm, const Eigen::Matrix3d&
 
 // Scan points (model frame) near the model surface, and the share of the touched model
 // surfaces (facing the scanner) the scan covers.
-void verify(const Context& c, const Prepared& pm, const std::vector<int>& points, Hypothesis& h) {
+void verify(const Context& c, const Prepared& pm, const std::vector<int>& points, Hypothesis& h,
+            bool scan_side_only = false) {
   const Pose G = h.pose.inverse();
   std::vector<Neighbor> nn;
   std::vector<V> inliers;
@@ -220,10 +237,8 @@ void verify(const Context& c, const Prepared& pm, const std::vector<int>& points
   h.coverage = static_cast<double>(inliers.size()) / std::max<std::size_t>(1, points.size());
   h.rms = inliers.empty() ? 0 : std::sqrt(sq / inliers.size());
   h.model_coverage = 0;
-  if (inliers.empty()) {
-    h.score = 0;
-    return;
-  }
+  h.score = 0;
+  if (inliers.empty() || scan_side_only) return;
   const std::size_t min_touch = std::max<std::size_t>(3, inliers.size() / 100);
   const double spacing = c.q.spacing * std::sqrt(static_cast<double>(c.q.points.size()) / points.size());
   const double r = std::max(2.5 * spacing, pm.inlier);
@@ -267,7 +282,6 @@ void verify(const Context& c, const Prepared& pm, const std::vector<int>& points
     }
   }
   h.model_coverage = seen ? static_cast<double>(covered) / seen : 0;
-  if (getenv("C2C_DEBUG")) fprintf(stderr, "    verify seen %zu covered %zu rays %d spacing %g\n", seen, covered, c.rays ? 1 : 0, c.ray_spacing);
   h.score = h.coverage + h.model_coverage > 0 ? 2 * h.coverage * h.model_coverage / (h.coverage + h.model_coverage) : 0;
 }
 
@@ -311,6 +325,7 @@ void refine(const Context& c, const Prepared& pm, Hypothesis& h) {
 // Angle between two poses' rotations (degrees) and distance they put the model centre apart;
 // for an axisymmetric model only the axis direction counts.
 std::pair<double, double> pose_difference(const Prepared& pm, const Pose& a, const Pose& b) {
+  if (pm.model->spherical) return {0.0, (a * pm.model->axis_point - b * pm.model->axis_point).norm()};
   const double moved = (a * pm.centroid - b * pm.centroid).norm();
   if (pm.model->axisymmetric) {
     const double c = std::abs((a.linear() * pm.model->axis_dir).dot(b.linear() * pm.model->axis_dir));
@@ -340,7 +355,6 @@ void prepare(Prepared& p, const IndexedModel& m, const Query& q, const SearchOpt
 // size explains, times how many of the scan's pairwise angles and distances the model has.
 double prefilter(const Context& c, const Prepared& pm, double scan_extent) {
   const IndexedModel& m = *pm.model;
-  if (getenv("C2C_DEBUG")) fprintf(stderr, "   extent %.2f diag %.2f\n", scan_extent, m.diagonal);
   if (scan_extent > 1.05 * m.diagonal + 3 * c.q.noise) return 0;
   double explained = 0;
   for (int s : c.scan_features) {
@@ -349,7 +363,6 @@ double prefilter(const Context& c, const Prepared& pm, double scan_extent) {
     if (any) explained += c.q.features[s].weight;
   }
   explained /= std::max(c.scan_weight, 1e-12);
-  if (getenv("C2C_DEBUG")) fprintf(stderr, "   extent %.2f diag %.2f explained %.3f\n", scan_extent, m.diagonal, explained);
   if (explained < 0.6) return 0;
   std::vector<std::vector<const Relation*>> rel(pm.features, std::vector<const Relation*>(pm.features, nullptr));
   for (const Relation& r : m.relations)
@@ -442,13 +455,29 @@ std::vector<Hypothesis> hypotheses(const Context& c, const Prepared& pm) {
 
 Match best_match(const Context& c, const Prepared& pm) {
   std::vector<Hypothesis> hyps = hypotheses(c, pm);
-  if (getenv("C2C_DEBUG")) fprintf(stderr, "DBG %s: %zu hypotheses\n", pm.model->path.c_str(), hyps.size());
   Match m;
   m.path = pm.model->path;
   if (hyps.empty()) return m;
+  // One hypothesis per distinct pose (many seed pairs give the same one), the most plausible.
   std::stable_sort(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.cheap > b.cheap; });
-  // Coarse verification of the most plausible hypotheses, then ICP and a fine one for the best.
-  const std::size_t coarse = std::min<std::size_t>(hyps.size(), 48);
+  std::vector<Hypothesis> distinct;
+  for (Hypothesis& h : hyps) {
+    bool seen = false;
+    for (const Hypothesis& d : distinct) {
+      const auto [deg, dist] = pose_difference(pm, d.pose, h.pose);
+      if (deg < 2 && dist < 0.01 * pm.model->diagonal) {
+        seen = true;
+        break;
+      }
+    }
+    if (!seen) distinct.push_back(std::move(h));
+  }
+  hyps = std::move(distinct);
+  // Every pose by the scan points it explains (cheap), the best by both coverages, and the
+  // best of those refined by ICP and verified on the fine subsample.
+  for (Hypothesis& h : hyps) verify(c, pm, c.coarse, h, /*scan_side_only=*/true);
+  std::stable_sort(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.coverage > b.coverage; });
+  const std::size_t coarse = std::min<std::size_t>(hyps.size(), 10);
   for (std::size_t k = 0; k < coarse; ++k) verify(c, pm, c.coarse, hyps[k]);
   std::stable_sort(hyps.begin(), hyps.begin() + coarse, [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
   std::vector<Hypothesis> refined;
@@ -461,10 +490,8 @@ Match best_match(const Context& c, const Prepared& pm) {
     }
     if (duplicate) continue;
     Hypothesis h = hyps[k];
-    if (getenv("C2C_DEBUG")) fprintf(stderr, "  hyp cheap %.3f coarse score %.3f cov %.3f mcov %.3f t %.2f %.2f %.2f ang %.2f\n", h.cheap, h.score, h.coverage, h.model_coverage, h.pose.translation().x(), h.pose.translation().y(), h.pose.translation().z(), Eigen::AngleAxisd(h.pose.linear()).angle()*kDeg);
     refine(c, pm, h);
     verify(c, pm, c.subsample, h);
-    if (getenv("C2C_DEBUG")) fprintf(stderr, "   refined score %.3f cov %.3f mcov %.3f t %.2f %.2f %.2f ang %.2f\n", h.score, h.coverage, h.model_coverage, h.pose.translation().x(), h.pose.translation().y(), h.pose.translation().z(), Eigen::AngleAxisd(h.pose.linear()).angle()*kDeg);
     refined.push_back(h);
   }
   if (refined.empty()) return m;
@@ -478,43 +505,32 @@ Match best_match(const Context& c, const Prepared& pm) {
   for (const auto& [s, f] : best.pairs) m.faces.push_back({c.q.features[s].faces, pm.model->features[f].faces});
   std::vector<std::string> why;
   if (pm.model->axisymmetric) why.push_back("an axisymmetric part: rotation about its axis is free");
+  if (pm.model->spherical) why.push_back("a sphere: rotation about its centre is free");
   for (std::size_t k = 1; k < refined.size(); ++k) {
     const auto [deg, dist] = pose_difference(pm, best.pose, refined[k].pose);
     if (refined[k].score >= best.score - 0.02 && (deg > 5 || dist > 0.01 * pm.model->diagonal))
       m.alternatives.push_back(refined[k].pose);
   }
   if (!m.alternatives.empty()) why.push_back("other poses explain the view as well (a symmetric part or view)");
-  if (best.free_directions > 0 && !pm.model->axisymmetric)
+  if (best.free_directions > 0 && !pm.model->axisymmetric && !pm.model->spherical)
     why.push_back("the surfaces seen leave " + std::to_string(best.free_directions) + " translation direction(s) free");
   for (const std::string& w : why) m.ambiguity += (m.ambiguity.empty() ? "" : "; ") + w;
   m.ambiguous = !why.empty();
   return m;
 }
 
-// Area of the convex hull of the points projected onto the plane.
-double hull_area(const Plane& plane, const std::vector<V>& points) {
-  if (points.size() < 3) return 0;
+// Area the points cover on the plane: occupied cells of three point spacings (holes and
+// notches stay empty, unlike a convex hull).
+double covered_area(const Plane& plane, const std::vector<V>& points, double spacing) {
+  if (points.size() < 3 || spacing <= 0) return 0;
   V u, v;
   orthonormal_frame(plane.normal, u, v);
-  std::vector<Eigen::Vector2d> p;
-  for (const V& x : points) p.emplace_back(u.dot(x), v.dot(x));
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  std::vector<Eigen::Vector2d> hull(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {  // Andrew's monotone chain
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
-    hull[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], p[i - 1]) <= 0) --k;
-    hull[k++] = p[i - 1];
-  }
-  double area = 0;
-  for (std::size_t i = 0; i + 1 < k; ++i) area += hull[i].x() * hull[i + 1].y() - hull[i + 1].x() * hull[i].y();
-  return 0.5 * std::abs(area);
+  const double cell = 3 * spacing;
+  std::vector<std::pair<long long, long long>> cells;
+  for (const V& x : points)
+    cells.emplace_back(static_cast<long long>(std::floor(u.dot(x) / cell)), static_cast<long long>(std::floor(v.dot(x) / cell)));
+  std::sort(cells.begin(), cells.end());
+  return static_cast<double>(std::unique(cells.begin(), cells.end()) - cells.begin()) * cell * cell;
 }
 
 }  // namespace
@@ -551,7 +567,7 @@ Query make_query(std::span<const V> positions, std::span<const V> normals, std::
                                             : p->normal;
       if (p->normal.dot(towards) < 0) p->normal = -p->normal;
     }
-    const double area = std::holds_alternative<Plane>(s) ? hull_area(std::get<Plane>(s), members[f]) : 0.0;
+    const double area = std::holds_alternative<Plane>(s) ? covered_area(std::get<Plane>(s), members[f], spacing) : 0.0;
     q.features.push_back({s, static_cast<double>(count[f]), {static_cast<int>(f)}, area});
   }
   std::stable_sort(q.features.begin(), q.features.end(), [](const Feature& a, const Feature& b) { return a.weight > b.weight; });
@@ -606,7 +622,6 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
     pm.distance_tol = 3 * q.noise + 0.01 * m.diagonal;
     pm.features = std::min<int>(opt.model_features, static_cast<int>(m.features.size()));
     const double s = prefilter(c, pm, extent);
-    if (getenv("C2C_DEBUG")) fprintf(stderr, "DBG prefilter %s %.3f\n", m.path.c_str(), s);
     if (s > 0) ranked.push_back({s, i});
   }
   std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -618,9 +633,14 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
     Match m = best_match(c, pm);
     if (m.score > 0) result.results.push_back(std::move(m));
   }
-  std::stable_sort(result.results.begin(), result.results.end(), [](const Match& a, const Match& b) {
-    return a.score != b.score ? a.score > b.score : a.rms < b.rms;
-  });
+  // Best score first; scores within 0.01 are a tie that the closer fit (lower rms) breaks.
+  std::stable_sort(result.results.begin(), result.results.end(),
+                   [](const Match& a, const Match& b) { return a.score > b.score; });
+  for (std::size_t i = 1; i < result.results.size(); ++i)
+    for (std::size_t j = i; j > 0 && result.results[j - 1].score - result.results[j].score < 0.01 &&
+                            result.results[j].rms < result.results[j - 1].rms;
+         --j)
+      std::swap(result.results[j - 1], result.results[j]);
   if (static_cast<int>(result.results.size()) > opt.k) result.results.resize(opt.k);
   return result;
 }

@@ -52,6 +52,7 @@ struct MassProperties {
   double volume = 0, area = 0;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Vector3d principal_moments = Eigen::Vector3d::Zero();  // about the centroid, unit density
+  Eigen::Matrix3d principal_axes = Eigen::Matrix3d::Identity();  // columns, in the moments' order
 };
 
 struct SolidResult {

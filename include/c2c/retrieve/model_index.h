@@ -34,7 +34,9 @@ struct IndexedModel {
   std::vector<Feature> features;  // largest first
   std::vector<Relation> relations;
   // All surfaces of revolution about one axis (planes across it): rotation about it is free.
+  // (For a spherical part axis_point is the centre.)
   bool axisymmetric = false;
+  bool spherical = false;  // concentric spheres only: every rotation about the centre is free
   Eigen::Vector3d axis_point = Eigen::Vector3d::Zero(), axis_dir = Eigen::Vector3d::Zero();
   // Surface sample (area-uniform, on the exact surfaces), with outward normals and the feature
   // each point lies on (-1: a face left out).
