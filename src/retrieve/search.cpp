@@ -226,7 +226,9 @@ void verify(const Context& c, const Prepared& pm, const std::vector<int>& points
     pm.tree->nearest(q, 1, nn);
     const int s = nn[0].id;
     const double along = std::sqrt(nn[0].squared_distance);
-    const double d = along < 2 * pm.sample_spacing ? std::abs(pm.normals[s].dot(q - pm.samples[s])) : along;
+    // Distance to the sample's tangent plane, but no closer than the sample itself allows
+    // beyond a typical gap between samples (a plane does not go on across a hole).
+    const double d = std::max(std::abs(pm.normals[s].dot(q - pm.samples[s])), along - pm.sample_spacing);
     if (d > pm.inlier) continue;
     if (!c.q.normals.empty() && (G.linear() * c.q.normals[i]).dot(pm.normals[s]) < 0.3) continue;
     inliers.push_back(q);
@@ -498,6 +500,7 @@ Match best_match(const Context& c, const Prepared& pm) {
   std::stable_sort(refined.begin(), refined.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
   const Hypothesis& best = refined.front();
   m.score = best.score;
+  m.rank = best.score - 0.1 * best.rms / pm.inlier;
   m.coverage = best.coverage;
   m.model_coverage = best.model_coverage;
   m.rms = best.rms;
@@ -633,14 +636,14 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
     Match m = best_match(c, pm);
     if (m.score > 0) result.results.push_back(std::move(m));
   }
-  // Best score first; scores within 0.01 are a tie that the closer fit (lower rms) breaks.
-  std::stable_sort(result.results.begin(), result.results.end(),
-                   [](const Match& a, const Match& b) { return a.score > b.score; });
-  for (std::size_t i = 1; i < result.results.size(); ++i)
-    for (std::size_t j = i; j > 0 && result.results[j - 1].score - result.results[j].score < 0.01 &&
-                            result.results[j].rms < result.results[j - 1].rms;
-         --j)
-      std::swap(result.results[j - 1], result.results[j]);
+  std::stable_sort(result.results.begin(), result.results.end(), [](const Match& a, const Match& b) { return a.rank > b.rank; });
+  // Another model that explains the view as well makes the answer itself uncertain.
+  if (result.results.size() >= 2 && result.results[0].rank - result.results[1].rank < 0.005) {
+    Match& best = result.results[0];
+    best.ambiguity += (best.ambiguity.empty() ? "" : "; ") + std::string("another model explains the view as well: ") +
+                      result.results[1].path;
+    best.ambiguous = true;
+  }
   if (static_cast<int>(result.results.size()) > opt.k) result.results.resize(opt.k);
   return result;
 }

@@ -63,7 +63,7 @@ TEST(RetrieveIndex, DescribesAPartBySurfacesRelationsAndSymmetry) {
   EXPECT_NEAR(r.distance, 20, 1e-6);
   EXPECT_FALSE(r.adjacent);
   EXPECT_FALSE(cb.axisymmetric);
-  EXPECT_EQ(cb.samples.size(), 2048u);
+  EXPECT_EQ(cb.samples.size(), 4096u);
   // Samples lie on the exact surface of their feature, with outward normals.
   for (std::size_t i = 0; i < cb.samples.size(); ++i) {
     const int f = cb.sample_feature[i];

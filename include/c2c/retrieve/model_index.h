@@ -45,7 +45,7 @@ struct IndexedModel {
 };
 
 struct IndexOptions {
-  int samples = 2048;
+  int samples = 4096;
   double sliver_fraction = 0.002;  // surfaces below this share of the model's area are left out
   int max_features = 40;
 };

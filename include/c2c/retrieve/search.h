@@ -3,7 +3,8 @@
 // distances); pose hypotheses from minimal sets of surface correspondences (two non-parallel
 // directions, or one axis, plus the anchors that fix the position); each verified by the
 // distance of the scan points to the posed model's surface sample and by how much of the
-// surfaces it touches the scan covers; the best refined by point-to-plane ICP.
+// surfaces it touches the scan covers; the best refined by point-to-plane ICP; models ranked by
+// verified coverage and residual.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -50,6 +51,7 @@ struct Match {
   double coverage = 0;        // scan points within tolerance of the posed model
   double model_coverage = 0;  // of the model surfaces the scan touches (facing the scanner), the part it covers
   double rms = 0;             // of the covered scan points' distances
+  double rank = 0;            // what results are sorted by: score less 0.1 rms / inlier tolerance
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> scan
   std::vector<FaceMatch> faces;
   bool ambiguous = false;
