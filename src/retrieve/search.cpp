@@ -501,6 +501,7 @@ Match best_match(const Context& c, const Prepared& pm) {
   const Hypothesis& best = refined.front();
   m.score = best.score;
   m.rank = best.score - 0.1 * best.rms / pm.inlier;
+  m.surfaces = static_cast<int>(pm.model->features.size());
   m.coverage = best.coverage;
   m.model_coverage = best.model_coverage;
   m.rms = best.rms;
@@ -637,8 +638,14 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
     if (m.score > 0) result.results.push_back(std::move(m));
   }
   std::stable_sort(result.results.begin(), result.results.end(), [](const Match& a, const Match& b) { return a.rank > b.rank; });
+  // Models that explain the view equally well (a block seen from above and the same block with a
+  // blind hole underneath): the simplest goes first, as the lowest-order explanation.
+  std::size_t tied = std::min<std::size_t>(1, result.results.size());
+  while (tied < result.results.size() && result.results[0].rank - result.results[tied].rank < 0.005) ++tied;
+  std::stable_sort(result.results.begin(), result.results.begin() + tied,
+                   [](const Match& a, const Match& b) { return a.surfaces < b.surfaces; });
   // Another model that explains the view as well makes the answer itself uncertain.
-  if (result.results.size() >= 2 && result.results[0].rank - result.results[1].rank < 0.005) {
+  if (tied >= 2) {
     Match& best = result.results[0];
     best.ambiguity += (best.ambiguity.empty() ? "" : "; ") + std::string("another model explains the view as well: ") +
                       result.results[1].path;
