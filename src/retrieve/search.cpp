@@ -432,7 +432,10 @@ std::vector<Hypothesis> hypotheses(const Context& c, const Prepared& pm) {
       }
     }
   if (!out.empty()) return out;
+  // One direction seen: seeded by the largest surface that has a partner (the others join in
+  // complete()), rotation about the direction sampled.
   for (int i : with_dir) {
+    if (!out.empty()) break;
     const V di = *direction(sf[i].surface);
     V u, v;
     orthonormal_frame(di, u, v);
