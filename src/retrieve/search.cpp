@@ -3,7 +3,6 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numbers>
 
 #include "c2c/neigh/knn_index.h"
