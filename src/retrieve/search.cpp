@@ -22,7 +22,6 @@ struct Prepared {
   std::vector<V> samples, normals;
   std::unique_ptr<KnnIndex> tree;
   V centroid = V::Zero();
-  std::vector<V> feature_centroid;
   double size_tol = 0, distance_tol = 0, inlier = 0, sample_spacing = 0;
   int features = 0;  // the largest ones used
 };
@@ -336,8 +335,19 @@ std::pair<double, double> pose_difference(const Prepared& pm, const Pose& a, con
   return {std::abs(d.angle()) * kDeg, moved};
 }
 
-void prepare(Prepared& p, const IndexedModel& m, const Query& q, const SearchOptions& opt) {
+// The model and its tolerances at its scale: all the prefilter needs.
+void set_tolerances(Prepared& p, const IndexedModel& m, const Query& q, const SearchOptions& opt) {
   p.model = &m;
+  p.size_tol = 3 * q.noise + 0.002 * m.diagonal;
+  p.distance_tol = 3 * q.noise + 0.01 * m.diagonal;
+  p.inlier = 3 * q.noise + 0.003 * m.diagonal;
+  p.sample_spacing = std::sqrt(m.area / std::max<std::size_t>(1, m.samples.size()));
+  p.features = std::min<int>(opt.model_features, static_cast<int>(m.features.size()));
+}
+
+// ... and its surface sample as a k-d tree, for hypotheses and verification.
+void prepare(Prepared& p, const IndexedModel& m, const Query& q, const SearchOptions& opt) {
+  set_tolerances(p, m, q, opt);
   for (std::size_t i = 0; i < m.samples.size(); ++i) {
     p.samples.push_back(m.samples[i].cast<double>());
     p.normals.push_back(m.sample_normals[i].cast<double>().normalized());
@@ -345,11 +355,6 @@ void prepare(Prepared& p, const IndexedModel& m, const Query& q, const SearchOpt
   }
   if (!p.samples.empty()) p.centroid /= static_cast<double>(p.samples.size());
   p.tree = std::make_unique<KnnIndex>(p.samples);
-  p.size_tol = 3 * q.noise + 0.002 * m.diagonal;
-  p.distance_tol = 3 * q.noise + 0.01 * m.diagonal;
-  p.inlier = 3 * q.noise + 0.003 * m.diagonal;
-  p.sample_spacing = std::sqrt(m.area / std::max<std::size_t>(1, m.samples.size()));
-  p.features = std::min<int>(opt.model_features, static_cast<int>(m.features.size()));
 }
 
 // Cheap invariants: the share of the scan's surface weight some model surface of that kind and
@@ -623,10 +628,7 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
     const IndexedModel& m = index.models[i];
     if (!m.error.empty() || m.features.empty()) continue;
     Prepared pm;
-    pm.model = &m;
-    pm.size_tol = 3 * q.noise + 0.002 * m.diagonal;
-    pm.distance_tol = 3 * q.noise + 0.01 * m.diagonal;
-    pm.features = std::min<int>(opt.model_features, static_cast<int>(m.features.size()));
+    set_tolerances(pm, m, q, opt);
     const double s = prefilter(c, pm, extent);
     if (s > 0) ranked.push_back({s, i});
   }

@@ -13,13 +13,16 @@ function vec(v) {
   return `[${v.map((c) => fmt(c)).join(', ')}]`;
 }
 
+// A surface parameter as a person reads it: vectors bracketed, the cone's angle in degrees.
+function paramValue(k, v) {
+  if (Array.isArray(v)) return vec(v);
+  if (k === 'half_angle') return `${fmt((v * 180) / Math.PI)}\u00b0`;
+  return fmt(v);
+}
+
 export function paramText(params) {
   return Object.entries(params || {})
-    .map(([k, v]) => {
-      if (Array.isArray(v)) return `${k} ${vec(v)}`;
-      if (k === 'half_angle') return `${k} ${fmt((v * 180) / Math.PI)}\u00b0`;
-      return `${k} ${fmt(v)}`;
-    })
+    .map(([k, v]) => `${k} ${paramValue(k, v)}`)
     .join('; ');
 }
 
@@ -111,7 +114,7 @@ export function buildTables(report, scene, onPickFace, onPickHint) {
 
 export function faceInfoHtml(face, unit) {
   const params = Object.entries(face.params || {})
-    .map(([k, v]) => `<tr><td class="muted">${k}</td><td class="params">${Array.isArray(v) ? vec(v) : k === 'half_angle' ? fmt((v * 180) / Math.PI) + '\u00b0' : fmt(v)}</td></tr>`)
+    .map(([k, v]) => `<tr><td class="muted">${k}</td><td class="params">${paramValue(k, v)}</td></tr>`)
     .join('');
   return `<b>Face ${face.id}: ${face.type}</b>${face.inferred ? ' <i>(inferred: no point saw it)</i>' : ''}
     <table>${params}
