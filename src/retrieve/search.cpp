@@ -135,6 +135,7 @@ struct Hypothesis {
   int free_directions = 0;
   std::vector<std::pair<int, int>> pairs;  // (scan feature, model feature)
   double score = 0, coverage = 0, model_coverage = 0, rms = 0;
+  std::vector<float> distances;  // of every verifying point to the model, capped at Context::cap
 };
 
 struct Context {
@@ -149,6 +150,9 @@ struct Context {
   std::vector<V> ray_dirs;
   std::unique_ptr<KnnIndex> rays;  // over ray_dirs
   double ray_spacing = 0;  // typical angle between neighbouring rays (radians)
+  // Where a verifying point's distance stops counting: the same for every model, so that two
+  // models' distances compare point by point.
+  double cap = 0;
 };
 
 // Completes a hypothesis from a rotation and seed correspondences: translation from them, then
@@ -219,6 +223,7 @@ void verify(const Context& c, const Prepared& pm, const std::vector<int>& points
   std::vector<V> inliers;
   std::vector<int> touched(pm.model->features.size(), 0);
   double sq = 0;
+  h.distances.clear();
   for (int i : points) {
     const V q = G * c.q.points[i];
     pm.tree->nearest(q, 1, nn);
@@ -227,8 +232,9 @@ void verify(const Context& c, const Prepared& pm, const std::vector<int>& points
     // Distance to the sample's tangent plane, but no closer than the sample itself allows
     // beyond a typical gap between samples (a plane does not go on across a hole).
     const double d = std::max(std::abs(pm.normals[s].dot(q - pm.samples[s])), along - pm.sample_spacing);
-    if (d > pm.inlier) continue;
-    if (!c.q.normals.empty() && (G.linear() * c.q.normals[i]).dot(pm.normals[s]) < 0.3) continue;
+    const bool facing = c.q.normals.empty() || (G.linear() * c.q.normals[i]).dot(pm.normals[s]) >= 0.3;
+    h.distances.push_back(static_cast<float>(facing ? std::min(d, c.cap) : c.cap));
+    if (d > pm.inlier || !facing) continue;
     inliers.push_back(q);
     sq += d * d;
     const int f = pm.model->sample_feature[s];
@@ -462,11 +468,18 @@ std::vector<Hypothesis> hypotheses(const Context& c, const Prepared& pm) {
   return out;
 }
 
-Match best_match(const Context& c, const Prepared& pm) {
+// A model's best pose, with the distances of the verifying points to it.
+struct Candidate {
+  Match match;
+  std::vector<float> distances;
+};
+
+Candidate best_match(const Context& c, const Prepared& pm) {
   std::vector<Hypothesis> hyps = hypotheses(c, pm);
-  Match m;
+  Candidate result;
+  Match& m = result.match;
   m.path = pm.model->path;
-  if (hyps.empty()) return m;
+  if (hyps.empty()) return result;
   // One hypothesis per distinct pose (many seed pairs give the same one), the most plausible.
   std::stable_sort(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.cheap > b.cheap; });
   std::vector<Hypothesis> distinct;
@@ -503,7 +516,7 @@ Match best_match(const Context& c, const Prepared& pm) {
     verify(c, pm, c.subsample, h);
     refined.push_back(h);
   }
-  if (refined.empty()) return m;
+  if (refined.empty()) return result;
   std::stable_sort(refined.begin(), refined.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
   const Hypothesis& best = refined.front();
   m.score = best.score;
@@ -527,7 +540,8 @@ Match best_match(const Context& c, const Prepared& pm) {
     why.push_back("the surfaces seen leave " + std::to_string(best.free_directions) + " translation direction(s) free");
   for (const std::string& w : why) m.ambiguity += (m.ambiguity.empty() ? "" : "; ") + w;
   m.ambiguous = !why.empty();
-  return m;
+  result.distances = best.distances;
+  return result;
 }
 
 // Area the points cover on the plane: occupied cells of three point spacings (holes and
@@ -622,6 +636,7 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
     extent = std::max(extent, (far - from).norm());
     from = far;
   }
+  c.cap = 3 * q.noise + 0.003 * extent;
 
   std::vector<std::pair<double, std::size_t>> ranked;
   for (std::size_t i = 0; i < index.models.size(); ++i) {
@@ -635,26 +650,44 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
   std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   if (static_cast<int>(ranked.size()) > opt.candidates) ranked.resize(opt.candidates);
   result.candidates = static_cast<int>(ranked.size());
+  std::vector<Candidate> found;
   for (const auto& [s, i] : ranked) {
     Prepared pm;
     prepare(pm, index.models[i], q, opt);
-    Match m = best_match(c, pm);
-    if (m.score > 0) result.results.push_back(std::move(m));
+    Candidate m = best_match(c, pm);
+    if (m.match.score > 0) found.push_back(std::move(m));
   }
-  std::stable_sort(result.results.begin(), result.results.end(), [](const Match& a, const Match& b) { return a.rank > b.rank; });
-  // Models that explain the view equally well (a block seen from above and the same block with a
-  // blind hole underneath): the simplest goes first, as the lowest-order explanation.
-  std::size_t tied = std::min<std::size_t>(1, result.results.size());
-  while (tied < result.results.size() && result.results[0].rank - result.results[tied].rank < 0.005) ++tied;
-  std::stable_sort(result.results.begin(), result.results.begin() + tied,
-                   [](const Match& a, const Match& b) { return a.surfaces < b.surfaces; });
-  // Another model that explains the view as well makes the answer itself uncertain.
-  if (tied >= 2) {
-    Match& best = result.results[0];
-    best.ambiguity += (best.ambiguity.empty() ? "" : "; ") + std::string("another model explains the view as well: ") +
-                      result.results[1].path;
-    best.ambiguous = true;
-  }
+  std::stable_sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) { return a.match.rank > b.match.rank; });
+  // Models that explain the view about equally well: the simplest goes first, as the
+  // lowest-order explanation, unless one with more surfaces explains points it cannot (a
+  // cylinder 0.5 mm proud of a face): a sign test over the verifying points whose distances to
+  // the two models differ by more than two noise sigmas. A difference the view does not reach
+  // (a blind hole's unseen bottom) leaves the simplest first, and the answer ambiguous.
+  std::size_t tied = std::min<std::size_t>(1, found.size());
+  while (tied < found.size() && found[0].match.rank - found[tied].match.rank < 0.005) ++tied;
+  std::stable_sort(found.begin(), found.begin() + tied,
+                   [](const Candidate& a, const Candidate& b) { return a.match.surfaces < b.match.surfaces; });
+  const auto evidence = [margin = 2 * q.noise](const Candidate& a, const Candidate& b) {  // for b over a
+    int b_better = 0, a_better = 0;
+    for (std::size_t k = 0; k < a.distances.size() && k < b.distances.size(); ++k) {
+      b_better += a.distances[k] > b.distances[k] + margin;
+      a_better += b.distances[k] > a.distances[k] + margin;
+    }
+    return (b_better - a_better) / std::sqrt(std::max(1.0, static_cast<double>(b_better + a_better)));
+  };
+  std::size_t chosen = 0;
+  for (std::size_t k = 1; k < tied; ++k)
+    if (found[k].match.surfaces > found[chosen].match.surfaces && evidence(found[chosen], found[k]) > 3) chosen = k;
+  std::rotate(found.begin(), found.begin() + chosen, found.begin() + chosen + 1);
+  for (std::size_t k = 1; k < tied; ++k)
+    if (std::abs(evidence(found[0], found[k])) <= 3) {
+      Match& best = found[0].match;
+      best.ambiguity += (best.ambiguity.empty() ? "" : "; ") + std::string("another model explains the view as well: ") +
+                        found[k].match.path;
+      best.ambiguous = true;
+      break;
+    }
+  for (Candidate& f : found) result.results.push_back(std::move(f.match));
   if (static_cast<int>(result.results.size()) > opt.k) result.results.resize(opt.k);
   return result;
 }

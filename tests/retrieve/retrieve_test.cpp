@@ -240,5 +240,31 @@ TEST_F(SearchFixture, SaysWhenThePoseIsAmbiguous) {
   EXPECT_LT(add_s(model("l_bracket@1.000000.step"), l.results[0].pose, truth), 0.003);
 }
 
+// Parts that differ in a detail: a cylinder 0.5 mm proud of the top face (about three noise
+// sigmas) must be told from the plain block, and a blind hole whose bottom the view does not
+// reach cannot be told from a through hole: then the simpler model goes first, flagged.
+TEST(Search, TellsDetailsApartByEvidenceAndSaysWhenTheViewCannot) {
+  test::TempDir dir;
+  for (const std::string name : {"block", "near_tangent", "block_through_hole", "block_blind_hole"})
+    write_shape(dir / (name + ".step"), synth::build_model(name));
+  ModelIndex index;
+  update_index(index, dir.path());
+  const auto top = [&](const std::string& name, int view) {
+    const SearchResult r = search(index, scan_query(synth::build_model(name), some_pose(7), view, 11));
+    if (r.results.empty()) throw std::runtime_error("no result for " + name);
+    return r.results[0];
+  };
+  const Match bump = top("near_tangent", 2);  // from the side the bump is seen only on the top face
+  EXPECT_EQ(std::filesystem::path(bump.path).filename(), "near_tangent.step") << bump.ambiguity;
+  EXPECT_EQ(bump.ambiguity.find("another model"), std::string::npos) << bump.ambiguity;
+  const Match plain = top("block", 2);
+  EXPECT_EQ(std::filesystem::path(plain.path).filename(), "block.step") << plain.ambiguity;
+  const Match blind = top("block_blind_hole", 0);  // a 16 mm hole seen from 35 degrees: 11 of its 12 mm
+  EXPECT_EQ(std::filesystem::path(blind.path).filename(), "block_through_hole.step");
+  EXPECT_NE(blind.ambiguity.find("another model explains the view as well: " + (dir / "block_blind_hole.step").string()),
+            std::string::npos)
+      << blind.ambiguity;
+}
+
 }  // namespace
 }  // namespace c2c::retrieve
