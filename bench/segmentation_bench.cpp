@@ -4,7 +4,10 @@
 // Prints, per scan setting, mean IoU, type accuracy, coverage, segments per group and seconds.
 //
 //   segmentation_bench [--points N] [--models a,b,...] [--speed-points N] [--systems 012] [--no-speed]
-//   (systems: 0 cloud2cad, 1 CGAL, 2 CGAL without the torus factory)
+//                      [--settings uniform:0.002,3view:0]
+//   (systems: 0 cloud2cad, 1 CGAL, 2 CGAL without the torus factory; settings: sampling and noise
+//   as a fraction of the diagonal, by default all of uniform and 3view at 0, 0.002 and 0.01;
+//   every scan's figures go to stderr)
 //
 // CGAL's one parameter setting for the whole set, scaled to each model's bbox diagonal d:
 // jet normals over k = 18 neighbours, MST orientation over k = 18, then Efficient RANSAC with
@@ -142,6 +145,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> models;
   const char* names[] = {"cloud2cad", "CGAL Efficient RANSAC", "CGAL Efficient RANSAC without the torus factory"};
   std::vector<int> systems = {0, 1, 2};
+  std::vector<std::pair<bool, double>> settings;  // (scanner, noise)
+  for (const bool scanner : {false, true})
+    for (double noise : {0.0, 0.002, 0.01}) settings.push_back({scanner, noise});
   bool speed = true;
   for (int i = 1; i < argc; ++i)
     if (!std::strcmp(argv[i], "--no-speed")) speed = false;
@@ -153,6 +159,19 @@ int main(int argc, char** argv) {
     }
     if (!std::strcmp(argv[i], "--points")) points = std::stoul(argv[i + 1]);
     if (!std::strcmp(argv[i], "--speed-points")) speed_points = std::stoul(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--settings")) {
+      settings.clear();
+      std::stringstream ss(argv[i + 1]);
+      for (std::string item; std::getline(ss, item, ',');) {
+        const auto colon = item.find(':');
+        const std::string kind = item.substr(0, colon);
+        if ((kind != "uniform" && kind != "3view") || colon == std::string::npos) {
+          std::cerr << "--settings: '" << item << "' is not uniform:NOISE or 3view:NOISE\n";
+          return 2;
+        }
+        settings.push_back({kind == "3view", std::stod(item.substr(colon + 1))});
+      }
+    }
     if (!std::strcmp(argv[i], "--models")) {
       std::stringstream ss(argv[i + 1]);
       for (std::string m; std::getline(ss, m, ',');) models.push_back(m);
@@ -163,8 +182,7 @@ int main(int argc, char** argv) {
 
   std::cout << "| scans | system | mean IoU | type accuracy | coverage | segments per group | seconds per scan | ratio of seconds |\n"
                "|---|---|---|---|---|---|---|---|\n";
-  for (const bool scanner : {false, true})
-  for (double noise : {0.0, 0.002, 0.01}) {
+  for (const auto& [scanner, noise] : settings) {
     for (int system : systems) {
       const bool tori = system == 1;
       double iou = 0, type = 0, cov = 0, seg = 0, secs = 0, count = 0;

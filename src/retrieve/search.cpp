@@ -647,7 +647,14 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
     const double s = prefilter(c, pm, extent);
     if (s > 0) ranked.push_back({s, i});
   }
-  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  // Equal signatures (a family of blocks that differ in a hole or a bump) go by how tightly the
+  // model's size fits the scan's extent: the smallest model the view fits in first, so that a
+  // cut through a tie keeps the part's own size rather than whichever was indexed first.
+  const auto tightness = [&](std::size_t i) { return extent / index.models[i].diagonal; };
+  std::stable_sort(ranked.begin(), ranked.end(), [&](const auto& a, const auto& b) {
+    if (a.first != b.first) return a.first > b.first;
+    return tightness(a.second) > tightness(b.second);
+  });
   if (static_cast<int>(ranked.size()) > opt.candidates) ranked.resize(opt.candidates);
   result.candidates = static_cast<int>(ranked.size());
   std::vector<Candidate> found;
