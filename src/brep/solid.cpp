@@ -10,12 +10,10 @@
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
-#include <BRepTools_History.hxx>
 #include <GProp_GProps.hxx>
 #include <GProp_PrincipalProps.hxx>
 #include <Geom2d_Curve.hxx>
 #include <ShapeFix_Shape.hxx>
-#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
@@ -39,6 +37,7 @@
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
+#include "bounded_unify.h"
 #include "min_cut.h"
 #include "occt_geometry.h"
 
@@ -397,30 +396,20 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
     const TopoDS_Shape raw = n_solids == 1 ? single : TopoDS_Shape(solids);
     // 6. Merge pieces of one surface; map the result's faces back to inputs and evidence.
     // ShapeUpgrade_UnifySameDomain (OCCT 7.6) can run for minutes on a few hundred pieces of
-    // spheres and tori: beyond kMaxUnify pieces the solid keeps them, and says so.
+    // spheres and tori, and on some arrangements of far fewer: beyond kMaxUnify pieces the solid
+    // keeps them, and the unify runs under a time limit; either way the report says so.
     constexpr std::size_t kMaxUnify = 150;
     TopoDS_Shape result = raw;
     std::vector<std::pair<TopoDS_Shape, int>> piece_images;  // result face, boundary index
     bool unified = false;
     if (boundary.size() <= kMaxUnify) {
-      try {
-        ShapeUpgrade_UnifySameDomain unify(raw, Standard_True, Standard_True, Standard_False);
-        unify.Build();
-        const Handle(BRepTools_History) hist = unify.History();
-        for (std::size_t k = 0; k < boundary.size(); ++k) {
-          const TopTools_ListOfShape& mod = hist->Modified(boundary[k]);
-          if (!mod.IsEmpty()) {
-            for (const TopoDS_Shape& m : mod) piece_images.emplace_back(m, static_cast<int>(k));
-          } else if (!hist->IsRemoved(boundary[k])) {
-            piece_images.emplace_back(boundary[k], static_cast<int>(k));
-          }
-        }
-        result = unify.Shape();
+      std::string why;
+      if (auto u = occt::unify_same_domain(raw, boundary, opt.unify_time_limit_s, why)) {
+        result = u->shape;
+        piece_images = std::move(u->images);
         unified = true;
-      } catch (const Standard_Failure& e) {
-        piece_images.clear();
-        out.repair = std::string("faces of one surface left unmerged (UnifySameDomain failed: ") +
-                     e.GetMessageString() + ")";
+      } else {
+        out.repair = "faces of one surface left unmerged (" + why + ")";
       }
     } else {
       out.repair = "faces of one surface left unmerged (" + std::to_string(boundary.size()) + " pieces)";

@@ -88,6 +88,25 @@ TEST(ExactSolid, TeeOfEqualCylindersIsRepairedAndRight) {
   EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
 }
 
+// The unify of faces on one surface runs in a child process under a time limit: one that runs
+// out leaves the pieces unmerged, says so, and the solid is still right.
+TEST(ExactSolid, UnifyOutOfTimeLeavesPiecesAndSaysSo) {
+  ExactInput in = exact_input("l_bracket", 10000);  // the inner planes cut the outer ones in two
+  const SolidResult merged = build_solid(in.faces, in.options);
+  ASSERT_FALSE(merged.shape.is_null()) << merged.note;
+  EXPECT_TRUE(merged.repair.empty()) << merged.repair;
+  EXPECT_EQ(merged.faces.size(), in.faces.size());
+  for (const SolidResultFace& f : merged.faces) EXPECT_GE(f.source, 0);
+  in.options.unify_time_limit_s = 0;
+  const SolidResult pieces = build_solid(in.faces, in.options);
+  ASSERT_FALSE(pieces.shape.is_null()) << pieces.note;
+  EXPECT_NE(pieces.repair.find("ran past"), std::string::npos) << pieces.repair;
+  EXPECT_TRUE(pieces.valid);
+  EXPECT_TRUE(pieces.closed);
+  EXPECT_GT(pieces.faces.size(), merged.faces.size());
+  EXPECT_NEAR(pieces.mass.volume, merged.mass.volume, 1e-6 * merged.mass.volume);
+}
+
 // No closed cell: one plane alone encloses nothing, and the result says so.
 TEST(ExactSolid, LonePlaneGivesNoSolidAndAReason) {
   ExactInput in = exact_input("block", 5000);

@@ -28,6 +28,7 @@ struct SolidOptions {
   double margin = 0;         // extension of each surface beyond its points; default 15% of the diagonal
   bool span_box = false;     // extend every surface over the scan's whole bounding box too
   double time_limit_s = 60;  // the boolean gives up past it (0: none)
+  double unify_time_limit_s = 8;  // merging the faces of one surface gives up past it
   std::size_t max_points_per_face = 1500;  // evidence is gathered on an even subsample
   double min_support = 0.2;  // a face piece with fewer points than this fraction of its expected count is unsupported
 };
