@@ -540,7 +540,7 @@ Candidate best_match(const Context& c, const Prepared& pm) {
     why.push_back("the surfaces seen leave " + std::to_string(best.free_directions) + " translation direction(s) free");
   for (const std::string& w : why) m.ambiguity += (m.ambiguity.empty() ? "" : "; ") + w;
   m.ambiguous = !why.empty();
-  result.distances = best.distances;
+  result.distances = std::move(refined.front().distances);
   return result;
 }
 

@@ -52,8 +52,7 @@ struct Match {
   double model_coverage = 0;  // of the model surfaces the scan touches (facing the scanner), the part it covers
   double rms = 0;             // of the covered scan points' distances
   double rank = 0;            // what results are sorted by: score less 0.1 rms / inlier tolerance
-  double capped_ms = 0;       // mean square distance of the verifying scan points, each capped near the inlier tolerance
-  int surfaces = 0;           // the model's; near-equal ranks go by evidence (capped_ms) against surfaces
+  int surfaces = 0;           // the model's; near-equal ranks: the simplest first unless the scan's points favour another
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // model -> scan
   std::vector<FaceMatch> faces;
   bool ambiguous = false;
