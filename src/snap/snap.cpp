@@ -23,6 +23,7 @@ std::string relation_name(RelationKind k) {
     case RelationKind::kConcentric: return "concentric";
     case RelationKind::kEqualRadius: return "equal_radius";
     case RelationKind::kTangent: return "tangent";
+    case RelationKind::kIntersectingAxes: return "intersecting_axes";
   }
   return "parallel";
 }
@@ -387,6 +388,18 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
         return VectorXd::Constant(1, pb.scalar(x, i, 6) - pb.scalar(x, r, 6));
       });
   }
+  // Axes that cross within the tolerance cross exactly: two equal cylinders whose axes miss by a
+  // hair meet in a nearly singular curve that defeats the surface intersection (a pipe tee).
+  for (int a = 0; a < nf; ++a)
+    for (int b = a + 1; b < nf; ++b) {
+      if (!axial(a) || !axial(b) || class_root(a) == class_root(b)) continue;
+      const Vec3 n = pb.dir(x0, a).cross(pb.dir(x0, b));
+      if (std::abs((pb.pos(x0, b) - pb.pos(x0, a)).dot(n.normalized())) >= dtol) continue;
+      add(RelationKind::kIntersectingAxes, a, b, [&pb, a, b](const VectorXd& x) {
+        const Vec3 n = pb.dir(x, a).cross(pb.dir(x, b)).normalized();
+        return VectorXd::Constant(1, (pb.pos(x, b) - pb.pos(x, a)).dot(n));
+      });
+    }
   // Tangency between touching faces.
   for (auto [a, b] : opt.adjacent) {
     if (a < 0 || b < 0 || a >= nf || b >= nf || a == b) continue;

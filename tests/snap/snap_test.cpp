@@ -140,6 +140,23 @@ TEST(Snap, CounterboreIsCoaxial) {
   EXPECT_GE(count(r, RelationKind::kCoaxial), 1);
 }
 
+// The tee's two equal cylinders: axes that miss each other by a fraction of the noise are made
+// to cross exactly (the nearly singular curve otherwise defeats the arrangement of the solid).
+TEST(Snap, TeeAxesCrossExactly) {
+  const Case c = make_case("tee", 0.002, 0.3, 0.5, 6);
+  const SnapResult r = run(c);
+  ASSERT_EQ(count(r, RelationKind::kIntersectingAxes), 1);
+  std::vector<Cylinder> cyl;
+  for (const Surface& s : r.surfaces)
+    if (auto* p = std::get_if<Cylinder>(&s)) cyl.push_back(*p);
+  ASSERT_EQ(cyl.size(), 2u);
+  const Vec3 n = cyl[0].axis_dir.cross(cyl[1].axis_dir).normalized();
+  EXPECT_LT(std::abs((cyl[1].axis_point - cyl[0].axis_point).dot(n)), 1e-9);
+  EXPECT_NEAR(cyl[0].radius, cyl[1].radius, 1e-9);                 // equal radius kept as well
+  EXPECT_NEAR(cyl[0].axis_dir.dot(cyl[1].axis_dir), 0, 1e-9);       // and perpendicular
+  EXPECT_NEAR(cyl[0].radius, 10, 0.05);
+}
+
 // A relation the points contradict is dropped: two planes 2.5 degrees apart over a long
 // extent cannot be made parallel without leaving their points.
 TEST(Snap, ContradictedRelationIsDropped) {

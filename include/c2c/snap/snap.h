@@ -25,8 +25,9 @@ enum class RelationKind {
   kConcentric,
   kEqualRadius,
   kTangent,
+  kIntersectingAxes,  // two non-parallel axes (cylinders, cones, tori) through one point: a tee, a cross bore
 };
-std::string relation_name(RelationKind k);  // "parallel", "perpendicular", ...
+std::string relation_name(RelationKind k);  // "parallel", "perpendicular", ..., "intersecting_axes"
 
 struct Relation {
   RelationKind kind;
