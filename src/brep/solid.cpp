@@ -402,7 +402,11 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
     TopoDS_Shape result = raw;
     std::vector<std::pair<TopoDS_Shape, int>> piece_images;  // result face, boundary index
     bool unified = false;
-    if (boundary.size() <= kMaxUnify) {
+    if (boundary.size() > kMaxUnify) {
+      out.repair = "faces of one surface left unmerged (" + std::to_string(boundary.size()) + " pieces)";
+    } else if (!(opt.unify_time_limit_s > 0)) {
+      out.repair = "faces of one surface left unmerged (UnifySameDomain had already failed on these surfaces)";
+    } else {
       std::string why;
       if (auto u = occt::unify_same_domain(raw, boundary, opt.unify_time_limit_s, why)) {
         result = u->shape;
@@ -410,9 +414,8 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
         unified = true;
       } else {
         out.repair = "faces of one surface left unmerged (" + why + ")";
+        out.unify_failed = true;
       }
-    } else {
-      out.repair = "faces of one surface left unmerged (" + std::to_string(boundary.size()) + " pieces)";
     }
     if (!unified)
       for (std::size_t k = 0; k < boundary.size(); ++k) piece_images.emplace_back(boundary[k], static_cast<int>(k));
@@ -497,7 +500,10 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
   Eigen::AlignedBox3d box;
   for (const SolidFace& f : faces)
     for (const Vec3& p : f.points) box.extend(p);
-  SolidResult fuzzy = build_solid_once(faces, opt, 1e-5 * box.diagonal().norm());
+  SolidOptions again = opt;
+  if (r.unify_failed) again.unify_time_limit_s = 0;
+  SolidResult fuzzy = build_solid_once(faces, again, 1e-5 * box.diagonal().norm());
+  fuzzy.unify_failed = fuzzy.unify_failed || r.unify_failed;
   if (!fuzzy.shape.is_null() && fuzzy.valid && fuzzy.closed) {
     fuzzy.repair += std::string(fuzzy.repair.empty() ? "" : "; ") + "boolean with a fuzzy tolerance (" + r.note + ")";
     return fuzzy;

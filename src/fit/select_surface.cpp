@@ -100,13 +100,26 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
     }
     sel.scores.push_back(rss / sigma2 + parameter_count(kind_of(r.surface)) * std::log(n));
   }
-  // A kind whose surface departs from a lower kind's by less than the noise anywhere over these
-  // points is the lower kind in disguise (a 1000-mm sphere over a 30-mm face that a few
-  // neighbouring points bent): it may not win, however it scores.
+  // A kind whose surface departs from a simpler kind's by less than the noise anywhere over these
+  // points is the simpler kind in disguise (a 1000-mm sphere over a 30-mm face that a few
+  // neighbouring points bent): it may not win, however it scores. Simpler means fewer curvatures
+  // that are not zero (plane, cylinder, cone, sphere, torus): curvature the data cannot resolve
+  // is taken as none, so a 6-mm band of a cylinder wall that a sphere follows within the noise
+  // stays a cylinder.
   const double sigma = std::sqrt(sigma2);
+  auto simplicity = [](SurfaceKind k) {
+    switch (k) {
+      case SurfaceKind::kPlane: return 0;
+      case SurfaceKind::kCylinder: return 1;
+      case SurfaceKind::kCone: return 2;
+      case SurfaceKind::kSphere: return 3;
+      case SurfaceKind::kTorus: return 4;
+    }
+    return 4;
+  };
   auto resolvable = [&](std::size_t i) {
     for (std::size_t j = 0; j < sel.candidates.size(); ++j) {
-      if (kind_of(sel.candidates[j].surface) >= kind_of(sel.candidates[i].surface)) continue;
+      if (simplicity(kind_of(sel.candidates[j].surface)) >= simplicity(kind_of(sel.candidates[i].surface))) continue;
       double dev = 0;
       for (const Eigen::Vector3d& p : in.points)
         dev = std::max(dev, std::abs(signed_distance(sel.candidates[j].surface, project(sel.candidates[i].surface, p))));

@@ -223,6 +223,7 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
       // Seen faces must reach the closing planes; spanning the whole box multiplies the cells,
       // which only small face sets afford.
       sopt.span_box = sf.size() <= 20;
+      if (r.solid.unify_failed) sopt.unify_time_limit_s = 0;
       SolidResult retry = closing.empty() ? SolidResult{} : build_solid(sf, sopt);
       const double inferred = inferred_fraction(retry);
       const bool better = usable(retry) && (!usable(r.solid) || retry.explained > r.solid.explained + 0.02);

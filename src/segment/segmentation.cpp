@@ -67,6 +67,7 @@ class Segmenter {
     merge_fragments();
     reassign_boundaries();
     dissolve_explained_faces();
+    settle_kinds();
     report_progress(progress, "segmenting", 1.0);
     return finish();
   }
@@ -356,8 +357,12 @@ class Segmenter {
       }
       work = std::move(next);
     }
-    // Free points whose PCA normal is blurred by a nearby edge: the nearest adjacent face whose
-    // surface passes within the tolerance takes them (growing out one ring per pass).
+    join_free_points();
+  }
+
+  // Free points whose PCA normal is blurred by a nearby edge: the nearest adjacent face whose
+  // surface passes within the tolerance takes them (growing out one ring per pass).
+  void join_free_points() {
     for (int pass = 0; pass < 4; ++pass) {
       std::vector<std::pair<PointId, int>> joins;
       for (std::size_t i = 0; i < pts_.size(); ++i) {
@@ -422,6 +427,30 @@ class Segmenter {
       }
       members[f].clear();
     }
+  }
+
+  // The kind chosen while a region grew saw points its neighbours have since taken back (the
+  // 6 x 12 mm end of a jaw, bent into a torus by the walls' points along its edges), and on a
+  // core that leaves out the border where a narrow band shows its shape (a 6-mm hole wall: a
+  // sphere on its middle 3 mm): with its final points, all of them now, each face's kind is
+  // chosen once more and kept when the new surface explains its points.
+  void settle_kinds() {
+    std::vector<std::vector<PointId>> members(faces_.size());
+    for (std::size_t i = 0; i < pts_.size(); ++i)
+      if (label_[i] >= 0) members[label_[i]].push_back(static_cast<PointId>(i));
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      if (members[f].size() < min_face_ || !faces_[f].surface) continue;
+      auto s = select(members[f]);
+      if (!s || kind_of(*s) == kind_of(*faces_[f].surface)) continue;
+      if (auto r = refine(*s, members[f])) s = r;
+      std::size_t ok = 0;
+      for (PointId i : members[f]) ok += accepts(*s, i);
+      if (ok < members[f].size() * 9 / 10) continue;
+      faces_[f].surface = s;
+      for (PointId i : members[f])
+        if (!accepts(*s, i)) label_[i] = -1;
+    }
+    join_free_points();
   }
 
   Segmentation finish() {

@@ -97,10 +97,11 @@ TEST(ExactSolid, UnifyOutOfTimeLeavesPiecesAndSaysSo) {
   EXPECT_TRUE(merged.repair.empty()) << merged.repair;
   EXPECT_EQ(merged.faces.size(), in.faces.size());
   for (const SolidResultFace& f : merged.faces) EXPECT_GE(f.source, 0);
-  in.options.unify_time_limit_s = 0;
+  in.options.unify_time_limit_s = 1e-6;
   const SolidResult pieces = build_solid(in.faces, in.options);
   ASSERT_FALSE(pieces.shape.is_null()) << pieces.note;
   EXPECT_NE(pieces.repair.find("ran past"), std::string::npos) << pieces.repair;
+  EXPECT_TRUE(pieces.unify_failed);  // a retry on these surfaces would not wait for it again
   EXPECT_TRUE(pieces.valid);
   EXPECT_TRUE(pieces.closed);
   EXPECT_GT(pieces.faces.size(), merged.faces.size());

@@ -57,6 +57,28 @@ TEST(SelectSurface, NoisyPlaneIsNeverUpgraded) {
   }
 }
 
+// The wall of a hole 16 mm across in a 4-mm plate, at the noise of a plate scanned whole
+// (0.3 mm): a sphere follows this band within the noise, but its second curvature is not
+// resolved and the cylinder, which fits better, must win.
+TEST(SelectSurface, ShortCylinderBandStaysACylinder) {
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> n(0, 0.3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::vector<Eigen::Vector3d> pts;
+    for (int k = 0; k < 3000; ++k) {
+      const double a = 2 * 3.14159265358979 * u(rng), z = 4 * u(rng), r = 8 + n(rng);
+      pts.emplace_back(r * std::cos(a), r * std::sin(a), z);
+    }
+    SelectOptions opt;
+    opt.noise = 0.3;
+    const auto sel = select_surface({pts, pca_normals(pts)}, opt);
+    ASSERT_TRUE(sel);
+    ASSERT_EQ(kind_of(sel->best.surface), SurfaceKind::kCylinder) << "trial " << trial;
+    EXPECT_NEAR(std::get<Cylinder>(sel->best.surface).radius, 8, 0.05);
+  }
+}
+
 TEST(SelectSurface, AlgebraicMethodsChooseTooOnCleanData) {
   std::mt19937_64 rng(12);
   for (FitMethod m : {FitMethod::kSeedSvd, FitMethod::kSeedSvdSimple, FitMethod::kTaubin}) {

@@ -19,7 +19,8 @@ struct SegRun {
   eval::SegmentationMetrics metrics;
 };
 
-// Positions only, as a scan would come: normals estimated here.
+// Positions only, as a scan would come: normals estimated here, over as many neighbours as
+// `convert` takes at this noise.
 SegRun segment_model(const std::string& model, std::size_t points, double noise) {
   SegRun r{synth::sample_model(synth::build_model(model), {.points = points, .noise = noise, .seed = 5}), {}, {}};
   PointCloud cloud;
@@ -27,7 +28,9 @@ SegRun segment_model(const std::string& model, std::size_t points, double noise)
   const KnnIndex index(cloud.positions);
   const ScanStats stats = compute_scan_stats(cloud.positions, index);
   const Neighborhoods graph = knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
-  r.seg = segment_by_fitting(cloud, graph, estimate_normals(cloud.positions, graph), stats);
+  const int kn = normal_neighbours(stats);
+  const auto normals = kn <= 12 ? estimate_normals(cloud.positions, graph) : estimate_normals(cloud.positions, index, kn);
+  r.seg = segment_by_fitting(cloud, graph, normals, stats);
   eval::Labelled truth, pred;
   truth.labels = r.scan.truth.group;
   for (const auto& f : r.scan.truth.faces) truth.surfaces[f.group] = f.surface;
@@ -49,6 +52,20 @@ TEST(Segmentation, CounterboreFacesKindsAndParameters) {
     if (f.points.size() > 300) ++kinds[kind_of(*f.surface)];
   EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
   EXPECT_EQ(kinds[SurfaceKind::kCylinder], 2);
+}
+
+// A flat plate scanned whole has walls as tall as a few noise sigmas: its hole walls must stay
+// cylinders and the 6 x 12 mm end of its jaw a plane, whatever the region saw while it grew.
+TEST(Segmentation, NarrowFacesOfAPlateKeepTheirKinds) {
+  const SegRun r = segment_model("wrench", 100000, 0.002);
+  EXPECT_EQ(r.metrics.type_accuracy, 1.0);
+  EXPECT_NEAR(r.metrics.segments_per_group, 1.0, 0.1);
+  std::map<SurfaceKind, int> kinds;
+  for (const auto& f : r.seg.faces)
+    if (f.points.size() > 500) ++kinds[kind_of(*f.surface)];
+  EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
+  EXPECT_GE(kinds[SurfaceKind::kCylinder], 4);  // the 15-mm end is two faces of one surface
+  EXPECT_EQ(kinds[SurfaceKind::kSphere] + kinds[SurfaceKind::kTorus], 0);
 }
 
 TEST(Segmentation, EveryPointHasItsFaceAndResidual) {

@@ -28,7 +28,7 @@ struct SolidOptions {
   double margin = 0;         // extension of each surface beyond its points; default 15% of the diagonal
   bool span_box = false;     // extend every surface over the scan's whole bounding box too
   double time_limit_s = 60;  // the boolean gives up past it (0: none)
-  double unify_time_limit_s = 8;  // merging the faces of one surface gives up past it
+  double unify_time_limit_s = 8;  // merging the faces of one surface gives up past it (0: not run)
   std::size_t max_points_per_face = 1500;  // evidence is gathered on an even subsample
   double min_support = 0.2;  // a face piece with fewer points than this fraction of its expected count is unsupported
 };
@@ -65,6 +65,7 @@ struct SolidResult {
   int cells = 0, inside_cells = 0;
   double explained = 0;    // fraction of the faces' points that lie on the solid's boundary
   int flipped_faces = 0;   // faces whose normals the labelling read reversed
+  bool unify_failed = false;  // UnifySameDomain ran out of time or failed: a retry on these surfaces skips it
   std::vector<SolidResultFace> faces;
   std::vector<SolidEdge> edges;
   MassProperties mass;

@@ -5,7 +5,8 @@
 //   RSS_k / (N - p_k) over the kinds (floored at 1e-9 of the points' extent)
 // A plane explained to within the noise is never upgraded to a large-radius cylinder: the
 // cylinder must lower RSS / sigma^2 by more than 2 ln N; and a kind whose surface stays within
-// sigma of a lower kind's over all the points cannot win at all (curvature the noise hides).
+// sigma of a simpler kind's (fewer curvatures that are not zero: plane, cylinder, cone, sphere,
+// torus) over all the points cannot win at all (curvature the noise hides is none).
 #pragma once
 
 #include <optional>
