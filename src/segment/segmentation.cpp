@@ -32,7 +32,7 @@ class Segmenter {
     const double angle = std::clamp(std::max(options.max_angle_deg * std::numbers::pi / 180, 3 * normal_noise),
                                     0.0, 75 * std::numbers::pi / 180);
     cos_max_ = std::cos(angle);
-    min_face_ = options.min_face_points.value_or(std::max<std::size_t>(30, cloud.size() / 1000));
+    min_face_ = options.min_face_points.value_or(std::max<std::size_t>(30, cloud.size() / 2000));
     noise_ = std::max(stats.noise, 0.05 * stats.spacing);
     const double r = 5 * stats.noise / std::max(stats.spacing, 1e-300);
     // Borders as wide as the tolerance band are left out when a region's kind is decided.

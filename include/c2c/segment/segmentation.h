@@ -36,7 +36,8 @@ struct SegmentOptions {
   double max_angle_deg = 25;       // normal deviation allowed while growing
   // Points in a seed patch; default max(30, pi (5 noise / spacing)^2): wide against the noise.
   std::optional<int> seed_size;
-  // Smallest face kept; default max(30, 0.1% of the points).
+  // Smallest face kept; default max(30, 0.05% of the points): a 4-mm chamfer's corner triangle
+  // on a 50-mm block holds 0.16% of a scan of the whole part.
   std::optional<std::size_t> min_face_points;
   double time_limit_s = 0;         // 0: none; past it, remaining points stay unassigned
 };
