@@ -7,12 +7,14 @@
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepCheck_Analyzer.hxx>
 #include <BRepGProp.hxx>
+#include <BRepTools.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
 #include <GProp_GProps.hxx>
 #include <GProp_PrincipalProps.hxx>
 #include <Geom2d_Curve.hxx>
+#include <ShapeBuild_ReShape.hxx>
 #include <ShapeFix_Shape.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -134,6 +136,32 @@ class Deadline : public Message_ProgressIndicator {
   std::chrono::steady_clock::time_point end_;
   bool limited_;
 };
+
+// The input surface a face lies on, found by geometry (ShapeFix may rebuild a face on a copy
+// of its surface): the one nearest a point inside the face, within tol; -1 if none.
+int nearest_surface(const TopoDS_Face& face, const std::vector<SolidFace>& faces, double tol) {
+  double u0, u1, v0, v1;
+  BRepTools::UVBounds(face, u0, u1, v0, v1);
+  const BRepAdaptor_Surface s(face);
+  BRepTopAdaptor_FClass2d cls(face, 1e-9);
+  // The middle of the parameter box may fall outside the face: try a few points on a grid.
+  for (int k = 0; k < 25; ++k) {
+    const gp_Pnt2d uv(u0 + (u1 - u0) * (0.1 + 0.2 * (k % 5)), v0 + (v1 - v0) * (0.1 + 0.2 * (k / 5)));
+    if (cls.Perform(uv, Standard_False) != TopAbs_IN) continue;
+    const gp_Pnt p = s.Value(uv.X(), uv.Y());
+    int best = -1;
+    double d = tol;
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const double di = std::abs(signed_distance(faces[i].surface, Vec3(p.X(), p.Y(), p.Z())));
+      if (di <= d) {
+        d = di;
+        best = static_cast<int>(i);
+      }
+    }
+    return best;
+  }
+  return -1;
+}
 
 struct Occurrence {
   int cell;
@@ -425,6 +453,13 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       ShapeFix_Shape fix(result);
       fix.Perform();
       result = fix.Shape();
+      // The faces ShapeFix rebuilt keep their pieces' evidence: follow its history.
+      std::vector<std::pair<TopoDS_Shape, int>> fixed;
+      for (const auto& [img, k] : piece_images) {
+        const TopoDS_Shape now = fix.Context()->Value(img);
+        for (TopExp_Explorer e(now, TopAbs_FACE); e.More(); e.Next()) fixed.emplace_back(e.Current(), k);
+      }
+      piece_images = std::move(fixed);
       out.valid = BRepCheck_Analyzer(result).IsValid();
       out.repair += std::string(out.repair.empty() ? "" : "; ") + "ShapeFix_Shape after the exact construction: " +
                    (out.valid ? "valid after repair" : "still invalid");
@@ -450,10 +485,18 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       SolidResultFace& rf = out.faces[r];
       rf.area = g.Mass();
       if (rf.source < 0) {
+        const TopoDS_Face& face = TopoDS::Face(result_faces(r + 1));
         TopLoc_Location loc;
-        const auto it = origin_of_surface.find(BRep_Tool::Surface(TopoDS::Face(result_faces(r + 1)), loc).get());
+        const auto it = origin_of_surface.find(BRep_Tool::Surface(face, loc).get());
         if (it != origin_of_surface.end()) rf.source = it->second;
+        else rf.source = nearest_surface(face, faces, 1e-6 * box.diagonal().norm());
       }
+      if (expect[r] == 0 && rf.source >= 0)  // its pieces' history was lost (ShapeFix rebuilt it):
+        for (int s : boundary_piece)        // the support of its surface's pieces on the boundary
+          if (origin[s] == rf.source) {
+            got[r] += ev[s].points;
+            expect[r] += ev[s].expected;
+          }
       rf.support = expect[r] > 0 ? std::min(1.0, got[r] / expect[r]) : 0;
       rf.inferred = rf.support < opt.min_support;
     }
@@ -493,6 +536,7 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
 }  // namespace
 
 SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions& opt) {
+  const auto start = std::chrono::steady_clock::now();
   SolidResult r = build_solid_once(faces, opt, 0);
   if (!r.shape.is_null() && r.valid && r.closed) return r;
   // Near-coincident intersections (noisy fits meeting at grazing angles) can defeat the exact
@@ -502,6 +546,11 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
     for (const Vec3& p : f.points) box.extend(p);
   SolidOptions again = opt;
   if (r.unify_failed) again.unify_time_limit_s = 0;
+  if (opt.time_limit_s > 0) {  // the retry has what the first try left of the time limit
+    again.time_limit_s = opt.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (again.time_limit_s <= 0) return r;
+    again.unify_time_limit_s = std::min(again.unify_time_limit_s, again.time_limit_s);
+  }
   SolidResult fuzzy = build_solid_once(faces, again, 1e-5 * box.diagonal().norm());
   fuzzy.unify_failed = fuzzy.unify_failed || r.unify_failed;
   if (!fuzzy.shape.is_null() && fuzzy.valid && fuzzy.closed) {

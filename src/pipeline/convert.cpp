@@ -201,8 +201,14 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
       for (const auto& p : s.points) s.normals.push_back((sense >= 0 ? 1 : -1) * surface_normal(s.surface, p));
       sf.push_back(std::move(s));
     }
+    // Every attempt at the solid shares one budget.
+    const double solid_budget = remaining(opt.solid_time_limit_s);
+    const auto solid_start = std::chrono::steady_clock::now();
+    auto solid_left = [&] {
+      return std::max(0.1, solid_budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - solid_start).count());
+    };
     SolidOptions sopt;
-    sopt.time_limit_s = remaining(sopt.time_limit_s);
+    sopt.time_limit_s = solid_budget;
     // Points per unit area for Poisson-like sampling at the measured median spacing.
     sopt.density = std::log(2.0) / (3.14159265358979 * r.stats.spacing * r.stats.spacing);
     r.solid = build_solid(sf, sopt);
@@ -224,6 +230,7 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
       // which only small face sets afford.
       sopt.span_box = sf.size() <= 20;
       if (r.solid.unify_failed) sopt.unify_time_limit_s = 0;
+      sopt.time_limit_s = solid_left();
       SolidResult retry = closing.empty() ? SolidResult{} : build_solid(sf, sopt);
       const double inferred = inferred_fraction(retry);
       const bool better = usable(retry) && (!usable(r.solid) || retry.explained > r.solid.explained + 0.02);
@@ -235,7 +242,7 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
       }
     }
     // A closed solid that most of the scan's surface points are not on is the wrong model.
-    if (usable(r.solid) && r.solid.explained < opt.min_explained) {
+    if (usable(r.solid) && r.solid.explained < (cloud.grid ? opt.min_explained_one_view : opt.min_explained)) {
       r.solid.note = "no closed solid explains the scan: the best one has only " +
                      std::to_string(std::lround(100 * r.solid.explained)) + "% of the points on its faces";
       r.solid.shape = Shape();

@@ -28,6 +28,12 @@ struct ConvertOptions {
   double max_inferred_area = 0.45;
   // ... and while at least this fraction of the faces' points lie on its boundary.
   double min_explained = 0.8;
+  // A single range image shows one side: a solid its surfaces close by themselves (a sphere, a
+  // torus) must have this fraction of the points on its boundary, as nothing unseen is inferred.
+  double min_explained_one_view = 0.95;
+  // Seconds for every attempt at the solid together (the segmentation's --time-limit, when
+  // set, bounds it too): past it the result is the open faces.
+  double solid_time_limit_s = 12;
 };
 
 struct ConvertResult {
