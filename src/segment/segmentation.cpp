@@ -66,6 +66,7 @@ class Segmenter {
     merge_faces();
     merge_fragments();
     reassign_boundaries();
+    cut_tangent_contacts();
     dissolve_explained_faces();
     settle_kinds();
     report_progress(progress, "segmenting", 1.0);
@@ -264,6 +265,24 @@ class Segmenter {
     }
   }
 
+  // Adjacent face pairs: graph edges between them, and the summed |cosine| between their fitted
+  // surfaces' normals across those edges (the points' own normals blur across any edge).
+  std::map<std::pair<int, int>, std::pair<int, double>> boundary_smoothness() const {
+    std::map<std::pair<int, int>, std::pair<int, double>> cross;
+    for (std::size_t i = 0; i < pts_.size(); ++i) {
+      const int a = label_[i];
+      if (a < 0 || !faces_[a].surface) continue;
+      for (PointId q : graph_.of(i)) {
+        const int b = label_[q];
+        if (b <= a || !faces_[b].surface) continue;
+        auto& c = cross[{a, b}];
+        ++c.first;
+        c.second += std::abs(surface_normal(*faces_[a].surface, pts_[i]).dot(surface_normal(*faces_[b].surface, pts_[q])));
+      }
+    }
+    return cross;
+  }
+
   // Fragments of one small curved face, each fitted on too few points to recognise the others
   // (a fillet cut into pieces with different radii): adjacent faces that meet smoothly and
   // (their fitted normals agree across the boundary) and whose union one surface explains
@@ -272,20 +291,7 @@ class Segmenter {
     const std::size_t small = std::max<std::size_t>(min_face_, pts_.size() / 50);
     for (bool merged = true; merged;) {
       merged = false;
-      // Cross edges per face pair, and how smoothly the normals continue across them.
-      std::map<std::pair<int, int>, std::pair<int, double>> cross;
-      for (std::size_t i = 0; i < pts_.size(); ++i) {
-        const int a = label_[i];
-        if (a < 0 || !faces_[a].surface) continue;
-        for (PointId q : graph_.of(i)) {
-          const int b = label_[q];
-          if (b <= a || !faces_[b].surface) continue;
-          // The fitted surfaces' normals, not the points' (blurred across any edge).
-          auto& c = cross[{a, b}];
-          ++c.first;
-          c.second += std::abs(surface_normal(*faces_[a].surface, pts_[i]).dot(surface_normal(*faces_[b].surface, pts_[q])));
-        }
-      }
+      const auto cross = boundary_smoothness();
       std::vector<std::pair<std::size_t, std::pair<int, int>>> pairs;
       for (const auto& [ab, c] : cross) {
         const std::size_t na = faces_[ab.first].points.size(), nb = faces_[ab.second].points.size();
@@ -385,6 +391,73 @@ class Segmenter {
     }
   }
 
+  // Where two faces meet tangentially (a fillet running into a plane), points up to
+  // sqrt(2 r tolerance) either side of the contact are within the tolerance of both surfaces, so
+  // distance cannot place them; the contact can. Across it the difference of the two surfaces'
+  // normals changes sign along the direction from one face into the other (to first order it is
+  // the curvature difference times the offset from the contact), and it carries almost no noise:
+  // it depends on where a point lies along the surfaces, not on its distance from them. So every
+  // point both surfaces accept, in the band along their boundary, goes to its side of the
+  // contact. Which sign is whose comes from the labels distance gave (right away from the
+  // contact, where the sign is largest); a pair that shows no sign change (two planes, a sharp
+  // edge) keeps its labels.
+  void cut_tangent_contacts() {
+    std::vector<char>& in = scratch_;  // all zero between calls
+    for (const auto& [ab, c] : boundary_smoothness()) {
+      const auto [a, b] = ab;
+      if (c.first < 10 || c.second / c.first < std::cos(30 * std::numbers::pi / 180)) continue;
+      const Surface& sa = *faces_[a].surface;
+      const Surface& sb = *faces_[b].surface;
+      const auto in_band = [&](PointId i) {
+        return (label_[i] == a || label_[i] == b) && accepts(sa, i) && accepts(sb, i);
+      };
+      std::vector<PointId> band;
+      for (std::size_t i = 0; i < pts_.size(); ++i) {
+        if ((label_[i] != a && label_[i] != b) || !in_band(static_cast<PointId>(i))) continue;
+        const int other = label_[i] == a ? b : a;
+        for (PointId q : graph_.of(i))
+          if (label_[q] == other) {
+            band.push_back(static_cast<PointId>(i));
+            in[i] = 1;
+            break;
+          }
+      }
+      for (std::size_t h = 0; h < band.size(); ++h)
+        for (PointId q : graph_.of(band[h]))
+          if (!in[q] && in_band(q)) {
+            in[q] = 1;
+            band.push_back(q);
+          }
+      for (PointId i : band) in[i] = 0;
+      Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
+      std::size_t na = 0, nb = 0;
+      for (PointId i : band) {
+        if (label_[i] == a) ca += pts_[i], ++na;
+        else cb += pts_[i], ++nb;
+      }
+      if (na < 5 || nb < 5) continue;
+      const Vec3 across = ca / double(na) - cb / double(nb);  // from b's side into a's
+      std::vector<double> side(band.size(), 0);
+      double sum_a = 0, sum_b = 0;
+      for (std::size_t k = 0; k < band.size(); ++k) {
+        const Vec3& p = pts_[band[k]];
+        const Vec3 n_a = surface_normal(sa, p);
+        Vec3 n_b = surface_normal(sb, p);
+        if (n_b.dot(n_a) < 0) n_b = -n_b;
+        const Vec3 t = across - across.dot(n_a) * n_a;
+        if (t.norm() < 0.2 * across.norm()) continue;  // no direction across the contact here
+        side[k] = (n_b - n_a).dot(t.normalized());
+        (label_[band[k]] == a ? sum_a : sum_b) += side[k];
+      }
+      if (sum_a * sum_b >= 0) continue;
+      for (std::size_t k = 0; k < band.size(); ++k) {
+        if (side[k] == 0) continue;
+        const int to = side[k] * sum_a > 0 ? a : b;
+        label_[band[k]] = to;
+      }
+    }
+  }
+
   // A face whose points its neighbours' surfaces explain (a band along an edge where blurred
   // normals stopped the neighbours' growth) is no face: its points go to the nearest of them.
   // Smallest first, so that a dissolved band's points can settle a larger face's case.
@@ -429,11 +502,12 @@ class Segmenter {
     }
   }
 
-  // The kind chosen while a region grew saw points its neighbours have since taken back (the
-  // 6 x 12 mm end of a jaw, bent into a torus by the walls' points along its edges), and on a
-  // core that leaves out the border where a narrow band shows its shape (a 6-mm hole wall: a
-  // sphere on its middle 3 mm): with its final points, all of them now, each face's kind is
-  // chosen once more and kept when the new surface explains its points.
+  // The kind chosen while a region grew saw points that its neighbours or the tangent cut have
+  // since taken (the 6 x 12 mm end of a jaw, bent into a torus by the walls' points along its
+  // edges; a fillet that had a strip of its plane), and on a core that leaves out the border
+  // where a narrow band shows its shape (a 6-mm hole wall: a sphere on its middle 3 mm): with
+  // its final points, all of them now, each face's kind is chosen once more and kept when the
+  // new surface explains its points.
   void settle_kinds() {
     std::vector<std::vector<PointId>> members(faces_.size());
     for (std::size_t i = 0; i < pts_.size(); ++i)

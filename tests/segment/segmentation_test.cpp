@@ -92,6 +92,15 @@ TEST(Segmentation, EveryPointHasItsFaceAndResidual) {
   EXPECT_TRUE(cone);
 }
 
+// Near a tangent contact distance cannot place a point (within sqrt(2 r tolerance) of the
+// contact line it is as close to the plane as to the fillet); the cut at the contact can.
+TEST(Segmentation, FilletsEndAtTheirTangentLines) {
+  const SegRun r = segment_model("filleted_block", 30000, 0.002);
+  EXPECT_GE(r.metrics.mean_iou, 0.85);
+  const SegRun slot = segment_model("slot_block", 30000, 0.002);
+  EXPECT_GE(slot.metrics.mean_iou, 0.93);
+}
+
 TEST(Segmentation, RandomWalkHasNoSurfacesAndEndsInItsTimeLimit) {
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0, 1);
