@@ -327,30 +327,30 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       return any ? cut.flow() : std::numeric_limits<double>::infinity();
     };
     // Normals oriented by propagation can come out reversed on a whole face (across a sharp
-    // edge): flip a face's sense, largest faces first, while that makes the evidence more
-    // consistent with some labelling.
+    // edge, or on the bore of a thin-walled pipe): flip the one face whose flip makes the
+    // evidence most consistent with some labelling, while that helps. The steepest step, not
+    // the first that helps: flipping the pipe's outer wall first also helps, and then no single
+    // flip leads to the labelling that explains every face. One face at a time: all faces
+    // flipped together read the evidence inside out, which a partial scan's unsupported
+    // boundary can make look cheaper, and the orientation's overall sense is trusted.
     std::vector<int> sense(faces.size(), 1);
     double energy = label(sense, nullptr);
-    std::vector<int> by_size(faces.size());
-    std::iota(by_size.begin(), by_size.end(), 0);
-    std::stable_sort(by_size.begin(), by_size.end(), [&](int a, int b) { return faces[a].points.size() > faces[b].points.size(); });
-    // One face at a time: all faces flipped together read the evidence inside out, which a
-    // partial scan's unsupported boundary can make look cheaper, and the orientation's overall
-    // sense is trusted.
-    for (int round = 0; round < 3; ++round) {
-      bool changed = false;
-      for (int f : by_size) {
+    for (std::size_t step = 0; step < faces.size(); ++step) {
+      int best = -1;
+      double best_energy = 0.98 * energy;
+      for (std::size_t f = 0; f < faces.size(); ++f) {
         if (faces[f].points.empty()) continue;
         sense[f] = -sense[f];
         const double e = label(sense, nullptr);
-        if (e < 0.98 * energy) {
-          energy = e;
-          changed = true;
-        } else {
-          sense[f] = -sense[f];
+        sense[f] = -sense[f];
+        if (e < best_energy) {
+          best_energy = e;
+          best = static_cast<int>(f);
         }
       }
-      if (!changed) break;
+      if (best < 0) break;
+      sense[best] = -sense[best];
+      energy = best_energy;
     }
     for (int x : sense) out.flipped_faces += x < 0;
     std::vector<bool> inside;
