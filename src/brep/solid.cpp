@@ -526,6 +526,11 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       out.mass = mass_properties(out.shape);
     }
     if (!closed) out.note = "the inside cells' boundary is not closed";
+    // Shells that close but cancel (one read inside out) bound nothing: no solid.
+    if (closed && !(out.mass.volume > 1e-9 * std::pow(box.diagonal().norm(), 3))) {
+      out.closed = false;
+      out.note = "the inside cells' boundary encloses no volume";
+    }
   } catch (const Standard_Failure& e) {
     out = SolidResult{};
     out.note = std::string("OCCT failed while building the solid: ") + e.GetMessageString();
