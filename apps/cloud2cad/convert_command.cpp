@@ -31,6 +31,7 @@ struct ConvertArgs {
   bool faceted = false;
   bool force = false;
   bool reestimate_normals = false;
+  bool use_color = false;
   bool no_snap = false;
   bool no_solid = false;
   double time_limit = 0;
@@ -80,6 +81,8 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   ConvertOptions opt;
   opt.segment.time_limit_s = a.time_limit;
   opt.reestimate_normals = a.reestimate_normals;
+  opt.segment.use_color = a.use_color;
+  if (a.use_color && !cloud.has_colors()) info(g, "note: the scan has no colours; --use-color changes nothing");
   opt.snap = !a.no_snap;
   opt.solid = !a.no_solid;
   ConvertResult r = convert_scan(cloud, opt, progress);
@@ -177,6 +180,8 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   cmd->add_flag("--no-snap", a->no_snap, "Keep the fitted surfaces as they are (no relation snapping)");
   cmd->add_flag("--no-solid", a->no_solid, "Write trimmed faces only (no closed solid)");
   cmd->add_flag("--reestimate-normals", a->reestimate_normals, "Ignore normals the scan carries");
+  cmd->add_flag("--use-color", a->use_color,
+                "Let colour edges stop region growth and keep faces of different colour apart (scans with colours)");
   cmd->add_option("--time-limit", a->time_limit,
                   "Seconds for segmentation; snapping and the solid get what is left (0: no limit)");
   cmd->add_flag("-f,--force", a->force, "Overwrite the output files if they exist");

@@ -23,6 +23,7 @@ class Segmenter {
             const ScanStats& stats, const SegmentOptions& options)
       : pts_(cloud.positions), graph_(graph), normals_(normals), options_(options),
         label_(cloud.size(), -1), scratch_(cloud.size(), 0) {
+    if (options.use_color && cloud.has_colors()) colors_ = &cloud.colors;
     eps_ = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * stats.spacing));
     // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
     // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that.
@@ -77,6 +78,22 @@ class Segmenter {
   bool accepts(const Surface& s, PointId i) const {
     if (std::abs(signed_distance(s, pts_[i])) > eps_) return false;
     return std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
+  }
+
+  // The colour cue: a colour edge between neighbours i and q (never without colours).
+  bool colour_edge(PointId i, PointId q) const {
+    if (!colors_) return false;
+    double d2 = 0;
+    for (int c = 0; c < 3; ++c) d2 += std::pow(double((*colors_)[i][c]) - double((*colors_)[q][c]), 2);
+    return d2 > options_.color_edge * options_.color_edge;
+  }
+  // Faces of clearly different mean colour stay apart (never without colours).
+  bool colours_differ(const std::vector<PointId>& a, const std::vector<PointId>& b) const {
+    if (!colors_ || a.empty() || b.empty()) return false;
+    Eigen::Vector3d ma = Eigen::Vector3d::Zero(), mb = Eigen::Vector3d::Zero();
+    for (PointId i : a) ma += Eigen::Vector3d((*colors_)[i][0], (*colors_)[i][1], (*colors_)[i][2]);
+    for (PointId i : b) mb += Eigen::Vector3d((*colors_)[i][0], (*colors_)[i][1], (*colors_)[i][2]);
+    return (ma / double(a.size()) - mb / double(b.size())).norm() > options_.color_edge;
   }
 
   std::vector<Vec3> subset(const std::vector<PointId>& ids, bool normals) const {
@@ -151,7 +168,7 @@ class Segmenter {
     label_[seed] = id;
     for (std::size_t h = 0; h < patch.size() && patch.size() < std::size_t(seed_size_); ++h)
       for (PointId q : graph_.of(patch[h]))
-        if (label_[q] < 0 && patch.size() < std::size_t(seed_size_)) {
+        if (label_[q] < 0 && patch.size() < std::size_t(seed_size_) && !colour_edge(patch[h], q)) {
           label_[q] = id;
           patch.push_back(q);
         }
@@ -180,7 +197,7 @@ class Segmenter {
       std::vector<PointId> grown;
       for (PointId p : frontier)
         for (PointId q : graph_.of(p))
-          if (label_[q] < 0 && accepts(*surface, q)) {
+          if (label_[q] < 0 && accepts(*surface, q) && !colour_edge(p, q)) {
             label_[q] = id;
             region.push_back(q);
             grown.push_back(q);
@@ -230,6 +247,7 @@ class Segmenter {
   bool merge_if_explained(int a, int b, const Surface& start) {
     SegmentFace& fa = faces_[a];
     SegmentFace& fb = faces_[b];
+    if (colours_differ(fa.points, fb.points)) return false;
     std::vector<PointId> both = fa.points;
     both.insert(both.end(), fb.points.begin(), fb.points.end());
     const auto s = refine(start, both);
@@ -344,7 +362,7 @@ class Segmenter {
         int to = own;
         for (PointId q : graph_.of(i)) {
           const int l = label_[q];
-          if (l < 0 || l == to || l == own) continue;
+          if (l < 0 || l == to || l == own || colour_edge(i, q)) continue;
           const Surface& s = *faces_[l].surface;
           const double d = std::abs(signed_distance(s, pts_[i]));
           if (d < best && accepts(s, i)) {
@@ -377,7 +395,7 @@ class Segmenter {
         int to = -1;
         for (PointId q : graph_.of(i)) {
           const int l = label_[q];
-          if (l < 0 || l == to) continue;
+          if (l < 0 || l == to || colour_edge(static_cast<PointId>(i), q)) continue;
           const double d = std::abs(signed_distance(*faces_[l].surface, pts_[i]));
           if (d <= best) {
             best = d;
@@ -479,6 +497,8 @@ class Segmenter {
             adjacent.push_back(l);
         }
       if (adjacent.empty()) continue;
+      if (std::all_of(adjacent.begin(), adjacent.end(), [&](int l) { return colours_differ(members[f], members[l]); }))
+        continue;  // a patch of its own colour
       std::vector<int> to(members[f].size(), -1);
       std::size_t explained = 0;
       for (std::size_t k = 0; k < members[f].size(); ++k) {
@@ -562,6 +582,7 @@ class Segmenter {
   std::vector<int> label_;
   std::vector<char> scratch_;  // core()'s membership marks
   std::vector<SegmentFace> faces_;
+  const std::vector<Rgb>* colors_ = nullptr;  // set by the colour cue
   double eps_ = 0, cos_max_ = 0, noise_ = 0;
   std::size_t min_face_ = 30;
   int seed_size_ = 30;

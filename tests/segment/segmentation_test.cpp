@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 #include <random>
 
@@ -99,6 +100,42 @@ TEST(Segmentation, FilletsEndAtTheirTangentLines) {
   EXPECT_GE(r.metrics.mean_iou, 0.85);
   const SegRun slot = segment_model("slot_block", 30000, 0.002);
   EXPECT_GE(slot.metrics.mean_iou, 0.93);
+}
+
+// A plate painted half red, half blue: one plane to the geometry; with the colour cue, two faces
+// that meet at the colour edge.
+TEST(Segmentation, ColourEdgesStopGrowthWhenAsked) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> noise(0, 0.05);
+  std::uniform_int_distribution<int> shade(-8, 8);
+  PointCloud cloud;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 120; ++j) {
+      const double x = 0.5 * i + 0.1 * noise(rng), y = 0.5 * j + 0.1 * noise(rng);
+      cloud.positions.emplace_back(x, y, noise(rng));
+      const auto c = [&](int v) { return static_cast<std::uint8_t>(std::clamp(v + shade(rng), 0, 255)); };
+      cloud.colors.push_back(x < 50 ? Rgb{c(200), c(40), c(40)} : Rgb{c(40), c(40), c(200)});
+    }
+  const KnnIndex index(cloud.positions);
+  const ScanStats stats = compute_scan_stats(cloud.positions, index);
+  const Neighborhoods graph = knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
+  const auto normals = estimate_normals(cloud.positions, graph);
+  const Segmentation plain = segment_by_fitting(cloud, graph, normals, stats);
+  ASSERT_EQ(plain.faces.size(), 1u);
+  SegmentOptions opt;
+  opt.use_color = true;
+  const Segmentation coloured = segment_by_fitting(cloud, graph, normals, stats, opt);
+  ASSERT_EQ(coloured.faces.size(), 2u);
+  std::size_t right = 0, assigned = 0;
+  for (const SegmentFace& f : coloured.faces) {
+    EXPECT_EQ(kind_of(*f.surface), SurfaceKind::kPlane);
+    std::size_t left = 0;
+    for (PointId i : f.points) left += cloud.positions[i].x() < 50;
+    right += std::max(left, f.points.size() - left);
+    assigned += f.points.size();
+  }
+  EXPECT_GT(assigned, cloud.size() * 97 / 100);
+  EXPECT_GT(right, assigned * 99 / 100);  // each face on its side of the colour edge
 }
 
 TEST(Segmentation, RandomWalkHasNoSurfacesAndEndsInItsTimeLimit) {

@@ -40,6 +40,11 @@ struct SegmentOptions {
   // on a 50-mm block holds 0.16% of a scan of the whole part.
   std::optional<std::size_t> min_face_points;
   double time_limit_s = 0;         // 0: none; past it, remaining points stay unassigned
+  // Colour cue (scans with colours only): no region grows across neighbours whose colours differ
+  // by more than color_edge (Euclidean, 0-255 per channel), and faces of clearly different mean
+  // colour are not merged or dissolved into each other (a label painted on a plane stays a face).
+  bool use_color = false;
+  double color_edge = 40;
 };
 
 Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
