@@ -133,12 +133,18 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
       write_text(a.html, report::html_report(json, scene, {a.html_points}));
     }
   }
-  std::size_t assigned = 0;
-  for (int l : seg.labels) assigned += l >= 0;
+  std::size_t assigned = 0, unknown = 0, unknown_faces = 0;
+  for (int l : seg.labels) {
+    assigned += l >= 0;
+    unknown += l >= 0 && !seg.faces[l].surface;
+  }
+  for (const SegmentFace& f : seg.faces) unknown_faces += !f.surface;
+  const auto percent = [&](std::size_t n) { return 100 * n / std::max<std::size_t>(1, cloud.size()); };
   std::ostringstream msg;
   msg << "wrote " << a.output.string() << ": " << seg.faces.size() << " faces from " << cloud.size()
-      << " points (" << 100 * assigned / std::max<std::size_t>(1, cloud.size()) << "% assigned), "
-      << r.snap.relations.size() << " relations snapped, ";
+      << " points (" << percent(assigned) << "% assigned";
+  if (unknown_faces > 0) msg << ", " << percent(unknown) << "% in " << unknown_faces << " unknown regions";
+  msg << "), " << r.snap.relations.size() << " relations snapped, ";
   if (rep.solid.closed) msg << "closed solid, volume " << rep.solid.volume;
   else msg << "open faces: " << r.note;
   info(g, msg.str());
@@ -170,7 +176,7 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   a->input.add_to(*cmd);
   cmd->add_option("-o,--output", a->output, "Output model: .step/.stp, .iges/.igs, .brep or .stl")
       ->required();
-  cmd->add_option("--labels", a->labels, "Write the face id of every point (-1: unassigned)");
+  cmd->add_option("--labels", a->labels, "Write the face id of every point (-1: unassigned; unknown regions are faces too)");
   cmd->add_option("--report", a->report, "Write report.json (faces, parameters, errors, timings)");
   cmd->add_option("--segments-ply", a->segments_ply, "Write the points with face id, residual and colour");
   cmd->add_option("--html", a->html, "Write the HTML report: 3D view, face table, where to scan more");

@@ -166,8 +166,8 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
     return std::max(0.1, opt.segment.time_limit_s - now);
   };
   // A scan that engineering surfaces mostly do not explain (foliage, a random walk) is no part.
-  std::size_t assigned = 0;
-  for (int l : seg.labels) assigned += l >= 0;
+  std::size_t assigned = 0;  // to faces with a surface: unknown regions explain nothing
+  for (int l : seg.labels) assigned += l >= 0 && seg.faces[l].surface;
   const double explained = static_cast<double>(assigned) / std::max<std::size_t>(1, seg.labels.size());
   const bool part = explained >= 0.5;
   so.time_limit_s = remaining(so.time_limit_s);

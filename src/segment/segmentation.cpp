@@ -70,6 +70,7 @@ class Segmenter {
     cut_tangent_contacts();
     dissolve_explained_faces();
     settle_kinds();
+    mark_unknown_regions();
     report_progress(progress, "segmenting", 1.0);
     return finish();
   }
@@ -547,6 +548,32 @@ class Segmenter {
     join_free_points();
   }
 
+  // What no engineering surface explains (an organic shape, foliage, a random walk) is kept as
+  // `unknown` faces, surface-less: the connected regions of unassigned points at least twice
+  // the smallest face (the crumbs along edges stay unassigned).
+  void mark_unknown_regions() {
+    std::vector<PointId> region;
+    for (std::size_t s = 0; s < pts_.size(); ++s) {
+      if (label_[s] != -1) continue;
+      const int id = static_cast<int>(faces_.size());
+      region.assign(1, static_cast<PointId>(s));
+      label_[s] = id;
+      for (std::size_t h = 0; h < region.size(); ++h)
+        for (PointId q : graph_.of(region[h]))
+          if (label_[q] == -1) {
+            label_[q] = id;
+            region.push_back(q);
+          }
+      if (region.size() >= 2 * min_face_) {
+        faces_.push_back(SegmentFace{std::nullopt, region, 0.0, 0.0});
+      } else {
+        for (PointId i : region) label_[i] = -2;  // visited, stays unassigned
+      }
+    }
+    for (int& l : label_)
+      if (l == -2) l = -1;
+  }
+
   Segmentation finish() {
     Segmentation out;
     std::vector<int> remap(faces_.size(), -1);
@@ -563,6 +590,7 @@ class Segmenter {
     for (std::size_t i = 0; i < pts_.size(); ++i)
       if (label_[i] >= 0) out.labels[i] = remap[label_[i]];
     for (SegmentFace& f : out.faces) {
+      if (!f.surface) continue;  // unknown: no residuals
       double sum = 0;
       for (PointId i : f.points) {
         const double d = signed_distance(*f.surface, pts_[i]);

@@ -155,9 +155,14 @@ TEST(Segmentation, RandomWalkHasNoSurfacesAndEndsInItsTimeLimit) {
   const auto t0 = std::chrono::steady_clock::now();
   const Segmentation s = segment_by_fitting(c, graph, estimate_normals(c.positions, graph), stats, opt);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
-  std::size_t assigned = 0;
-  for (int l : s.labels) assigned += l >= 0;
-  EXPECT_LT(assigned, c.size() / 5) << s.faces.size() << " faces";
+  // Hardly any point on an engineering surface; most of the walk in unknown regions.
+  std::size_t on_surface = 0, unknown = 0;
+  for (int l : s.labels) {
+    if (l < 0) continue;
+    (s.faces[l].surface ? on_surface : unknown) += 1;
+  }
+  EXPECT_LT(on_surface, c.size() / 5) << s.faces.size() << " faces";
+  EXPECT_GT(unknown, c.size() / 2);
 }
 
 TEST(Segmentation, Deterministic) {
