@@ -74,9 +74,9 @@ TEST(Convert, RandomWalkIsNoPart) {
   EXPECT_TRUE(r.snap.relations.empty());
   EXPECT_TRUE(r.solid.shape.is_null());
   EXPECT_NE(r.note.find("engineering surfaces"), std::string::npos) << r.note;
-  std::size_t assigned = 0;
-  for (int l : r.segmentation.labels) assigned += l >= 0;
-  EXPECT_LT(assigned, c.size() / 2);
+  std::size_t on_surface = 0;  // the rest is unassigned or in unknown regions
+  for (int l : r.segmentation.labels) on_surface += l >= 0 && r.segmentation.faces[l].surface;
+  EXPECT_LT(on_surface, c.size() / 2);
 }
 
 // Same input, same output.
