@@ -23,7 +23,17 @@ class Segmenter {
             const ScanStats& stats, const SegmentOptions& options)
       : pts_(cloud.positions), graph_(graph), normals_(normals), options_(options),
         label_(cloud.size(), -1), scratch_(cloud.size(), 0) {
-    if (options.use_color && cloud.has_colors()) colors_ = &cloud.colors;
+    if (options.use_color && cloud.has_colors()) {
+      colors_ = &cloud.colors;
+      // Each point's colour averaged over its neighbourhood: texture and sensor speckle average
+      // out, an edge between two colours stays.
+      colour_.resize(cloud.size());
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        Eigen::Vector3f sum(cloud.colors[i][0], cloud.colors[i][1], cloud.colors[i][2]);
+        for (PointId q : graph.of(i)) sum += Eigen::Vector3f(cloud.colors[q][0], cloud.colors[q][1], cloud.colors[q][2]);
+        colour_[i] = sum / float(graph.of(i).size() + 1);
+      }
+    }
     eps_ = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * stats.spacing));
     // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
     // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that.
@@ -83,18 +93,30 @@ class Segmenter {
 
   // The colour cue: a colour edge between neighbours i and q (never without colours).
   bool colour_edge(PointId i, PointId q) const {
-    if (!colors_) return false;
-    double d2 = 0;
-    for (int c = 0; c < 3; ++c) d2 += std::pow(double((*colors_)[i][c]) - double((*colors_)[q][c]), 2);
-    return d2 > options_.color_edge * options_.color_edge;
+    return !colour_.empty() && (colour_[i] - colour_[q]).norm() > options_.color_edge;
   }
   // Faces of clearly different mean colour stay apart (never without colours).
   bool colours_differ(const std::vector<PointId>& a, const std::vector<PointId>& b) const {
-    if (!colors_ || a.empty() || b.empty()) return false;
-    Eigen::Vector3d ma = Eigen::Vector3d::Zero(), mb = Eigen::Vector3d::Zero();
-    for (PointId i : a) ma += Eigen::Vector3d((*colors_)[i][0], (*colors_)[i][1], (*colors_)[i][2]);
-    for (PointId i : b) mb += Eigen::Vector3d((*colors_)[i][0], (*colors_)[i][1], (*colors_)[i][2]);
-    return (ma / double(a.size()) - mb / double(b.size())).norm() > options_.color_edge;
+    if (colour_.empty() || a.empty() || b.empty()) return false;
+    // The raw colours: a strip along the edge has a blended smoothed colour, but not its points.
+    auto raw = [&](PointId i) { return Eigen::Vector3f((*colors_)[i][0], (*colors_)[i][1], (*colors_)[i][2]); };
+    Eigen::Vector3f ma = Eigen::Vector3f::Zero(), mb = Eigen::Vector3f::Zero();
+    for (PointId i : a) ma += raw(i);
+    for (PointId i : b) mb += raw(i);
+    return (ma / float(a.size()) - mb / float(b.size())).norm() > options_.color_edge;
+  }
+
+  // A face of one colour: its points' raw colours stay near their mean (a strip along a colour
+  // edge, whose smoothed colours are a blend, holds points of both sides).
+  bool own_colour(const std::vector<PointId>& ids) const {
+    if (colour_.empty() || ids.empty()) return false;
+    auto raw = [&](PointId i) { return Eigen::Vector3f((*colors_)[i][0], (*colors_)[i][1], (*colors_)[i][2]); };
+    Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+    for (PointId i : ids) mean += raw(i);
+    mean /= float(ids.size());
+    double spread = 0;
+    for (PointId i : ids) spread += (raw(i) - mean).norm();
+    return spread / double(ids.size()) < 0.5 * options_.color_edge;
   }
 
   std::vector<Vec3> subset(const std::vector<PointId>& ids, bool normals) const {
@@ -396,7 +418,7 @@ class Segmenter {
         int to = -1;
         for (PointId q : graph_.of(i)) {
           const int l = label_[q];
-          if (l < 0 || l == to || colour_edge(static_cast<PointId>(i), q)) continue;
+          if (l < 0 || l == to) continue;
           const double d = std::abs(signed_distance(*faces_[l].surface, pts_[i]));
           if (d <= best) {
             best = d;
@@ -498,8 +520,9 @@ class Segmenter {
             adjacent.push_back(l);
         }
       if (adjacent.empty()) continue;
-      if (std::all_of(adjacent.begin(), adjacent.end(), [&](int l) { return colours_differ(members[f], members[l]); }))
-        continue;  // a patch of its own colour
+      if (own_colour(members[f]) &&
+          std::all_of(adjacent.begin(), adjacent.end(), [&](int l) { return colours_differ(members[f], members[l]); }))
+        continue;  // a patch of its own colour (not the blend along a colour edge)
       std::vector<int> to(members[f].size(), -1);
       std::size_t explained = 0;
       for (std::size_t k = 0; k < members[f].size(); ++k) {
@@ -610,7 +633,8 @@ class Segmenter {
   std::vector<int> label_;
   std::vector<char> scratch_;  // core()'s membership marks
   std::vector<SegmentFace> faces_;
-  const std::vector<Rgb>* colors_ = nullptr;  // set by the colour cue
+  const std::vector<Rgb>* colors_ = nullptr;  // the scan's colours, with the colour cue
+  std::vector<Eigen::Vector3f> colour_;       // the colour cue's smoothed colours; empty without it
   double eps_ = 0, cos_max_ = 0, noise_ = 0;
   std::size_t min_face_ = 30;
   int seed_size_ = 30;
