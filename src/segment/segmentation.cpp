@@ -29,8 +29,8 @@ class Segmenter {
       // out, an edge between two colours stays.
       colour_.resize(cloud.size());
       for (std::size_t i = 0; i < cloud.size(); ++i) {
-        Eigen::Vector3f sum(cloud.colors[i][0], cloud.colors[i][1], cloud.colors[i][2]);
-        for (PointId q : graph.of(i)) sum += Eigen::Vector3f(cloud.colors[q][0], cloud.colors[q][1], cloud.colors[q][2]);
+        Eigen::Vector3f sum = raw_colour(static_cast<PointId>(i));
+        for (PointId q : graph.of(i)) sum += raw_colour(q);
         colour_[i] = sum / float(graph.of(i).size() + 1);
       }
     }
@@ -91,31 +91,41 @@ class Segmenter {
     return std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
   }
 
+  // Each face's points, as the labels now say.
+  std::vector<std::vector<PointId>> face_members() const {
+    std::vector<std::vector<PointId>> members(faces_.size());
+    for (std::size_t i = 0; i < pts_.size(); ++i)
+      if (label_[i] >= 0) members[label_[i]].push_back(static_cast<PointId>(i));
+    return members;
+  }
+
+  Eigen::Vector3f raw_colour(PointId i) const {
+    return {float((*colors_)[i][0]), float((*colors_)[i][1]), float((*colors_)[i][2])};
+  }
+  Eigen::Vector3f mean_raw_colour(const std::vector<PointId>& ids) const {
+    Eigen::Vector3f m = Eigen::Vector3f::Zero();
+    for (PointId i : ids) m += raw_colour(i);
+    return m / float(ids.size());
+  }
+
   // The colour cue: a colour edge between neighbours i and q (never without colours).
   bool colour_edge(PointId i, PointId q) const {
-    return !colour_.empty() && (colour_[i] - colour_[q]).norm() > options_.color_edge;
+    return colors_ && (colour_[i] - colour_[q]).norm() > options_.color_edge;
   }
   // Faces of clearly different mean colour stay apart (never without colours).
   bool colours_differ(const std::vector<PointId>& a, const std::vector<PointId>& b) const {
-    if (colour_.empty() || a.empty() || b.empty()) return false;
     // The raw colours: a strip along the edge has a blended smoothed colour, but not its points.
-    auto raw = [&](PointId i) { return Eigen::Vector3f((*colors_)[i][0], (*colors_)[i][1], (*colors_)[i][2]); };
-    Eigen::Vector3f ma = Eigen::Vector3f::Zero(), mb = Eigen::Vector3f::Zero();
-    for (PointId i : a) ma += raw(i);
-    for (PointId i : b) mb += raw(i);
-    return (ma / float(a.size()) - mb / float(b.size())).norm() > options_.color_edge;
+    if (!colors_ || a.empty() || b.empty()) return false;
+    return (mean_raw_colour(a) - mean_raw_colour(b)).norm() > options_.color_edge;
   }
 
   // A face of one colour: its points' raw colours stay near their mean (a strip along a colour
   // edge, whose smoothed colours are a blend, holds points of both sides).
   bool own_colour(const std::vector<PointId>& ids) const {
-    if (colour_.empty() || ids.empty()) return false;
-    auto raw = [&](PointId i) { return Eigen::Vector3f((*colors_)[i][0], (*colors_)[i][1], (*colors_)[i][2]); };
-    Eigen::Vector3f mean = Eigen::Vector3f::Zero();
-    for (PointId i : ids) mean += raw(i);
-    mean /= float(ids.size());
+    if (!colors_ || ids.empty()) return false;
+    const Eigen::Vector3f mean = mean_raw_colour(ids);
     double spread = 0;
-    for (PointId i : ids) spread += (raw(i) - mean).norm();
+    for (PointId i : ids) spread += (raw_colour(i) - mean).norm();
     return spread / double(ids.size()) < 0.5 * options_.color_edge;
   }
 
@@ -503,9 +513,7 @@ class Segmenter {
   // normals stopped the neighbours' growth) is no face: its points go to the nearest of them.
   // Smallest first, so that a dissolved band's points can settle a larger face's case.
   void dissolve_explained_faces() {
-    std::vector<std::vector<PointId>> members(faces_.size());
-    for (std::size_t i = 0; i < pts_.size(); ++i)
-      if (label_[i] >= 0) members[label_[i]].push_back(static_cast<PointId>(i));
+    std::vector<std::vector<PointId>> members = face_members();
     std::vector<std::size_t> order(faces_.size());
     for (std::size_t f = 0; f < order.size(); ++f) order[f] = f;
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return members[a].size() < members[b].size(); });
@@ -553,9 +561,7 @@ class Segmenter {
   // its final points, all of them now, each face's kind is chosen once more and kept when the
   // new surface explains its points.
   void settle_kinds() {
-    std::vector<std::vector<PointId>> members(faces_.size());
-    for (std::size_t i = 0; i < pts_.size(); ++i)
-      if (label_[i] >= 0) members[label_[i]].push_back(static_cast<PointId>(i));
+    std::vector<std::vector<PointId>> members = face_members();
     for (std::size_t f = 0; f < faces_.size(); ++f) {
       if (members[f].size() < min_face_ || !faces_[f].surface) continue;
       auto s = select(members[f]);
@@ -600,9 +606,7 @@ class Segmenter {
   Segmentation finish() {
     Segmentation out;
     std::vector<int> remap(faces_.size(), -1);
-    std::vector<std::vector<PointId>> members(faces_.size());
-    for (std::size_t i = 0; i < pts_.size(); ++i)
-      if (label_[i] >= 0) members[label_[i]].push_back(static_cast<PointId>(i));
+    std::vector<std::vector<PointId>> members = face_members();
     for (std::size_t f = 0; f < faces_.size(); ++f) {
       if (members[f].size() < min_face_) continue;
       remap[f] = static_cast<int>(out.faces.size());
@@ -634,7 +638,7 @@ class Segmenter {
   std::vector<char> scratch_;  // core()'s membership marks
   std::vector<SegmentFace> faces_;
   const std::vector<Rgb>* colors_ = nullptr;  // the scan's colours, with the colour cue
-  std::vector<Eigen::Vector3f> colour_;       // the colour cue's smoothed colours; empty without it
+  std::vector<Eigen::Vector3f> colour_;       // with the colour cue: colours averaged over each neighbourhood
   double eps_ = 0, cos_max_ = 0, noise_ = 0;
   std::size_t min_face_ = 30;
   int seed_size_ = 30;
