@@ -14,6 +14,7 @@
 #include <GProp_GProps.hxx>
 #include <GProp_PrincipalProps.hxx>
 #include <Geom2d_Curve.hxx>
+#include <ShapeBuild_ReShape.hxx>
 #include <ShapeFix_Shape.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -452,6 +453,13 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       ShapeFix_Shape fix(result);
       fix.Perform();
       result = fix.Shape();
+      // The faces ShapeFix rebuilt keep their pieces' evidence: follow its history.
+      std::vector<std::pair<TopoDS_Shape, int>> fixed;
+      for (const auto& [img, k] : piece_images) {
+        const TopoDS_Shape now = fix.Context()->Value(img);
+        for (TopExp_Explorer e(now, TopAbs_FACE); e.More(); e.Next()) fixed.emplace_back(e.Current(), k);
+      }
+      piece_images = std::move(fixed);
       out.valid = BRepCheck_Analyzer(result).IsValid();
       out.repair += std::string(out.repair.empty() ? "" : "; ") + "ShapeFix_Shape after the exact construction: " +
                    (out.valid ? "valid after repair" : "still invalid");
