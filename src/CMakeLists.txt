@@ -33,7 +33,8 @@ c2c_module(export
 c2c_module(fit
   SOURCES fit/surface.cpp fit/fit_result.cpp fit/geometric_fit.cpp fit/quadric.cpp
           fit/fit_primitives.cpp fit/select_surface.cpp
-  PUBLIC_DEPS c2c::core)
+  PUBLIC_DEPS c2c::core
+  PRIVATE_DEPS TBB::tbb)
 
 c2c_module(synth
   SOURCES synth/sample_surface.cpp synth/model_library.cpp synth/sample_model.cpp
@@ -56,7 +57,8 @@ target_include_directories(c2c_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/report
 
 c2c_module(segment
   SOURCES segment/segmentation.cpp
-  PUBLIC_DEPS c2c::fit c2c::neigh)
+  PUBLIC_DEPS c2c::fit c2c::neigh
+  PRIVATE_DEPS TBB::tbb)
 
 c2c_module(snap
   SOURCES snap/snap.cpp

@@ -1,5 +1,7 @@
 #include "c2c/fit/fit_primitives.h"
 
+#include <tbb/parallel_for.h>
+
 #include <Eigen/Dense>
 #include <cmath>
 
@@ -76,11 +78,13 @@ std::optional<FitResult> best_of(const std::vector<Surface>& starts, std::span<c
   if (starts.size() == 1) return refine_geometric(starts.front(), pts, options);
   GeometricFitOptions probe = options;
   probe.max_iterations = std::min(options.max_iterations, 25);
+  // The probes are independent: refined in parallel, the first of the lowest rms wins.
+  std::vector<std::optional<FitResult>> probes(starts.size());
+  tbb::parallel_for(std::size_t{0}, starts.size(),
+                    [&](std::size_t k) { probes[k] = refine_geometric(starts[k], pts, probe); });
   std::optional<FitResult> best;
-  for (const Surface& s : starts) {
-    auto r = refine_geometric(s, pts, probe);
+  for (auto& r : probes)
     if (r && (!best || r->rms < best->rms)) best = std::move(r);
-  }
   if (!best) return best;
   auto final = refine_geometric(best->surface, pts, options);
   return final ? final : best;

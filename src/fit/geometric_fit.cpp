@@ -23,13 +23,50 @@ void axial(const Vec3& w, const Vec3& a, double& rho, double& h, Vec3& n) {
   n = rho > 0 ? Vec3(q / rho) : a.unitOrthogonal();
 }
 
-double row(const Surface& s, const Vec3& p, double* j) {
+// What the rows of one surface share: the frame about its normal or axis, and a cone's
+// cosine and sine, computed once per surface instead of once per point.
+struct Frame {
+  Vec3 u, v;
+  double ca = 1, sa = 0;
+};
+
+Frame frame_of(const Surface& s) {
+  Frame c;
+  std::visit(
+      [&c](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, Plane>) {
+          orthonormal_frame(x.normal, c.u, c.v);
+        } else if constexpr (!std::is_same_v<T, Sphere>) {
+          orthonormal_frame(x.axis_dir, c.u, c.v);
+          if constexpr (std::is_same_v<T, Cone>) {
+            c.ca = std::cos(x.half_angle);
+            c.sa = std::sin(x.half_angle);
+          }
+        }
+      },
+      s);
+  return c;
+}
+
+// signed_distance(s, p), with the frame of s.
+double distance(const Surface& s, const Frame& c, const Vec3& p) {
+  if (const auto* x = std::get_if<Cone>(&s)) {
+    double rho, h;
+    Vec3 n;
+    axial(p - x->apex, x->axis_dir, rho, h, n);
+    return rho * c.ca - h * c.sa;
+  }
+  return signed_distance(s, p);
+}
+
+double row(const Surface& s, const Frame& c, const Vec3& p, double* j) {
+  const Vec3& u = c.u;
+  const Vec3& v = c.v;
   return std::visit(
       [&](const auto& x) -> double {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, Plane>) {
-          Vec3 u, v;
-          orthonormal_frame(x.normal, u, v);
           const Vec3 w = p - x.point;
           j[0] = u.dot(w);
           j[1] = v.dot(w);
@@ -45,8 +82,7 @@ double row(const Surface& s, const Vec3& p, double* j) {
           j[3] = -1;
           return len - x.radius;
         } else if constexpr (std::is_same_v<T, Cylinder>) {
-          Vec3 u, v, n;
-          orthonormal_frame(x.axis_dir, u, v);
+          Vec3 n;
           double rho, h;
           axial(p - x.axis_point, x.axis_dir, rho, h, n);
           j[0] = -h * n.dot(u);
@@ -56,11 +92,10 @@ double row(const Surface& s, const Vec3& p, double* j) {
           j[4] = -1;
           return rho - x.radius;
         } else if constexpr (std::is_same_v<T, Cone>) {
-          Vec3 u, v, n;
-          orthonormal_frame(x.axis_dir, u, v);
+          Vec3 n;
           double rho, h;
           axial(p - x.apex, x.axis_dir, rho, h, n);
-          const double ca = std::cos(x.half_angle), sa = std::sin(x.half_angle);
+          const double ca = c.ca, sa = c.sa;
           const double k = -(h * ca + rho * sa);
           j[0] = k * n.dot(u);
           j[1] = k * n.dot(v);
@@ -71,8 +106,7 @@ double row(const Surface& s, const Vec3& p, double* j) {
           j[5] = -rho * sa - h * ca;
           return rho * ca - h * sa;
         } else {
-          Vec3 u, v, n;
-          orthonormal_frame(x.axis_dir, u, v);
+          Vec3 n;
           double rho, h;
           axial(p - x.center, x.axis_dir, rho, h, n);
           const double dr = rho - x.major_radius;
@@ -170,7 +204,8 @@ std::vector<std::pair<std::string, double>> std_errors(SurfaceKind kind, const E
 Eigen::MatrixXd residual_jacobian(const Surface& s, std::span<const Eigen::Vector3d> points) {
   const int m = parameter_count(kind_of(s));
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j(points.size(), m);
-  for (std::size_t i = 0; i < points.size(); ++i) row(s, points[i], j.row(i).data());
+  const Frame c = frame_of(s);
+  for (std::size_t i = 0; i < points.size(); ++i) row(s, c, points[i], j.row(i).data());
   return j;
 }
 
@@ -212,8 +247,9 @@ std::optional<FitResult> refine_geometric(const Surface& initial,
     return a <= k ? r * r : 2 * k * a - k * k;
   };
   auto cost_of = [&](const Surface& s) {
+    const Frame frame = frame_of(s);
     double c = 0;
-    for (const auto& p : points) c += loss(signed_distance(s, p));
+    for (const auto& p : points) c += loss(distance(s, frame, p));
     return c;
   };
 
@@ -226,8 +262,9 @@ std::optional<FitResult> refine_geometric(const Surface& initial,
   Eigen::VectorXd res(n), sw(n);
   for (; it < options.max_iterations; ++it) {
     // Weighted normal equations H = J^T W J, g = J^T W r in one product each.
+    const Frame frame = frame_of(x);
     for (std::size_t i = 0; i < n; ++i) {
-      res[i] = row(x, points[i], jac.row(i).data());
+      res[i] = row(x, frame, points[i], jac.row(i).data());
       sw[i] = std::sqrt(weight(res[i]));
     }
     jac.array().colwise() *= sw.array();

@@ -1,5 +1,7 @@
 #include "c2c/fit/select_surface.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -58,18 +60,28 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
   }
   Selection sel;
   if (options.method == FitMethod::kGeometric) {
-    // Kinds in order, so the cylinder is known when cones and tori are fitted (nested starts).
+    // The kinds are fitted in parallel, cones and tori after the cylinder, which gives them
+    // nested starts; the candidates stay in the order of the kinds.
     std::vector<SurfaceKind> kinds = options.kinds;
     std::sort(kinds.begin(), kinds.end());
+    std::vector<std::optional<FitResult>> fits(kinds.size());
     std::optional<Cylinder> cylinder;
-    for (SurfaceKind k : kinds) {
-      std::vector<Surface> extra;
-      if (cylinder) extra = nested_starts(*cylinder, k, in.points);
-      if (auto r = fit_kind(k, in, options.geometric, extra)) {
-        if (k == SurfaceKind::kCylinder) cylinder = std::get<Cylinder>(r->surface);
-        sel.candidates.push_back(std::move(*r));
-      }
-    }
+    auto fit_from = [&](std::size_t first, std::size_t last) {
+      tbb::parallel_for(first, last, [&](std::size_t i) {
+        std::vector<Surface> extra;
+        if (cylinder) extra = nested_starts(*cylinder, kinds[i], in.points);
+        fits[i] = fit_kind(kinds[i], in, options.geometric, extra);
+      });
+    };
+    const auto nested = std::find_if(kinds.begin(), kinds.end(),
+                                     [](SurfaceKind k) { return k > SurfaceKind::kCylinder; });
+    const auto split = static_cast<std::size_t>(nested - kinds.begin());
+    fit_from(0, split);
+    for (std::size_t i = 0; i < split; ++i)
+      if (kinds[i] == SurfaceKind::kCylinder && fits[i]) cylinder = std::get<Cylinder>(fits[i]->surface);
+    fit_from(split, kinds.size());
+    for (auto& r : fits)
+      if (r) sel.candidates.push_back(std::move(*r));
   } else {
     sel.candidates = algebraic_candidates(in, options);
   }

@@ -1,5 +1,8 @@
 #include "c2c/segment/segmentation.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <map>
 #include <chrono>
@@ -90,6 +93,14 @@ class Segmenter {
     if (std::abs(signed_distance(s, pts_[i])) > eps_) return false;
     return std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
   }
+  // accepts() of each point, evaluated in parallel.
+  std::vector<char> accepted(const Surface& s, const std::vector<PointId>& ids) const {
+    std::vector<char> ok(ids.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), 1024), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k) ok[k] = accepts(s, ids[k]);
+    });
+    return ok;
+  }
 
   // Each face's points, as the labels now say.
   std::vector<std::vector<PointId>> face_members() const {
@@ -154,24 +165,44 @@ class Segmenter {
 
   // The region without its outer rings: where a region meets a tangent neighbour (a fillet), its
   // border holds a few of the neighbour's points that bend the kind choice; its core does not.
+  // Ring r (0 = the border, points with a neighbour outside) is peeled off while at least a
+  // third of the region remains; rings are graph distances from outside, found breadth-first.
   std::vector<PointId> core(const std::vector<PointId>& region, int rings) {
-    std::vector<char>& in = scratch_;  // all zero between calls
-    std::vector<PointId> cur = region;
-    for (PointId i : cur) in[i] = 1;
-    for (int r = 0; r < rings; ++r) {
+    std::vector<char>& depth = scratch_;  // all zero between calls; 1 + ring in the region
+    constexpr char kDeep = 127;           // beyond the rings counted
+    rings = std::min(rings, kDeep - 2);
+    for (PointId i : region) depth[i] = kDeep;
+    std::vector<PointId> level;
+    for (PointId i : region)
+      for (PointId q : graph_.of(i))
+        if (!depth[q]) {
+          level.push_back(i);
+          break;
+        }
+    std::vector<std::size_t> in_ring(rings + 1, 0);
+    for (int r = 0; r <= rings && !level.empty(); ++r) {
+      for (PointId i : level) depth[i] = static_cast<char>(1 + r);
+      in_ring[r] = level.size();
       std::vector<PointId> next;
-      for (PointId i : cur) {
-        bool inner = true;
-        for (PointId q : graph_.of(i)) inner = inner && in[q];
-        if (inner) next.push_back(i);
-      }
-      if (next.size() < region.size() / 3) break;
-      for (PointId i : cur) in[i] = 0;
-      for (PointId i : next) in[i] = 1;
-      cur = std::move(next);
+      for (PointId i : level)
+        for (PointId q : graph_.of(i))
+          if (depth[q] == kDeep) {
+            depth[q] = static_cast<char>(2 + r);  // claimed for the next ring
+            next.push_back(q);
+          }
+      level = std::move(next);
     }
-    for (PointId i : cur) in[i] = 0;
-    return cur;
+    for (PointId i : level) depth[i] = kDeep;  // not reached within the rings counted
+    // Peel r rings while what remains (the points beyond them) is at least a third.
+    int peel = 0;
+    std::size_t left = region.size();
+    while (peel < rings && left - in_ring[peel] >= region.size() / 3) left -= in_ring[peel++];
+    std::vector<PointId> out;
+    out.reserve(left);
+    for (PointId i : region)
+      if (depth[i] > peel) out.push_back(i);
+    for (PointId i : region) depth[i] = 0;
+    return out;
   }
 
   std::optional<Surface> refine(const Surface& s, const std::vector<PointId>& ids) const {
@@ -185,10 +216,11 @@ class Segmenter {
 
   // Drops region points the surface no longer explains (they become free again).
   void prune(std::vector<PointId>& region, const Surface& s, int id) {
+    const std::vector<char> ok = accepted(s, region);
     std::size_t w = 0;
-    for (PointId i : region) {
-      if (accepts(s, i)) region[w++] = i;
-      else label_[i] = -1;
+    for (std::size_t k = 0; k < region.size(); ++k) {
+      if (ok[k]) region[w++] = region[k];
+      else label_[region[k]] = -1;
     }
     region.resize(w);
     for (PointId i : region) label_[i] = id;
@@ -227,14 +259,24 @@ class Segmenter {
     std::vector<PointId> frontier = region;
     std::size_t next_refit = region.size() * 2, next_select = region.size() * 8;
     while (!frontier.empty()) {
-      std::vector<PointId> grown;
+      // The free neighbours of the frontier, each once, in the order they are first reached
+      // (across no colour edge); those the surface accepts join.
+      constexpr int kCandidate = -3;
+      std::vector<PointId> candidates, grown;
       for (PointId p : frontier)
         for (PointId q : graph_.of(p))
-          if (label_[q] < 0 && accepts(*surface, q) && !colour_edge(p, q)) {
-            label_[q] = id;
-            region.push_back(q);
-            grown.push_back(q);
+          if (label_[q] == -1 && !colour_edge(p, q)) {
+            label_[q] = kCandidate;
+            candidates.push_back(q);
           }
+      const std::vector<char> ok = accepted(*surface, candidates);
+      for (std::size_t k = 0; k < candidates.size(); ++k) {
+        label_[candidates[k]] = ok[k] ? id : -1;
+        if (ok[k]) {
+          region.push_back(candidates[k]);
+          grown.push_back(candidates[k]);
+        }
+      }
       frontier = std::move(grown);
       if (region.size() >= next_refit) {
         std::optional<Surface> s2 = region.size() >= next_select ? select(core(region, core_rings_ - 1)) : refine(*surface, region);
