@@ -118,10 +118,16 @@ Timed run_c2c(const std::vector<Eigen::Vector3d>& positions) {
   cloud.positions = positions;
   const c2c::KnnIndex index(cloud.positions);
   const c2c::ScanStats stats = c2c::compute_scan_stats(cloud.positions, index);
-  const c2c::Neighborhoods graph = c2c::knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
+  const c2c::KnnGraphOptions graph_options{.k = 12, .symmetric = true};
   const int kn = c2c::normal_neighbours(stats);
-  const std::vector<Eigen::Vector3d> normals =
-      kn == 12 ? c2c::estimate_normals(cloud.positions, graph) : c2c::estimate_normals(cloud.positions, index, kn);
+  c2c::Neighborhoods graph;
+  std::vector<Eigen::Vector3d> normals;
+  if (kn == graph_options.k) {
+    graph = c2c::knn_graph(cloud.positions, index, graph_options);
+    normals = c2c::estimate_normals(cloud.positions, graph);
+  } else {
+    normals = c2c::estimate_normals(cloud.positions, index, kn, {}, &graph, graph_options);
+  }
   out.normals_s = since(t0);
   t0 = std::chrono::steady_clock::now();
   const c2c::Segmentation seg = c2c::segment_by_fitting(cloud, graph, normals, stats);

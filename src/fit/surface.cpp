@@ -54,7 +54,7 @@ double signed_distance(const Surface& s, const Eigen::Vector3d& p) {
           return rho * std::cos(x.half_angle) - h * std::sin(x.half_angle);
         } else {
           radial(p - x.center, x.axis_dir, rho, h);
-          return std::hypot(rho - x.major_radius, h) - x.minor_radius;
+          return std::sqrt((rho - x.major_radius) * (rho - x.major_radius) + h * h) - x.minor_radius;
         }
       },
       s);

@@ -1,6 +1,12 @@
 #include "c2c/neigh/knn_index.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <nanoflann.hpp>
 
 namespace c2c {
@@ -16,12 +22,14 @@ struct Adaptor {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>,
                                                  Adaptor, 3, std::uint32_t>;
 
-void sort_neighbors(std::vector<Neighbor>& v) {
-  std::sort(v.begin(), v.end(), [](const Neighbor& a, const Neighbor& b) {
-    return a.squared_distance < b.squared_distance ||
-           (a.squared_distance == b.squared_distance && a.id < b.id);
-  });
-}
+// Nearer first, ties by id (a function object, so that sorts inline it).
+constexpr auto closer = [](const Neighbor& a, const Neighbor& b) {
+  return a.squared_distance < b.squared_distance ||
+         (a.squared_distance == b.squared_distance && a.id < b.id);
+};
+
+void sort_neighbors(std::vector<Neighbor>& v) { std::sort(v.begin(), v.end(), closer); }
+
 }  // namespace
 
 struct KnnIndex::Impl {
@@ -60,6 +68,126 @@ std::vector<Neighbor> KnnIndex::nearest(const Eigen::Vector3d& q, int k) const {
 }
 
 std::span<const std::uint32_t> KnnIndex::spatial_order() const { return impl_->tree.vAcc; }
+
+void KnnIndex::all_nearest(int k, const std::function<void(std::size_t, std::span<const Neighbor>)>& visit,
+                           std::string_view stage, const ProgressFn& progress) const {
+  const std::vector<Eigen::Vector3d>& pts = impl_->adaptor.pts;
+  const std::size_t n = pts.size();
+  const std::size_t want = std::min<std::size_t>(k > 0 ? k : 0, n);
+  if (want == 0) return;
+  std::atomic<std::size_t> done{0};
+  auto count = [&](std::size_t m) {
+    const std::size_t d = done.fetch_add(m) + m;
+    if (progress && (d * 20 / n) != ((d - m) * 20 / n)) progress(stage, double(d) / n);
+  };
+  // Cell width: a little over the median k-th neighbour distance of a sample.
+  std::vector<double> kth;
+  std::vector<Neighbor> nb;
+  for (std::size_t s = 0; s < 256 && s < n; ++s) {
+    nearest(pts[s * n / std::min<std::size_t>(n, 256)], static_cast<int>(want), nb);
+    kth.push_back(std::sqrt(nb.back().squared_distance));
+  }
+  std::nth_element(kth.begin(), kth.begin() + kth.size() / 2, kth.end());
+  Eigen::Vector3d lo = pts[0];
+  for (const auto& p : pts) lo = lo.cwiseMin(p);
+  const double h = 1.25 * kth[kth.size() / 2];
+  // Cells keyed by their integer coordinates (21 bits each); too fine a grid (all points
+  // coincide, or a bounding box over 2^21 cells wide) leaves every point to the tree.
+  Eigen::Vector3d hi = pts[0];
+  for (const auto& p : pts) hi = hi.cwiseMax(p);
+  const bool cells = h > 0 && ((hi - lo) / h).maxCoeff() < double(1 << 20);
+  auto cell_of = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d c = (p - lo) / h;
+    return std::array<std::int64_t, 3>{std::int64_t(c.x()), std::int64_t(c.y()), std::int64_t(c.z())};
+  };
+  auto key_of = [](const std::array<std::int64_t, 3>& c) {
+    return std::uint64_t(c[0]) << 42 | std::uint64_t(c[1]) << 21 | std::uint64_t(c[2]);
+  };
+  std::vector<std::pair<std::uint64_t, PointId>> keyed(cells ? n : 0);
+  tbb::parallel_for(std::size_t{0}, keyed.size(),
+                    [&](std::size_t i) { keyed[i] = {key_of(cell_of(pts[i])), static_cast<PointId>(i)}; });
+  tbb::parallel_sort(keyed.begin(), keyed.end());
+  std::vector<std::size_t> starts;  // of each cell's run in `keyed`, and the end
+  for (std::size_t i = 0; i < keyed.size(); ++i)
+    if (i == 0 || keyed[i].first != keyed[i - 1].first) starts.push_back(i);
+  const std::size_t cell_count = starts.size();
+  starts.push_back(keyed.size());
+  // The cells (x, y, z - 1 .. z + 1) are consecutive keys: one search finds the three.
+  auto runs_from = [&](std::uint64_t key) {
+    return std::lower_bound(starts.begin(), starts.end() - 1, key,
+                            [&](std::size_t s, std::uint64_t k2) { return keyed[s].first < k2; });
+  };
+  constexpr std::size_t kCrowded = 8192;  // candidates beyond which the tree is faster
+  const double r2 = h * h;                // the nearest are looked for within h first
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cell_count, 16), [&](const auto& r) {
+    std::vector<PointId> cand;
+    std::vector<double> cx, cy, cz, d2;
+    std::vector<Neighbor> list;
+    for (std::size_t c = r.begin(); c != r.end(); ++c) {
+      const std::size_t b = starts[c], e = starts[c + 1];
+      const auto cc = cell_of(pts[keyed[b].second]);
+      cand.clear();
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const std::array<std::int64_t, 3> q{cc[0] + dx, cc[1] + dy, std::max<std::int64_t>(cc[2] - 1, 0)};
+          if (q[0] < 0 || q[1] < 0) continue;
+          const std::uint64_t last = key_of({q[0], q[1], cc[2] + 1});
+          for (auto it = runs_from(key_of(q)); it != starts.end() - 1 && keyed[*it].first <= last; ++it)
+            for (std::size_t j = *it; j < *(it + 1); ++j) cand.push_back(keyed[j].second);
+        }
+      const std::size_t m = cand.size();
+      cx.resize(m);
+      cy.resize(m);
+      cz.resize(m);
+      d2.resize(m);
+      for (std::size_t j = 0; j < m; ++j) {
+        cx[j] = pts[cand[j]].x();
+        cy[j] = pts[cand[j]].y();
+        cz[j] = pts[cand[j]].z();
+      }
+      const Eigen::Vector3d block_lo = lo + h * Eigen::Vector3d(double(cc[0] - 1), double(cc[1] - 1), double(cc[2] - 1));
+      const Eigen::Vector3d block_hi = block_lo + Eigen::Vector3d::Constant(3 * h);
+      for (std::size_t s = b; s < e; ++s) {
+        const std::size_t i = static_cast<std::size_t>(keyed[s].second);
+        const Eigen::Vector3d& p = pts[i];
+        bool exact = m >= want && m <= kCrowded;
+        if (exact) {
+          // (x^2 + y^2) + z^2, as the tree sums them, so that ties break the same way.
+          for (std::size_t j = 0; j < m; ++j) {
+            const double dx = p.x() - cx[j], dy = p.y() - cy[j], dz = p.z() - cz[j];
+            d2[j] = dx * dx + dy * dy + dz * dz;
+          }
+          list.clear();
+          for (std::size_t j = 0; j < m; ++j)
+            if (d2[j] <= r2) list.push_back({cand[j], d2[j]});
+          if (list.size() < want) {  // a sparse neighbourhood: all the block's points
+            list.clear();
+            for (std::size_t j = 0; j < m; ++j) list.push_back({cand[j], d2[j]});
+          }
+          std::nth_element(list.begin(), list.begin() + (want - 1), list.end(), closer);
+          list.resize(want);
+          std::sort(list.begin(), list.end(), closer);
+          // Every point nearer than the k-th lies in the block when the block's border is farther.
+          const double border = std::min((p - block_lo).minCoeff(), (block_hi - p).minCoeff());
+          exact = list.back().squared_distance < border * border;
+        }
+        if (!exact) nearest(p, static_cast<int>(want), list);
+        visit(i, list);
+      }
+      count(e - b);
+    }
+  });
+  if (!cells)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+      std::vector<Neighbor> list;
+      for (std::size_t s = r.begin(); s != r.end(); ++s) {
+        const std::size_t i = impl_->tree.vAcc[s];
+        nearest(pts[i], static_cast<int>(want), list);
+        visit(i, list);
+      }
+      count(r.size());
+    });
+}
 
 std::vector<Neighbor> KnnIndex::within(const Eigen::Vector3d& q, double radius) const {
   std::vector<std::pair<std::uint32_t, double>> found;

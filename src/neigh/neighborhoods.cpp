@@ -4,7 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
+#include <iterator>
 
 #include "c2c/core/error.h"
 #include "c2c/neigh/knn_index.h"
@@ -24,61 +24,70 @@ Neighborhoods knn_graph(const std::vector<Eigen::Vector3d>& points, const KnnInd
   g.offsets.assign(n + 1, 0);
   for (std::size_t i = 0; i <= n; ++i) g.offsets[i] = static_cast<std::int64_t>(i) * k;
   g.ids.resize(n * k);
-  std::atomic<std::size_t> done{0};
-  const auto order = index.spatial_order();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
-    std::vector<Neighbor> nb;
-    for (std::size_t s = r.begin(); s != r.end(); ++s) {
-      const std::size_t i = order[s];
-      index.nearest(points[i], k + 1, nb);
-      // Drop the point itself (it may not come first when other points coincide with it).
-      auto self = std::find_if(nb.begin(), nb.end(),
-                               [i](const Neighbor& x) { return x.id == static_cast<PointId>(i); });
-      if (self != nb.end()) nb.erase(self);
-      else nb.pop_back();
-      PointId* out = g.ids.data() + i * k;
-      for (int j = 0; j < k; ++j) out[j] = nb[j].id;
-    }
-    const std::size_t d = done.fetch_add(r.size()) + r.size();
-    if (progress && (d * 20 / n) != ((d - r.size()) * 20 / n)) progress("neighbours", double(d) / n);
-  });
+  index.all_nearest(
+      k + 1,
+      [&](std::size_t i, std::span<const Neighbor> nb) {
+        // Drop the point itself (it may not come first when other points coincide with it), or
+        // the farthest when it is not among them.
+        PointId* out = g.ids.data() + i * k;
+        int w = 0;
+        for (const Neighbor& x : nb)
+          if (x.id != static_cast<PointId>(i) && w < k) out[w++] = x.id;
+      },
+      "neighbours", progress);
   if (options.symmetric) return symmetrize(g);
   return g;  // (a conditional expression here would copy g)
 }
 
 Neighborhoods symmetrize(const Neighborhoods& graph) {
   const std::size_t n = graph.size();
-  std::vector<std::int64_t> count(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (PointId j : graph.of(i)) {
-      ++count[i + 1];
-      ++count[static_cast<std::size_t>(j) + 1];
+  // The reversed edges: in[i] lists the points that have i as a neighbour, in increasing order.
+  std::vector<std::int64_t> in_offsets(n + 1, 0);
+  for (PointId j : graph.ids) ++in_offsets[static_cast<std::size_t>(j) + 1];
+  for (std::size_t i = 0; i < n; ++i) in_offsets[i + 1] += in_offsets[i];
+  std::vector<PointId> in(graph.ids.size());
+  {
+    std::vector<std::int64_t> fill(in_offsets.begin(), in_offsets.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (PointId j : graph.of(i)) in[fill[j]++] = static_cast<PointId>(i);
+  }
+  // Each list is the sorted union of both, without the point itself: counted, then written.
+  auto merge = [&](std::size_t i, PointId* out) {
+    PointId own[64];
+    std::vector<PointId> spill;
+    const auto row = graph.of(i);
+    PointId* a = own;
+    if (row.size() > std::size(own)) {
+      spill.assign(row.begin(), row.end());
+      a = spill.data();
+    } else {
+      std::copy(row.begin(), row.end(), a);
     }
+    std::sort(a, a + row.size());
+    const PointId* b = in.data() + in_offsets[i];
+    const PointId* b_end = in.data() + in_offsets[i + 1];
+    const PointId* a_end = a + row.size();
+    std::size_t count = 0;
+    PointId last = -1;
+    while (a != a_end || b != b_end) {
+      const PointId x = b == b_end || (a != a_end && *a < *b) ? *a++ : *b++;
+      if (x == last || x == static_cast<PointId>(i)) continue;
+      last = x;
+      if (out) out[count] = x;
+      ++count;
+    }
+    return count;
+  };
   Neighborhoods out;
   out.offsets.assign(n + 1, 0);
-  out.offsets[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] = out.offsets[i] + count[i + 1];
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) out.offsets[i + 1] = static_cast<std::int64_t>(merge(i, nullptr));
+  });
+  for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
   out.ids.resize(static_cast<std::size_t>(out.offsets[n]));
-  std::vector<std::int64_t> fill(out.offsets.begin(), out.offsets.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (PointId j : graph.of(i)) {
-      out.ids[fill[i]++] = j;
-      out.ids[fill[j]++] = static_cast<PointId>(i);
-    }
-  // Sort and deduplicate each list, compacting in place.
-  std::int64_t w = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t b = out.offsets[i], e = out.offsets[i + 1];
-    std::sort(out.ids.begin() + b, out.ids.begin() + e);
-    const std::int64_t start = w;
-    for (std::int64_t r = b; r < e; ++r)
-      if (r == b || out.ids[r] != out.ids[r - 1])
-        if (out.ids[r] != static_cast<PointId>(i)) out.ids[w++] = out.ids[r];
-    out.offsets[i] = start;
-  }
-  out.offsets[n] = w;
-  out.ids.resize(static_cast<std::size_t>(w));
-  out.ids.shrink_to_fit();
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) merge(i, out.ids.data() + out.offsets[i]);
+  });
   return out;
 }
 

@@ -45,58 +45,63 @@ void pca_normal(const std::vector<Eigen::Vector3d>& points, std::size_t i, std::
   }
 }
 
-// Runs pca_normal over all points in parallel, in the order given; `neighbours(i, buffer)`
-// returns the neighbours of point i (possibly in buffer).
-template <typename Neighbours>
-std::vector<Eigen::Vector3d> all_normals(const std::vector<Eigen::Vector3d>& points,
-                                         std::span<const std::uint32_t> order, Neighbours&& neighbours,
-                                         std::vector<float>* variation, const ProgressFn& progress) {
-  const std::size_t n = points.size();
-  std::vector<Eigen::Vector3d> normals(n);
-  if (variation) variation->assign(n, 0.f);
-  std::atomic<std::size_t> done{0};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
-    std::vector<PointId> buffer;
-    for (std::size_t s = r.begin(); s != r.end(); ++s) {
-      const std::size_t i = order.empty() ? s : order[s];
-      pca_normal(points, i, neighbours(i, buffer), normals[i], variation ? &(*variation)[i] : nullptr);
-    }
-    const std::size_t d = done.fetch_add(r.size()) + r.size();
-    if (progress && (d * 20 / n) != ((d - r.size()) * 20 / n)) progress("normals", double(d) / n);
-  });
-  return normals;
-}
-
 }  // namespace
 
 std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
                                               const Neighborhoods& graph,
                                               std::vector<float>* variation,
                                               const ProgressFn& progress) {
-  if (graph.size() != points.size())
-    throw Error(ErrorCode::kInternal, "normals: graph and points differ in size");
-  return all_normals(
-      points, {}, [&graph](std::size_t i, std::vector<PointId>&) { return graph.of(i); }, variation,
-      progress);
+  const std::size_t n = points.size();
+  if (graph.size() != n) throw Error(ErrorCode::kInternal, "normals: graph and points differ in size");
+  std::vector<Eigen::Vector3d> normals(n);
+  if (variation) variation->assign(n, 0.f);
+  std::atomic<std::size_t> done{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      pca_normal(points, i, graph.of(i), normals[i], variation ? &(*variation)[i] : nullptr);
+    const std::size_t d = done.fetch_add(r.size()) + r.size();
+    if (progress && (d * 20 / n) != ((d - r.size()) * 20 / n)) progress("normals", double(d) / n);
+  });
+  return normals;
 }
 
 std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
                                               const KnnIndex& index, int k,
-                                              const ProgressFn& progress) {
+                                              const ProgressFn& progress, Neighborhoods* graph,
+                                              const KnnGraphOptions& graph_options) {
   if (points.size() < static_cast<std::size_t>(k) + 1)
     throw Error(ErrorCode::kInput, "normals: need at least " + std::to_string(k + 1) +
                                        " points for k = " + std::to_string(k));
-  return all_normals(
-      points, index.spatial_order(),
-      [&](std::size_t i, std::vector<PointId>& buffer) {
-        thread_local std::vector<Neighbor> nb;
-        index.nearest(points[i], k + 1, nb);
-        buffer.clear();
+  const std::size_t gk = graph ? static_cast<std::size_t>(graph_options.k) : 0;
+  if (gk > static_cast<std::size_t>(k) || (graph && gk < 1))
+    throw Error(ErrorCode::kUsage, "normals: the graph's k must be between 1 and the normals' k");
+  if (graph) {
+    graph->offsets.resize(points.size() + 1);
+    for (std::size_t i = 0; i <= points.size(); ++i) graph->offsets[i] = static_cast<std::int64_t>(i * gk);
+    graph->ids.resize(points.size() * gk);
+  }
+  std::vector<Eigen::Vector3d> normals(points.size());
+  index.all_nearest(
+      k + 1,
+      [&](std::size_t i, std::span<const Neighbor> nb) {
+        // Without the point itself, or without the farthest when it is not among them.
+        PointId ids[256];
+        std::vector<PointId> spill;
+        PointId* out = ids;
+        if (static_cast<std::size_t>(k) > std::size(ids)) {
+          spill.resize(static_cast<std::size_t>(k));
+          out = spill.data();
+        }
+        std::size_t w = 0;
         for (const Neighbor& x : nb)
-          if (x.id != static_cast<PointId>(i) && buffer.size() < static_cast<std::size_t>(k)) buffer.push_back(x.id);
-        return std::span<const PointId>(buffer);
+          if (x.id != static_cast<PointId>(i) && w < static_cast<std::size_t>(k)) out[w++] = x.id;
+        // The graph takes the nearest gk of the same list, as knn_graph() would.
+        if (gk) std::copy_n(out, gk, graph->ids.begin() + static_cast<std::ptrdiff_t>(i * gk));
+        pca_normal(points, i, std::span<const PointId>(out, w), normals[i], nullptr);
       },
-      nullptr, progress);
+      "normals", progress);
+  if (graph && graph_options.symmetric) *graph = symmetrize(*graph);
+  return normals;
 }
 
 namespace {

@@ -34,14 +34,17 @@ std::vector<std::pair<int, int>> face_adjacency(const Neighborhoods& graph, cons
   return out;
 }
 
-// Outward normals per point: the file's, or PCA normals oriented toward the scanner (organised
-// grids) or by MST propagation with the overall sense pointing away from the centroid.
+// Outward normals per point: the file's, or PCA normals (`pca`, when the kNN pass gave them)
+// oriented toward the scanner (organised grids) or by MST propagation with the overall sense
+// pointing away from the centroid.
 std::vector<Eigen::Vector3d> oriented_normals(const PointCloud& cloud, const Neighborhoods& graph,
                                               const KnnIndex& index, const ScanStats& stats,
-                                              bool reestimate, const ProgressFn& progress) {
+                                              bool reestimate, std::vector<Eigen::Vector3d> pca,
+                                              const ProgressFn& progress) {
   if (cloud.has_normals() && !reestimate) return scan_normals(cloud, graph);
   const int kn = normal_neighbours(stats);
-  std::vector<Eigen::Vector3d> n = kn <= 12 || cloud.size() <= std::size_t(kn)
+  std::vector<Eigen::Vector3d> n = !pca.empty() ? std::move(pca)
+                                   : kn <= 12 || cloud.size() <= std::size_t(kn)
                                        ? estimate_normals(cloud.positions, graph, nullptr, progress)
                                        : estimate_normals(cloud.positions, index, kn, progress);
   if (cloud.grid || cloud.sensor_origin) {
@@ -132,10 +135,19 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& opt, c
   Stopwatch clock;
   const KnnIndex index(cloud.positions);
   r.stats = compute_scan_stats(cloud.positions, index);
-  const Neighborhoods graph = cloud.grid ? grid_graph(cloud)
-                                         : knn_graph(cloud.positions, index, {.k = 12, .symmetric = true}, progress);
+  // Unorganised points that need PCA normals over more neighbours than the graph has get both
+  // from one pass over the k-d tree (then "neighbourhoods" holds the PCA too).
+  const KnnGraphOptions graph_options{.k = 12, .symmetric = true};
+  const int kn = normal_neighbours(r.stats);
+  const bool pca_in_pass = !cloud.grid && (!cloud.has_normals() || opt.reestimate_normals) &&
+                           kn > graph_options.k && cloud.size() > std::size_t(kn);
+  Neighborhoods graph;
+  std::vector<Eigen::Vector3d> pca;
+  if (cloud.grid) graph = grid_graph(cloud);
+  else if (pca_in_pass) pca = estimate_normals(cloud.positions, index, kn, progress, &graph, graph_options);
+  else graph = knn_graph(cloud.positions, index, graph_options, progress);
   r.timings.emplace_back("neighbourhoods", clock.lap());
-  r.normals = oriented_normals(cloud, graph, index, r.stats, opt.reestimate_normals, progress);
+  r.normals = oriented_normals(cloud, graph, index, r.stats, opt.reestimate_normals, std::move(pca), progress);
   r.timings.emplace_back("normals", clock.lap());
   r.segmentation = segment_by_fitting(cloud, graph, r.normals, r.stats, opt.segment, progress);
   r.timings.emplace_back("segmentation", clock.lap());

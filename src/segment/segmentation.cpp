@@ -93,6 +93,23 @@ class Segmenter {
     if (std::abs(signed_distance(s, pts_[i])) > eps_) return false;
     return std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
   }
+  // The points of `ids`, in order, that have a neighbour q with outside(q): found in parallel.
+  template <typename Outside>
+  std::vector<PointId> bordering(const std::vector<PointId>& ids, const Outside& outside) const {
+    std::vector<char> on(ids.size(), 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ids.size(), 4096), [&](const auto& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k)
+        for (PointId q : graph_.of(ids[k]))
+          if (outside(q)) {
+            on[k] = 1;
+            break;
+          }
+    });
+    std::vector<PointId> out;
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      if (on[k]) out.push_back(ids[k]);
+    return out;
+  }
   // accepts() of each point, evaluated in parallel.
   std::vector<char> accepted(const Surface& s, const std::vector<PointId>& ids) const {
     std::vector<char> ok(ids.size());
@@ -172,13 +189,7 @@ class Segmenter {
     constexpr char kDeep = 127;           // beyond the rings counted
     rings = std::min(rings, kDeep - 2);
     for (PointId i : region) depth[i] = kDeep;
-    std::vector<PointId> level;
-    for (PointId i : region)
-      for (PointId q : graph_.of(i))
-        if (!depth[q]) {
-          level.push_back(i);
-          break;
-        }
+    std::vector<PointId> level = bordering(region, [&](PointId q) { return !depth[q]; });
     std::vector<std::size_t> in_ring(rings + 1, 0);
     for (int r = 0; r <= rings && !level.empty(); ++r) {
       for (PointId i : level) depth[i] = static_cast<char>(1 + r);
@@ -286,13 +297,7 @@ class Segmenter {
           surface = s2;
           prune(region, *surface, id);
           // Points refused under the old surface may be welcome now: grow again from the border.
-          frontier.clear();
-          for (PointId p : region)
-            for (PointId q : graph_.of(p))
-              if (label_[q] < 0) {
-                frontier.push_back(p);
-                break;
-              }
+          frontier = bordering(region, [&](PointId q) { return label_[q] < 0; });
         }
       }
     }

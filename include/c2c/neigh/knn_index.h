@@ -3,11 +3,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
 
 #include "c2c/core/point_cloud.h"
+#include "c2c/core/progress.h"
 
 namespace c2c {
 
@@ -19,7 +21,6 @@ struct Neighbor {
 class KnnIndex {
  public:
   // Keeps a reference to `points`: they must outlive the index and stay unchanged.
-  // Keeps a reference to `points`: they must outlive the index and stay where they are.
   explicit KnnIndex(const std::vector<Eigen::Vector3d>& points);
   ~KnnIndex();
   KnnIndex(KnnIndex&&) noexcept;
@@ -34,6 +35,15 @@ class KnnIndex {
   // Every point id once, in the tree's leaf order: nearby points come together, so work done in
   // this order touches memory coherently (several times faster on randomly ordered scans).
   std::span<const std::uint32_t> spatial_order() const;
+  // nearest(p, k) of every point p of the index, at once: visit(i, list) is called once per point
+  // i, in parallel (TBB) and in no fixed order, with the list nearest() would give (the same
+  // points; ties at the k-th broken by id). Points are gathered in cells about as wide as a
+  // typical k-th neighbour distance and each point's nearest picked among its cell and the 26
+  // around it, which is exact when the k-th is no farther than the block's border; the tree
+  // answers for the others (isolated points, crowded cells). Several times faster than a tree
+  // query per point for k of 16 and more.
+  void all_nearest(int k, const std::function<void(std::size_t, std::span<const Neighbor>)>& visit,
+                   std::string_view stage = {}, const ProgressFn& progress = {}) const;
   // All points within `radius` of q, nearest first.
   std::vector<Neighbor> within(const Eigen::Vector3d& q, double radius) const;
 

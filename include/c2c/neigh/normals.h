@@ -24,11 +24,15 @@ std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>
                                               std::vector<float>* variation = nullptr,
                                               const ProgressFn& progress = {});
 
-// The same from the k nearest neighbours of each point, queried on the fly: no graph is stored
-// (k = 64 on a 1M-point scan would take 256 MB).
+// The same from the k nearest neighbours of each point, queried on the fly: no graph of them is
+// stored (k = 64 on a 1M-point scan would take 256 MB). With `graph`, the same queries also give
+// the kNN graph of graph_options.k (at most k) neighbours, as knn_graph() would build it: one
+// pass over the k-d tree instead of two.
 std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>& points,
                                               const KnnIndex& index, int k,
-                                              const ProgressFn& progress = {});
+                                              const ProgressFn& progress = {},
+                                              Neighborhoods* graph = nullptr,
+                                              const KnnGraphOptions& graph_options = {});
 
 // Flips normals so that neighbours agree, propagating along a minimum spanning tree of the graph
 // weighted by 1 - |n_i . n_j|. Each connected component starts from its point of largest z,
