@@ -49,6 +49,40 @@ TEST(KnnIndex, MatchesBruteForce) {
   }
 }
 
+// A thin slab with a dense cluster (crowded cells), coincident points (ties) and far outliers
+// (points whose neighbours lie outside their block): every case all_nearest() hands to the tree.
+std::vector<Eigen::Vector3d> mixed_points() {
+  auto pts = random_points(6000, 7);
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+  for (int i = 0; i < 9000; ++i) pts.push_back(Eigen::Vector3d(0.5 + u(rng), 0.5 + u(rng), u(rng)));
+  for (int i = 0; i < 50; ++i) pts.push_back(pts[static_cast<std::size_t>(i) * 97]);
+  for (int i = 0; i < 5; ++i) pts.push_back(Eigen::Vector3d(3.0 + i, -2.0, 1.5 * i));
+  return pts;
+}
+
+TEST(KnnIndex, AllNearestGivesEachPointsNearestList) {
+  const auto pts = mixed_points();
+  const KnnIndex index(pts);
+  for (int k : {1, 13, 65}) {
+    std::vector<std::vector<Neighbor>> got(pts.size());
+    std::vector<int> visits(pts.size(), 0);
+    index.all_nearest(k, [&](std::size_t i, std::span<const Neighbor> nb) {
+      got[i].assign(nb.begin(), nb.end());
+      ++visits[i];  // each i once: no two calls write the same slot
+    });
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      ASSERT_EQ(visits[i], 1) << i;
+      const auto expect = index.nearest(pts[i], k);
+      ASSERT_EQ(got[i].size(), expect.size()) << i;
+      for (std::size_t j = 0; j < expect.size(); ++j) {
+        EXPECT_EQ(got[i][j].id, expect[j].id) << "point " << i << " k " << k << " rank " << j;
+        EXPECT_EQ(got[i][j].squared_distance, expect[j].squared_distance);
+      }
+    }
+  }
+}
+
 TEST(KnnGraph, ExcludesSelfAndIsDeterministicAcrossRuns) {
   const auto pts = random_points(5000, 3);
   const KnnIndex index(pts);

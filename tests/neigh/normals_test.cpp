@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "c2c/core/error.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/normals.h"
 #include "test_util.h"
@@ -114,6 +115,21 @@ TEST(Normals, OnTheFlyQueriesMatchTheStoredGraph) {
   const auto on_the_fly = estimate_normals(c.positions, index, 20);
   ASSERT_EQ(from_graph.size(), on_the_fly.size());
   for (std::size_t i = 0; i < c.size(); ++i) EXPECT_EQ(from_graph[i], on_the_fly[i]) << i;
+}
+
+TEST(Normals, OnePassGivesTheGraphKnnGraphBuilds) {
+  const PointCloud c = noisy_hemisphere(3000);
+  const KnnIndex index(c.positions);
+  for (bool symmetric : {false, true}) {
+    const KnnGraphOptions options{.k = 8, .symmetric = symmetric};
+    Neighborhoods graph;
+    const auto normals = estimate_normals(c.positions, index, 20, {}, &graph, options);
+    EXPECT_EQ(graph.ids, knn_graph(c.positions, index, options).ids);
+    EXPECT_EQ(graph.offsets, knn_graph(c.positions, index, options).offsets);
+    EXPECT_EQ(normals, estimate_normals(c.positions, index, 20));
+  }
+  Neighborhoods graph;
+  EXPECT_THROW(estimate_normals(c.positions, index, 6, {}, &graph, {.k = 8}), Error);
 }
 
 TEST(ScanNormals, RangeGridsFaceTheScanner) {
