@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <nanoflann.hpp>
 
@@ -22,10 +23,12 @@ struct Adaptor {
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>,
                                                  Adaptor, 3, std::uint32_t>;
 
-// Nearer first, ties by id (a function object, so that sorts inline it).
+// Nearer first, ties by id. Squared distances are never negative, so their bit patterns order
+// as they do: integer comparisons, cheaper in sorts than floating-point ones.
 constexpr auto closer = [](const Neighbor& a, const Neighbor& b) {
-  return a.squared_distance < b.squared_distance ||
-         (a.squared_distance == b.squared_distance && a.id < b.id);
+  const auto da = std::bit_cast<std::uint64_t>(a.squared_distance);
+  const auto db = std::bit_cast<std::uint64_t>(b.squared_distance);
+  return da < db || (da == db && a.id < b.id);
 };
 
 void sort_neighbors(std::vector<Neighbor>& v) { std::sort(v.begin(), v.end(), closer); }
@@ -157,13 +160,17 @@ void KnnIndex::all_nearest(int k, const std::function<void(std::size_t, std::spa
             const double dx = p.x() - cx[j], dy = p.y() - cy[j], dz = p.z() - cz[j];
             d2[j] = dx * dx + dy * dy + dz * dz;
           }
-          list.clear();
-          for (std::size_t j = 0; j < m; ++j)
-            if (d2[j] <= r2) list.push_back({cand[j], d2[j]});
-          if (list.size() < want) {  // a sparse neighbourhood: all the block's points
-            list.clear();
-            for (std::size_t j = 0; j < m; ++j) list.push_back({cand[j], d2[j]});
+          list.resize(m);
+          std::size_t w = 0;
+          for (std::size_t j = 0; j < m; ++j) {  // (branch-free: about a fifth pass)
+            list[w] = {cand[j], d2[j]};
+            w += d2[j] <= r2;
           }
+          if (w < want) {  // a sparse neighbourhood: all the block's points
+            for (std::size_t j = 0; j < m; ++j) list[j] = {cand[j], d2[j]};
+            w = m;
+          }
+          list.resize(w);
           std::nth_element(list.begin(), list.begin() + (want - 1), list.end(), closer);
           list.resize(want);
           std::sort(list.begin(), list.end(), closer);
