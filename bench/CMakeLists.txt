@@ -19,7 +19,7 @@ c2c_warnings(fit_bench)
 
 if(CGAL_FOUND)
   add_executable(segmentation_bench segmentation_bench.cpp)
-  target_link_libraries(segmentation_bench PRIVATE c2c::synth c2c::eval c2c::segment c2c::neigh
+  target_link_libraries(segmentation_bench PRIVATE c2c::synth c2c::eval c2c::pipeline
                         CGAL::CGAL TBB::tbb)
   target_compile_definitions(segmentation_bench PRIVATE CGAL_LINKED_WITH_TBB)
   target_compile_options(segmentation_bench PRIVATE -Wno-pedantic -Wno-deprecated-declarations)

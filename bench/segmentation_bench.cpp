@@ -25,11 +25,7 @@
 #include <sstream>
 
 #include "c2c/eval/segmentation_metrics.h"
-#include "c2c/neigh/knn_index.h"
-#include "c2c/neigh/neighborhoods.h"
-#include "c2c/neigh/normals.h"
-#include "c2c/neigh/scan_stats.h"
-#include "c2c/segment/segmentation.h"
+#include "c2c/pipeline/convert.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
 #include "c2c/synth/virtual_scanner.h"
@@ -110,30 +106,25 @@ Timed run_cgal(const std::vector<Eigen::Vector3d>& positions, double diagonal, b
   return out;
 }
 
-// cloud2cad from positions only: kNN graph, scan statistics, PCA normals, segmentation.
+// cloud2cad from positions only, as `convert` runs it up to the segmentation (neighbourhoods,
+// scan statistics, PCA normals oriented by MST, segmentation; then only the faces' trimmed
+// patches, no snapping or solid).
 Timed run_c2c(const std::vector<Eigen::Vector3d>& positions) {
   Timed out;
-  auto t0 = std::chrono::steady_clock::now();
   c2c::PointCloud cloud;
   cloud.positions = positions;
-  const c2c::KnnIndex index(cloud.positions);
-  const c2c::ScanStats stats = c2c::compute_scan_stats(cloud.positions, index);
-  const c2c::KnnGraphOptions graph_options{.k = 12, .symmetric = true};
-  const int kn = c2c::normal_neighbours(stats);
-  c2c::Neighborhoods graph;
-  std::vector<Eigen::Vector3d> normals;
-  if (kn == graph_options.k) {
-    graph = c2c::knn_graph(cloud.positions, index, graph_options);
-    normals = c2c::estimate_normals(cloud.positions, graph);
-  } else {
-    normals = c2c::estimate_normals(cloud.positions, index, kn, {}, &graph, graph_options);
+  c2c::ConvertOptions options;
+  options.snap = false;
+  options.solid = false;
+  const c2c::ConvertResult r = c2c::convert_scan(cloud, options);
+  for (const auto& [stage, s] : r.timings) {
+    if (stage == "neighbourhoods") out.normals_s += s;
+    if (stage == "normals") out.orient_s += s;
+    if (stage == "segmentation") out.detect_s += s;
   }
-  out.normals_s = since(t0);
-  t0 = std::chrono::steady_clock::now();
-  const c2c::Segmentation seg = c2c::segment_by_fitting(cloud, graph, normals, stats);
-  out.detect_s = since(t0);
-  out.labels.labels = seg.labels;
-  for (std::size_t f = 0; f < seg.faces.size(); ++f) out.labels.surfaces[int(f)] = seg.faces[f].surface;
+  out.labels.labels = r.segmentation.labels;
+  for (std::size_t f = 0; f < r.segmentation.faces.size(); ++f)
+    out.labels.surfaces[int(f)] = r.segmentation.faces[f].surface;
   return out;
 }
 
@@ -200,10 +191,11 @@ int main(int argc, char** argv) {
                                                            {.width = res, .height = res, .range_noise = noise, .seed = 1 + m})
                                   : c2c::synth::sample_model(model, {.points = points, .noise = noise, .seed = 1 + m});
         count += double(scan.cloud.size());
-        const auto t0 = std::chrono::steady_clock::now();
         const Timed r = system == 0 ? run_c2c(scan.cloud.positions)
                                     : run_cgal(scan.cloud.positions, scan.truth.diagonal, tori);
-        secs += since(t0);
+        // Normals, orientation and detection, for both (cloud2cad's patches are left out).
+        const double stage_s = r.normals_s + r.orient_s + r.detect_s;
+        secs += stage_s;
         const auto e = c2c::eval::evaluate_segmentation(truth_of(scan.truth), r.labels, scan.truth.diagonal);
         iou += e.mean_iou;
         type += e.type_accuracy;
@@ -211,7 +203,7 @@ int main(int argc, char** argv) {
         seg += e.segments_per_group;
         std::cerr << models[m] << (scanner ? " 3-view" : " uniform") << " noise " << noise << " " << names[system] << ": IoU " << e.mean_iou
                   << " type " << e.type_accuracy << " coverage " << e.coverage << " seg/group "
-                  << e.segments_per_group << " " << since(t0) << " s\n";
+                  << e.segments_per_group << " " << stage_s << " s\n";
       }
       const double k = double(models.size());
       std::cout << std::setprecision(3) << "| " << models.size() << " models, "

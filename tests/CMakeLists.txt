@@ -18,7 +18,7 @@ function(c2c_test name)
 endfunction()
 
 c2c_test(core_test
-  SOURCES core/base64_test.cpp
+  SOURCES core/base64_test.cpp core/point_cloud_test.cpp
   LIBS c2c::core)
 c2c_test(io_test
   SOURCES io/ply_test.cpp io/xyz_test.cpp io/pcd_test.cpp io/mesh_formats_test.cpp

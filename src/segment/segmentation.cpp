@@ -83,6 +83,7 @@ class Segmenter {
     cut_tangent_contacts();
     dissolve_explained_faces();
     settle_kinds();
+    merge_faces();
     mark_unknown_regions();
     report_progress(progress, "segmenting", 1.0);
     return finish();

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -54,5 +55,14 @@ struct BoundingBox {
 };
 
 BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& points);
+
+// The point ids in Z-order (Morton order of the points quantised over their bounding box): points
+// near each other in space come near each other in the order. Deterministic (ties by id).
+std::vector<PointId> spatial_order(const std::vector<Eigen::Vector3d>& points);
+
+// The cloud with its points in `order`: point k of the result is point order[k] of `cloud`,
+// with everything that belongs to it (normals, colours, intensities, attributes, grid pixel);
+// triangles are renumbered. `order` must be a permutation of the point ids.
+PointCloud permuted(const PointCloud& cloud, std::span<const PointId> order);
 
 }  // namespace c2c
