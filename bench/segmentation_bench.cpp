@@ -18,6 +18,7 @@
 #include <CGAL/jet_estimate_normals.h>
 #include <CGAL/mst_orient_normals.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <iomanip>
@@ -62,25 +63,35 @@ std::optional<c2c::Surface> to_surface(const sd::Shape_base<Traits>* s) {
 struct Timed {
   c2c::eval::Labelled labels;
   double normals_s = 0, orient_s = 0, detect_s = 0;
+  std::vector<Eigen::Vector3d> normals;  // cloud2cad's, oriented
+  double total() const { return normals_s + orient_s + detect_s; }
 };
 
 double since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-Timed run_cgal(const std::vector<Eigen::Vector3d>& positions, double diagonal, bool tori) {
+// CGAL's pipeline: jet normals, MST orientation, Efficient RANSAC; or, with `given` normals,
+// Efficient RANSAC alone on them.
+Timed run_cgal(const std::vector<Eigen::Vector3d>& positions, double diagonal, bool tori,
+               const std::vector<Eigen::Vector3d>* given = nullptr) {
   Timed out;
   std::vector<Pwn> pts(positions.size());
-  for (std::size_t i = 0; i < pts.size(); ++i)
-    pts[i] = {Kernel::Point_3(positions[i].x(), positions[i].y(), positions[i].z()), {}, i};
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Eigen::Vector3d g = given ? (*given)[i] : Eigen::Vector3d::Zero();
+    const Kernel::Vector_3 n(g.x(), g.y(), g.z());
+    pts[i] = {Kernel::Point_3(positions[i].x(), positions[i].y(), positions[i].z()), n, i};
+  }
   const auto params = CGAL::parameters::point_map(PointMap()).normal_map(NormalMap());
   auto t0 = std::chrono::steady_clock::now();
-  CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(pts, 18, params);
-  out.normals_s = since(t0);
-  t0 = std::chrono::steady_clock::now();
-  CGAL::mst_orient_normals(pts, 18, params);
-  out.orient_s = since(t0);
-  t0 = std::chrono::steady_clock::now();
+  if (!given) {
+    CGAL::jet_estimate_normals<CGAL::Parallel_if_available_tag>(pts, 18, params);
+    out.normals_s = since(t0);
+    t0 = std::chrono::steady_clock::now();
+    CGAL::mst_orient_normals(pts, 18, params);
+    out.orient_s = since(t0);
+    t0 = std::chrono::steady_clock::now();
+  }
   Ransac ransac;
   ransac.set_input(pts);
   ransac.add_shape_factory<sd::Plane<Traits>>();
@@ -123,6 +134,7 @@ Timed run_c2c(const std::vector<Eigen::Vector3d>& positions) {
     if (stage == "segmentation") out.detect_s += s;
   }
   out.labels.labels = r.segmentation.labels;
+  out.normals = r.normals;
   for (std::size_t f = 0; f < r.segmentation.faces.size(); ++f)
     out.labels.surfaces[int(f)] = r.segmentation.faces[f].surface;
   return out;
@@ -213,12 +225,42 @@ int main(int argc, char** argv) {
     }
   }
   if (!speed) return 0;
-  // Speed on one large scan: where CGAL's time goes.
+  // Speed on one large scan, both systems in turn three times: medians of each stage, and
+  // Efficient RANSAC once more on cloud2cad's normals (detection given the same normals).
   const auto big = c2c::synth::sample_model(c2c::synth::build_model("flange"),
                                             {.points = speed_points, .noise = 0.002, .seed = 7});
-  const Timed r = run_cgal(big.cloud.positions, big.truth.diagonal, true);
-  std::cout << "\nCGAL on a " << speed_points / 1000 << "k-point scan (flange, noise 0.2%): jet normals "
-            << r.normals_s << " s, MST orientation " << r.orient_s << " s, Efficient RANSAC "
-            << r.detect_s << " s, total " << r.normals_s + r.orient_s + r.detect_s << " s\n";
+  std::vector<double> cgal_normals, cgal_orient, cgal_detect, cgal_total, cgal_on_ours;
+  std::vector<double> ours_normals, ours_orient, ours_detect, ours_total;
+  double ours_iou = 0, cgal_iou = 0;
+  for (int run = 0; run < 3; ++run) {
+    const Timed c = run_c2c(big.cloud.positions);
+    ours_normals.push_back(c.normals_s);
+    ours_orient.push_back(c.orient_s);
+    ours_detect.push_back(c.detect_s);
+    ours_total.push_back(c.total());
+    ours_iou = c2c::eval::evaluate_segmentation(truth_of(big.truth), c.labels, big.truth.diagonal).mean_iou;
+    const Timed g = run_cgal(big.cloud.positions, big.truth.diagonal, true);
+    cgal_normals.push_back(g.normals_s);
+    cgal_orient.push_back(g.orient_s);
+    cgal_detect.push_back(g.detect_s);
+    cgal_total.push_back(g.total());
+    cgal_iou = c2c::eval::evaluate_segmentation(truth_of(big.truth), g.labels, big.truth.diagonal).mean_iou;
+    cgal_on_ours.push_back(run_cgal(big.cloud.positions, big.truth.diagonal, true, &c.normals).detect_s);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  std::cout << std::setprecision(3) << "\n" << speed_points / 1000
+            << "k-point scan (flange, noise 0.2%), positions to labels, medians of 3 runs in turn:\n"
+            << "| system | normals | orientation | detection | total | mean IoU |\n|---|---|---|---|---|---|\n"
+            << "| cloud2cad | " << median(ours_normals) << " s (neighbourhoods and PCA) | " << median(ours_orient)
+            << " s | " << median(ours_detect) << " s | " << median(ours_total) << " s | " << ours_iou << " |\n"
+            << "| CGAL | " << median(cgal_normals) << " s (jet) | " << median(cgal_orient) << " s | "
+            << median(cgal_detect) << " s | " << median(cgal_total) << " s | " << cgal_iou << " |\n"
+            << "| CGAL Efficient RANSAC on cloud2cad's normals | | | " << median(cgal_on_ours) << " s | | |\n"
+            << "CGAL / cloud2cad: total " << median(cgal_total) / median(ours_total) << "x, detection "
+            << median(cgal_detect) / median(ours_detect) << "x (on the same normals "
+            << median(cgal_on_ours) / median(ours_detect) << "x)\n";
   return 0;
 }

@@ -258,6 +258,7 @@ std::optional<FitResult> refine_geometric(const Surface& initial,
   double cost = cost_of(x);
   double lambda = -1;
   int it = 0;
+  int creeping = 0;  // consecutive steps that gained under 1e-6 of the cost
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(n, m);
   Eigen::VectorXd res(n), sw(n);
   for (; it < options.max_iterations; ++it) {
@@ -290,7 +291,14 @@ std::optional<FitResult> refine_geometric(const Surface& initial,
         const double gain = (cost - c) / std::max(cost, 1e-300);
         cost = c;
         lambda = std::max(lambda / 10, 1e-12);
-        if (gain < 1e-15) it = options.max_iterations;  // converged: nothing left to gain
+        // Converged when a step gains under 1e-10 of the cost (parameters then sit within
+        // about 1e-5 sigma of the optimum). A fit that creeps toward a limit it never reaches
+        // (a sphere opening into the plane it is fitted to, a torus into a cylinder) gains a
+        // little at every step for hundreds of steps: after five steps under 1e-6 each it
+        // stops too, since even a hundred more would move the cost by 1e-4 of itself, far
+        // less than the kind choice's penalty of log(n) per parameter.
+        creeping = gain < 1e-6 ? creeping + 1 : 0;
+        if (gain < 1e-10 || creeping >= 5) it = options.max_iterations;
         break;
       }
       lambda *= 10;
