@@ -40,8 +40,8 @@ class KnnIndex {
   // points; ties at the k-th broken by id). Points are gathered in cells about as wide as a
   // typical k-th neighbour distance and each point's nearest picked among its cell and the 26
   // around it, which is exact when the k-th is no farther than the block's border; the tree
-  // answers for the others (isolated points, crowded cells). Several times faster than a tree
-  // query per point for k of 16 and more.
+  // answers for the others (isolated points, crowded cells). On a 1M-point scan, 1.4x (k = 13)
+  // to 1.6x (k = 65) faster than a tree query per point.
   void all_nearest(int k, const std::function<void(std::size_t, std::span<const Neighbor>)>& visit,
                    std::string_view stage = {}, const ProgressFn& progress = {}) const;
   // All points within `radius` of q, nearest first.
