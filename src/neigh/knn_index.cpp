@@ -70,8 +70,6 @@ std::vector<Neighbor> KnnIndex::nearest(const Eigen::Vector3d& q, int k) const {
   return out;
 }
 
-std::span<const std::uint32_t> KnnIndex::spatial_order() const { return impl_->tree.vAcc; }
-
 void KnnIndex::all_nearest(int k, const std::function<void(std::size_t, std::span<const Neighbor>)>& visit,
                            std::string_view stage, const ProgressFn& progress) const {
   const std::vector<Eigen::Vector3d>& pts = impl_->adaptor.pts;
@@ -91,14 +89,12 @@ void KnnIndex::all_nearest(int k, const std::function<void(std::size_t, std::spa
     kth.push_back(std::sqrt(nb.back().squared_distance));
   }
   std::nth_element(kth.begin(), kth.begin() + kth.size() / 2, kth.end());
-  Eigen::Vector3d lo = pts[0];
-  for (const auto& p : pts) lo = lo.cwiseMin(p);
   const double h = 1.25 * kth[kth.size() / 2];
   // Cells keyed by their integer coordinates (21 bits each); too fine a grid (all points
   // coincide, or a bounding box over 2^21 cells wide) leaves every point to the tree.
-  Eigen::Vector3d hi = pts[0];
-  for (const auto& p : pts) hi = hi.cwiseMax(p);
-  const bool cells = h > 0 && ((hi - lo) / h).maxCoeff() < double(1 << 20);
+  const BoundingBox box = bounding_box(pts);
+  const Eigen::Vector3d lo = box.min;
+  const bool cells = h > 0 && (box.extent() / h).maxCoeff() < double(1 << 20);
   auto cell_of = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d c = (p - lo) / h;
     return std::array<std::int64_t, 3>{std::int64_t(c.x()), std::int64_t(c.y()), std::int64_t(c.z())};

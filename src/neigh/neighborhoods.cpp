@@ -4,7 +4,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <iterator>
 
 #include "c2c/core/error.h"
 #include "c2c/neigh/knn_index.h"
@@ -53,17 +52,11 @@ Neighborhoods symmetrize(const Neighborhoods& graph) {
   }
   // Each list is the sorted union of both, without the point itself: counted, then written.
   auto merge = [&](std::size_t i, PointId* out) {
-    PointId own[64];
-    std::vector<PointId> spill;
+    thread_local std::vector<PointId> own;
     const auto row = graph.of(i);
-    PointId* a = own;
-    if (row.size() > std::size(own)) {
-      spill.assign(row.begin(), row.end());
-      a = spill.data();
-    } else {
-      std::copy(row.begin(), row.end(), a);
-    }
-    std::sort(a, a + row.size());
+    own.assign(row.begin(), row.end());
+    std::sort(own.begin(), own.end());
+    const PointId* a = own.data();
     const PointId* b = in.data() + in_offsets[i];
     const PointId* b_end = in.data() + in_offsets[i + 1];
     const PointId* a_end = a + row.size();

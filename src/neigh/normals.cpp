@@ -85,19 +85,13 @@ std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>
       k + 1,
       [&](std::size_t i, std::span<const Neighbor> nb) {
         // Without the point itself, or without the farthest when it is not among them.
-        PointId ids[256];
-        std::vector<PointId> spill;
-        PointId* out = ids;
-        if (static_cast<std::size_t>(k) > std::size(ids)) {
-          spill.resize(static_cast<std::size_t>(k));
-          out = spill.data();
-        }
-        std::size_t w = 0;
+        thread_local std::vector<PointId> ids;
+        ids.clear();
         for (const Neighbor& x : nb)
-          if (x.id != static_cast<PointId>(i) && w < static_cast<std::size_t>(k)) out[w++] = x.id;
+          if (x.id != static_cast<PointId>(i) && ids.size() < static_cast<std::size_t>(k)) ids.push_back(x.id);
         // The graph takes the nearest gk of the same list, as knn_graph() would.
-        if (gk) std::copy_n(out, gk, graph->ids.begin() + static_cast<std::ptrdiff_t>(i * gk));
-        pca_normal(points, i, std::span<const PointId>(out, w), normals[i], nullptr);
+        if (gk) std::copy_n(ids.begin(), gk, graph->ids.begin() + static_cast<std::ptrdiff_t>(i * gk));
+        pca_normal(points, i, ids, normals[i], nullptr);
       },
       "normals", progress);
   if (graph && graph_options.symmetric) *graph = symmetrize(*graph);

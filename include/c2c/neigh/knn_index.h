@@ -32,9 +32,6 @@ class KnnIndex {
   std::vector<Neighbor> nearest(const Eigen::Vector3d& q, int k) const;
   // Into `out`, reusing its storage (the hot-path form).
   void nearest(const Eigen::Vector3d& q, int k, std::vector<Neighbor>& out) const;
-  // Every point id once, in the tree's leaf order: nearby points come together, so work done in
-  // this order touches memory coherently (several times faster on randomly ordered scans).
-  std::span<const std::uint32_t> spatial_order() const;
   // nearest(p, k) of every point p of the index, at once: visit(i, list) is called once per point
   // i, in parallel (TBB) and in no fixed order, with the list nearest() would give (the same
   // points; ties at the k-th broken by id). Points are gathered in cells about as wide as a
