@@ -291,12 +291,12 @@ std::optional<FitResult> refine_geometric(const Surface& initial,
         const double gain = (cost - c) / std::max(cost, 1e-300);
         cost = c;
         lambda = std::max(lambda / 10, 1e-12);
-        // Converged when a step gains under 1e-10 of the cost (parameters then sit within
-        // about 1e-5 sigma of the optimum). A fit that creeps toward a limit it never reaches
-        // (a sphere opening into the plane it is fitted to, a torus into a cylinder) gains a
-        // little at every step for hundreds of steps: after five steps under 1e-6 each it
-        // stops too, since even a hundred more would move the cost by 1e-4 of itself, far
-        // less than the kind choice's penalty of log(n) per parameter.
+        // Converged when a step gains under 1e-10 of the cost (near the minimum, where the
+        // gains fall quadratically, the next would gain far less). A fit that creeps toward a
+        // limit it never reaches (a sphere opening into the plane it is fitted to, a torus into
+        // a cylinder) gains a little at every step for hundreds of steps: after five steps under
+        // 1e-6 each it stops too; a hundred more such steps would lower the cost by at most
+        // 1e-4 of itself, small against the kind choice's penalty of log(n) per parameter.
         creeping = gain < 1e-6 ? creeping + 1 : 0;
         if (gain < 1e-10 || creeping >= 5) it = options.max_iterations;
         break;
