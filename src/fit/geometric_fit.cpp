@@ -295,8 +295,8 @@ std::optional<FitResult> refine_geometric(const Surface& initial,
         // gains fall quadratically, the next would gain far less). A fit that creeps toward a
         // limit it never reaches (a sphere opening into the plane it is fitted to, a torus into
         // a cylinder) gains a little at every step for hundreds of steps: after five steps under
-        // 1e-6 each it stops too; a hundred more such steps would lower the cost by at most
-        // 1e-4 of itself, small against the kind choice's penalty of log(n) per parameter.
+        // 1e-6 each it stops too; a hundred more steps gaining as little would lower the cost by
+        // about 1e-4 of itself, small against the kind choice's penalty of log(n) per parameter.
         creeping = gain < 1e-6 ? creeping + 1 : 0;
         if (gain < 1e-10 || creeping >= 5) it = options.max_iterations;
         break;
