@@ -4,10 +4,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <map>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numbers>
+#include <unordered_map>
 
 #include "c2c/fit/geometric_fit.h"
 #include "c2c/fit/select_surface.h"
@@ -80,7 +81,7 @@ class Segmenter {
     merge_faces();
     merge_fragments();
     reassign_boundaries();
-    cut_tangent_contacts();
+    settle_tangent_contacts();
     dissolve_explained_faces();
     settle_kinds();
     merge_faces();
@@ -126,6 +127,11 @@ class Segmenter {
     for (std::size_t i = 0; i < pts_.size(); ++i)
       if (label_[i] >= 0) members[label_[i]].push_back(static_cast<PointId>(i));
     return members;
+  }
+  // Each face's point list made what the labels say (the stages after growth move labels only).
+  void sync_points() {
+    std::vector<std::vector<PointId>> members = face_members();
+    for (std::size_t f = 0; f < faces_.size(); ++f) faces_[f].points = std::move(members[f]);
   }
 
   Eigen::Vector3f raw_colour(PointId i) const {
@@ -345,6 +351,7 @@ class Segmenter {
 
   // Faces of one kind that one surface explains (adjacent or not) become one face.
   void merge_faces() {
+    sync_points();
     bool merged = true;
     while (merged) {
       merged = false;
@@ -387,6 +394,7 @@ class Segmenter {
   // (their fitted normals agree across the boundary) and whose union one surface explains
   // become one face. Smallest pairs first.
   void merge_fragments() {
+    sync_points();
     const std::size_t small = std::max<std::size_t>(min_face_, pts_.size() / 50);
     for (bool merged = true; merged;) {
       merged = false;
@@ -492,27 +500,34 @@ class Segmenter {
 
   // Where two faces meet tangentially (a fillet running into a plane), points up to
   // sqrt(2 r tolerance) either side of the contact are within the tolerance of both surfaces, so
-  // distance cannot place them; the contact can. Across it the difference of the two surfaces'
-  // normals changes sign along the direction from one face into the other (to first order it is
-  // the curvature difference times the offset from the contact), and it carries almost no noise:
-  // it depends on where a point lies along the surfaces, not on its distance from them. So every
-  // point both surfaces accept, in the band along their boundary, goes to its side of the
-  // contact. Which sign is whose comes from the labels distance gave (right away from the
-  // contact, where the sign is largest); a pair that shows no sign change (two planes, a sharp
-  // edge) keeps its labels.
-  void cut_tangent_contacts() {
-    std::vector<char>& in = scratch_;  // all zero between calls
+  // distance cannot place them (and growth gave many of them to whichever face reached them
+  // first); the contact can. d(p) = n_b(p) - n_a(p), the difference of the two surfaces' normals
+  // at p, is to first order the curvature difference times the offset from the contact, so it
+  // reverses across the contact, and it carries almost no noise: it depends on where a point
+  // lies along the surfaces, not on its distance from them. The band of points within twice the
+  // tolerance of both surfaces (twice: points the noise pushed just past one surface's tolerance
+  // would otherwise be holes in the band with a side of their own) is entered breadth-first from
+  // its rim, the points just outside it within the tolerance of one surface only, whose side is
+  // certain; each band point takes the side of the rim point that reached it when its d points
+  // the same way as that rim point's, the other side when it points the opposite way (and when
+  // that side's surface is within the tolerance). A pair whose two rims' d do not point opposite
+  // ways where they meet (two planes, a sharp edge: d constant) keeps its labels.
+  // Returns the faces that gained or lost points.
+  std::vector<char> cut_tangent_contacts() {
+    std::vector<char> changed(faces_.size(), 0);
+    std::vector<char>& in = scratch_;  // all zero between calls; 1 in the band, 2 once reached
     for (const auto& [ab, c] : boundary_smoothness()) {
       const auto [a, b] = ab;
       if (c.first < 10 || c.second / c.first < std::cos(30 * std::numbers::pi / 180)) continue;
       const Surface& sa = *faces_[a].surface;
       const Surface& sb = *faces_[b].surface;
-      const auto in_band = [&](PointId i) {
-        return (label_[i] == a || label_[i] == b) && accepts(sa, i) && accepts(sb, i);
-      };
+      const auto ours = [&](PointId i) { return label_[i] == a || label_[i] == b; };
+      const auto within = [&](const Surface& s, PointId i, double t) { return std::abs(signed_distance(s, pts_[i])) <= t; };
+      const auto near = [&](const Surface& s, PointId i) { return within(s, i, eps_); };
+      const auto in_band = [&](PointId i) { return ours(i) && within(sa, i, 2 * eps_) && within(sb, i, 2 * eps_); };
       std::vector<PointId> band;
       for (std::size_t i = 0; i < pts_.size(); ++i) {
-        if ((label_[i] != a && label_[i] != b) || !in_band(static_cast<PointId>(i))) continue;
+        if (!ours(static_cast<PointId>(i)) || !in_band(static_cast<PointId>(i))) continue;
         const int other = label_[i] == a ? b : a;
         for (PointId q : graph_.of(i))
           if (label_[q] == other) {
@@ -527,33 +542,65 @@ class Segmenter {
             in[q] = 1;
             band.push_back(q);
           }
-      for (PointId i : band) in[i] = 0;
-      Vec3 ca = Vec3::Zero(), cb = Vec3::Zero();
-      std::size_t na = 0, nb = 0;
-      for (PointId i : band) {
-        if (label_[i] == a) ca += pts_[i], ++na;
-        else cb += pts_[i], ++nb;
-      }
-      if (na < 5 || nb < 5) continue;
-      const Vec3 across = ca / double(na) - cb / double(nb);  // from b's side into a's
-      std::vector<double> side(band.size(), 0);
-      double sum_a = 0, sum_b = 0;
-      for (std::size_t k = 0; k < band.size(); ++k) {
-        const Vec3& p = pts_[band[k]];
-        const Vec3 n_a = surface_normal(sa, p);
-        Vec3 n_b = surface_normal(sb, p);
+      const auto d = [&](PointId i) -> Vec3 {
+        const Vec3 n_a = surface_normal(sa, pts_[i]);
+        Vec3 n_b = surface_normal(sb, pts_[i]);
         if (n_b.dot(n_a) < 0) n_b = -n_b;
-        const Vec3 t = across - across.dot(n_a) * n_a;
-        if (t.norm() < 0.2 * across.norm()) continue;  // no direction across the contact here
-        side[k] = (n_b - n_a).dot(t.normalized());
-        (label_[band[k]] == a ? sum_a : sum_b) += side[k];
+        return n_b - n_a;
+      };
+      // The rim, then the band breadth-first: each reached point's reference d and side.
+      struct Ref {
+        Vec3 d;
+        int side;
+      };
+      std::unordered_map<PointId, Ref> ref;
+      std::vector<PointId> queue;
+      for (PointId i : band)
+        for (PointId q : graph_.of(i))
+          if (!in[q] && ours(q) && !ref.count(q) && near(sa, q) != near(sb, q)) {
+            ref.emplace(q, Ref{d(q), near(sa, q) ? a : b});
+            queue.push_back(q);
+          }
+      std::size_t opposite = 0, meetings = 0;
+      for (std::size_t h = 0; h < queue.size(); ++h) {
+        const Ref r = ref.at(queue[h]);
+        for (PointId q : graph_.of(queue[h])) {
+          if (in[q] == 1) {
+            in[q] = 2;
+            ref.emplace(q, r);
+            queue.push_back(q);
+          } else if (in[q] == 2) {
+            const Ref& o = ref.at(q);
+            if (o.side != r.side) ++meetings, opposite += o.d.dot(r.d) < 0;
+          }
+        }
       }
-      if (sum_a * sum_b >= 0) continue;
-      for (std::size_t k = 0; k < band.size(); ++k) {
-        if (side[k] == 0) continue;
-        const int to = side[k] * sum_a > 0 ? a : b;
-        label_[band[k]] = to;
+      for (PointId i : band) in[i] = 0;
+      if (2 * opposite <= meetings) continue;
+      for (PointId i : band) {
+        const auto r = ref.find(i);  // a band enclosed by other faces has no rim
+        if (r == ref.end()) continue;
+        const int to = d(i).dot(r->second.d) >= 0 ? r->second.side : (r->second.side == a ? b : a);
+        if (to == label_[i] || !near(to == a ? sa : sb, i)) continue;
+        label_[i] = to;
+        changed[a] = changed[b] = 1;
       }
+    }
+    return changed;
+  }
+
+  // The tangent cut places the contact where the two surfaces' normals agree; a fillet fitted on
+  // the part of its arc that the planes left it (growth gave them the rest, as far as their
+  // tolerance reaches) has too small a radius, which puts that place short of the true contact.
+  // Refitting the faces on what the cut gave them and cutting again moves it out (a few rounds).
+  void settle_tangent_contacts() {
+    for (int round = 0; round < 4; ++round) {
+      const std::vector<char> changed = cut_tangent_contacts();
+      if (std::none_of(changed.begin(), changed.end(), [](char c) { return c; })) break;
+      const std::vector<std::vector<PointId>> members = face_members();
+      for (std::size_t f = 0; f < faces_.size(); ++f)
+        if (changed[f] && faces_[f].surface && members[f].size() >= min_face_)
+          if (auto s = refine(*faces_[f].surface, members[f])) faces_[f].surface = s;
     }
   }
 
