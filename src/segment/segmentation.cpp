@@ -128,6 +128,15 @@ class Segmenter {
       if (label_[i] >= 0) members[label_[i]].push_back(static_cast<PointId>(i));
     return members;
   }
+  double sum_squares(const Surface& s, const std::vector<PointId>& ids) const {
+    double sum = 0;
+    for (PointId i : ids) {
+      const double d = signed_distance(s, pts_[i]);
+      sum += d * d;
+    }
+    return sum;
+  }
+
   // Each face's point list made what the labels say (the stages after growth move labels only).
   void sync_points() {
     std::vector<std::vector<PointId>> members = face_members();
@@ -330,7 +339,7 @@ class Segmenter {
   }
 
   // Faces a and b become face a when one surface, refined from `start` over both, accepts 95%
-  // of their points.
+  // of their points ...
   bool merge_if_explained(int a, int b, const Surface& start) {
     SegmentFace& fa = faces_[a];
     SegmentFace& fb = faces_[b];
@@ -342,6 +351,12 @@ class Segmenter {
     std::size_t ok = 0;
     for (PointId i : both) ok += accepts(*s, i);
     if (ok < both.size() * 95 / 100) return false;
+    // ... and explains them about as well as their own surfaces do (or the noise): a cone
+    // through a sphere corner and the ends of its three fillets accepts them all but misses by
+    // 1.2-1.6 times as much; fragments of one surface by under 1.05 times.
+    const double n = double(both.size());
+    const double pooled = std::sqrt((sum_squares(*fa.surface, fa.points) + sum_squares(*fb.surface, fb.points)) / n);
+    if (std::sqrt(sum_squares(*s, both) / n) > 1.1 * std::max(pooled, noise_)) return false;
     fa.surface = s;
     fa.points = std::move(both);
     fb.points.clear();
