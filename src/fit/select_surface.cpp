@@ -119,19 +119,9 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
   // is taken as none, so a 6-mm band of a cylinder wall that a sphere follows within the noise
   // stays a cylinder.
   const double sigma = std::sqrt(sigma2);
-  auto simplicity = [](SurfaceKind k) {
-    switch (k) {
-      case SurfaceKind::kPlane: return 0;
-      case SurfaceKind::kCylinder: return 1;
-      case SurfaceKind::kCone: return 2;
-      case SurfaceKind::kSphere: return 3;
-      case SurfaceKind::kTorus: return 4;
-    }
-    return 4;
-  };
   auto resolvable = [&](std::size_t i) {
     for (std::size_t j = 0; j < sel.candidates.size(); ++j) {
-      if (simplicity(kind_of(sel.candidates[j].surface)) >= simplicity(kind_of(sel.candidates[i].surface))) continue;
+      if (curvature_rank(kind_of(sel.candidates[j].surface)) >= curvature_rank(kind_of(sel.candidates[i].surface))) continue;
       double dev = 0;
       for (const Eigen::Vector3d& p : in.points)
         dev = std::max(dev, std::abs(signed_distance(sel.candidates[j].surface, project(sel.candidates[i].surface, p))));

@@ -18,6 +18,17 @@ std::string kind_name(SurfaceKind k) {
 
 int parameter_count(SurfaceKind k) { return 3 + static_cast<int>(k); }
 
+int curvature_rank(SurfaceKind k) {
+  switch (k) {
+    case SurfaceKind::kPlane: return 0;
+    case SurfaceKind::kCylinder: return 1;
+    case SurfaceKind::kCone: return 2;
+    case SurfaceKind::kSphere: return 3;
+    case SurfaceKind::kTorus: return 4;
+  }
+  return 4;
+}
+
 SurfaceKind kind_of(const Surface& s) { return static_cast<SurfaceKind>(s.index()); }
 
 void orthonormal_frame(const Eigen::Vector3d& a, Eigen::Vector3d& u, Eigen::Vector3d& v) {

@@ -680,6 +680,16 @@ class Segmenter {
       std::size_t ok = 0;
       for (PointId i : members[f]) ok += accepts(*s, i);
       if (ok < members[f].size() * 9 / 10) continue;
+      // A kind with more curvature must also explain the points clearly better than the old
+      // kind refitted on them (a fillet whose ends reach into its sphere corners is no cone).
+      if (curvature_rank(kind_of(*s)) > curvature_rank(kind_of(*faces_[f].surface))) {
+        const auto old = refine(*faces_[f].surface, members[f]);
+        const double n = double(members[f].size());
+        if (old && std::sqrt(sum_squares(*old, members[f]) / n) <= 1.1 * std::max(std::sqrt(sum_squares(*s, members[f]) / n), noise_)) {
+          faces_[f].surface = old;
+          continue;
+        }
+      }
       faces_[f].surface = s;
       for (PointId i : members[f])
         if (!accepts(*s, i)) label_[i] = -1;

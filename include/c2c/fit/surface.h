@@ -16,6 +16,8 @@ enum class SurfaceKind { kPlane, kSphere, kCylinder, kCone, kTorus };
 
 std::string kind_name(SurfaceKind k);  // "plane", "sphere", ...
 int parameter_count(SurfaceKind k);    // degrees of freedom: 3, 4, 5, 6, 7
+// Simpler means fewer curvatures that are not zero: plane 0, cylinder 1, cone 2, sphere 3, torus 4.
+int curvature_rank(SurfaceKind k);
 
 struct Plane {
   Eigen::Vector3d point;   // a point on the plane (the fitted points' centroid)
