@@ -102,6 +102,18 @@ TEST(Segmentation, FilletsEndAtTheirTangentLines) {
   EXPECT_GE(slot.metrics.mean_iou, 0.93);
 }
 
+// Every edge of the block rounded (r = 5) and every corner a sphere: the planes grow first and
+// take the fillets' outer thirds, as far as their tolerance reaches; a fillet fitted on what is
+// left comes out about 4 mm in radius, which would put the tangent cut short of the contact. Cut,
+// refit and cut again: the fillets get their whole arcs and radii; and no cone through a corner
+// and the ends of its three fillets.
+TEST(Segmentation, RoundedEdgesGetTheirWholeArcs) {
+  const SegRun r = segment_model("rounded_block", 60000, 0.002);
+  EXPECT_GE(r.metrics.mean_iou, 0.85);
+  EXPECT_GE(r.metrics.type_accuracy, 0.85);
+  EXPECT_LT(r.metrics.radius_error, 0.03);
+}
+
 // A plate painted half red, half blue: one plane to the geometry; with the colour cue, two faces
 // that meet at the colour edge.
 TEST(Segmentation, ColourEdgesStopGrowthWhenAsked) {
