@@ -56,20 +56,40 @@ class Segmenter {
   }
 
   Segmentation run(const ProgressFn& progress) {
-    const auto start = std::chrono::steady_clock::now();
+    start_ = std::chrono::steady_clock::now();
     std::vector<float> variation;
     estimate_normals(pts_, graph_, &variation);
-    std::vector<PointId> order(pts_.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<PointId>(i);
-    std::stable_sort(order.begin(), order.end(),
+    order_.resize(pts_.size());
+    for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<PointId>(i);
+    std::stable_sort(order_.begin(), order_.end(),
                      [&](PointId a, PointId b) { return variation[a] < variation[b]; });
     std::vector<char> tried(pts_.size(), 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      grow_faces(tried, progress);
+      merge_faces();
+      merge_fragments();
+      reassign_boundaries();
+      settle_tangent_contacts();
+      dissolve_explained_faces();
+      settle_kinds();
+      merge_faces();
+      if (pass == 1 || !free_misfits(tried)) break;
+    }
+    mark_unknown_regions();
+    report_progress(progress, "segmenting", 1.0);
+    return finish();
+  }
+
+ private:
+  // Regions grown from the free points that have not yet failed as seeds, smoothest first.
+  void grow_faces(std::vector<char>& tried, const ProgressFn& progress) {
     std::size_t assigned = 0, visited = 0;
-    for (PointId seed : order) {
+    for (int l : label_) assigned += l >= 0;
+    for (PointId seed : order_) {
       ++visited;
       if (label_[seed] >= 0 || tried[seed]) continue;
       if (options_.time_limit_s > 0 &&
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > options_.time_limit_s)
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() > options_.time_limit_s)
         break;
       tried[seed] = 1;
       auto face = grow_from(seed, tried);
@@ -78,19 +98,42 @@ class Segmenter {
       faces_.push_back(std::move(*face));
       report_progress(progress, "segmenting", std::max(double(assigned), double(visited)) / double(pts_.size()));
     }
-    merge_faces();
-    merge_fragments();
-    reassign_boundaries();
-    settle_tangent_contacts();
-    dissolve_explained_faces();
-    settle_kinds();
-    merge_faces();
-    mark_unknown_regions();
-    report_progress(progress, "segmenting", 1.0);
-    return finish();
   }
 
- private:
+  // A face whose surface misses its points clearly more than the scan's faces do (by 1.1 times
+  // the point-weighted median rms of the faces) is a region grown across an edge its tolerances
+  // could not see (a plane that bent round the 16-degree crease where a cylinder rises out of it,
+  // into a 140-mm cylinder). Its points are freed: the neighbours take what their surfaces
+  // explain, the rest grows again (returns whether any face was freed).
+  bool free_misfits(std::vector<char>& tried) {
+    const std::vector<std::vector<PointId>> members = face_members();
+    std::vector<std::pair<double, std::size_t>> rms;  // (rms, points) per face
+    std::size_t total = 0;
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      if (faces_[f].surface && members[f].size() >= min_face_) {
+        rms.emplace_back(std::sqrt(sum_squares(*faces_[f].surface, members[f]) / double(members[f].size())), f);
+        total += members[f].size();
+      }
+    if (rms.size() < 2) return false;
+    std::vector<std::pair<double, std::size_t>> sorted = rms;
+    std::sort(sorted.begin(), sorted.end());
+    double median = sorted.back().first;
+    for (std::size_t k = 0, seen = 0; k < sorted.size(); ++k)
+      if ((seen += members[sorted[k].second].size()) * 2 >= total) {
+        median = sorted[k].first;
+        break;
+      }
+    bool freed = false;
+    for (const auto& [r, f] : rms) {
+      if (r <= 1.1 * median) continue;
+      for (PointId i : members[f]) label_[i] = -1, tried[i] = 0;
+      faces_[f].points.clear();
+      freed = true;
+    }
+    if (freed) join_free_points();
+    return freed;
+  }
+
   bool accepts(const Surface& s, PointId i) const {
     if (std::abs(signed_distance(s, pts_[i])) > eps_) return false;
     return std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
@@ -757,6 +800,8 @@ class Segmenter {
   std::vector<int> label_;
   std::vector<char> scratch_;  // core()'s membership marks
   std::vector<SegmentFace> faces_;
+  std::vector<PointId> order_;  // seeds, smoothest (lowest PCA variation) first
+  std::chrono::steady_clock::time_point start_;
   const std::vector<Rgb>* colors_ = nullptr;  // the scan's colours, with the colour cue
   std::vector<Eigen::Vector3f> colour_;       // with the colour cue: colours averaged over each neighbourhood
   double eps_ = 0, cos_max_ = 0, noise_ = 0;
