@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <unordered_map>
@@ -104,7 +105,8 @@ class Segmenter {
   // the point-weighted median rms of the faces) is a region grown across an edge its tolerances
   // could not see (a plane that bent round the 16-degree crease where a cylinder rises out of it,
   // into a 140-mm cylinder). Its points are freed: the neighbours take what their surfaces
-  // explain, the rest grows again (returns whether any face was freed).
+  // explain (as far as they reach: the plane that the crease cut off is taken back whole), the
+  // rest grows again (returns whether any face was freed).
   bool free_misfits(std::vector<char>& tried) {
     const std::vector<std::vector<PointId>> members = face_members();
     std::vector<std::pair<double, std::size_t>> rms;  // (rms, points) per face
@@ -130,7 +132,7 @@ class Segmenter {
       faces_[f].points.clear();
       freed = true;
     }
-    if (freed) join_free_points();
+    if (freed) join_free_points(std::numeric_limits<int>::max());
     return freed;
   }
 
@@ -532,9 +534,10 @@ class Segmenter {
   }
 
   // Free points whose PCA normal is blurred by a nearby edge: the nearest adjacent face whose
-  // surface passes within the tolerance takes them (growing out one ring per pass).
-  void join_free_points() {
-    for (int pass = 0; pass < 4; ++pass) {
+  // surface passes within the tolerance takes them (growing out one ring per pass, `rings` at
+  // most).
+  void join_free_points(int rings = 4) {
+    for (int pass = 0; pass < rings; ++pass) {
       std::vector<std::pair<PointId, int>> joins;
       for (std::size_t i = 0; i < pts_.size(); ++i) {
         if (label_[i] >= 0) continue;
