@@ -5,7 +5,8 @@
 //
 //   segmentation_bench [--points N] [--models a,b,...] [--speed-points N] [--systems 012] [--no-speed]
 //                      [--settings uniform:0.002,3view:0]
-//   (systems: 0 cloud2cad, 1 CGAL, 2 CGAL without the torus factory; settings: sampling and noise
+//   (systems: 0 cloud2cad, 1 CGAL, 2 CGAL without the torus factory, 3 the bound of labelling each
+//   point with its nearest true face; settings: sampling and noise
 //   as a fraction of the diagonal, by default all of uniform and 3view at 0, 0.002 and 0.01;
 //   every scan's figures go to stderr)
 //
@@ -26,6 +27,7 @@
 #include <sstream>
 
 #include "c2c/eval/segmentation_metrics.h"
+#include "c2c/neigh/knn_index.h"
 #include "c2c/pipeline/convert.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
@@ -140,6 +142,24 @@ Timed run_c2c(const std::vector<Eigen::Vector3d>& positions) {
   return out;
 }
 
+// A bound, not a system: each point labelled with the true face nearest to it (the face of the
+// nearest point of a noise-free sample ten times as dense), with the true surfaces. Under
+// isotropic noise no segmentation can place points much better; where faces lie within a few
+// noise sigmas of each other (a 6-mm plate at 1% of a 150-mm diagonal) it shows what is left.
+c2c::eval::Labelled nearest_true_face(const c2c::Shape& model, const c2c::synth::ModelScan& scan, std::size_t seed) {
+  const auto dense = c2c::synth::sample_model(model, {.points = 10 * scan.cloud.size(), .noise = 0, .seed = seed});
+  const c2c::KnnIndex index(dense.cloud.positions);
+  c2c::eval::Labelled out;
+  out.labels.resize(scan.cloud.size());
+  std::vector<c2c::Neighbor> nn;
+  for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
+    index.nearest(scan.cloud.positions[i], 1, nn);
+    out.labels[i] = dense.truth.group[nn[0].id];
+  }
+  for (const auto& f : scan.truth.faces) out.surfaces[f.group] = f.surface;
+  return out;
+}
+
 c2c::eval::Labelled truth_of(const c2c::synth::GroundTruth& gt) {
   c2c::eval::Labelled t;
   t.labels = gt.group;
@@ -152,8 +172,9 @@ c2c::eval::Labelled truth_of(const c2c::synth::GroundTruth& gt) {
 int main(int argc, char** argv) {
   std::size_t points = 100000, speed_points = 1000000;
   std::vector<std::string> models;
-  const char* names[] = {"cloud2cad", "CGAL Efficient RANSAC", "CGAL Efficient RANSAC without the torus factory"};
-  std::vector<int> systems = {0, 1, 2};
+  const char* names[] = {"cloud2cad", "CGAL Efficient RANSAC", "CGAL Efficient RANSAC without the torus factory",
+                         "bound: nearest true face"};
+  std::vector<int> systems = {0, 1, 2, 3};
   std::vector<std::pair<bool, double>> settings;  // (scanner, noise)
   for (const bool scanner : {false, true})
     for (double noise : {0.0, 0.002, 0.01}) settings.push_back({scanner, noise});
@@ -164,7 +185,7 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--systems")) {
       systems.clear();
       for (const char* c = argv[i + 1]; *c; ++c)
-        if (*c >= '0' && *c <= '2') systems.push_back(*c - '0');
+        if (*c >= '0' && *c <= '3') systems.push_back(*c - '0');
     }
     if (!std::strcmp(argv[i], "--points")) points = std::stoul(argv[i + 1]);
     if (!std::strcmp(argv[i], "--speed-points")) speed_points = std::stoul(argv[i + 1]);
@@ -203,8 +224,10 @@ int main(int argc, char** argv) {
                                                            {.width = res, .height = res, .range_noise = noise, .seed = 1 + m})
                                   : c2c::synth::sample_model(model, {.points = points, .noise = noise, .seed = 1 + m});
         count += double(scan.cloud.size());
-        const Timed r = system == 0 ? run_c2c(scan.cloud.positions)
-                                    : run_cgal(scan.cloud.positions, scan.truth.diagonal, tori);
+        Timed r;
+        if (system == 0) r = run_c2c(scan.cloud.positions);
+        else if (system == 3) r.labels = nearest_true_face(model, scan, 1000 + m);
+        else r = run_cgal(scan.cloud.positions, scan.truth.diagonal, tori);
         // Normals, orientation and detection, for both (cloud2cad's patches are left out).
         const double stage_s = r.normals_s + r.orient_s + r.detect_s;
         secs += stage_s;
