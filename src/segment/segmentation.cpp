@@ -102,7 +102,7 @@ class Segmenter {
   }
 
   // A face whose surface misses its points clearly more than the scan's faces do (by 1.1 times
-  // the point-weighted median rms of the faces) is a region grown across an edge its tolerances
+  // the point-weighted median rms of the faces, or of the noise when that is larger) is a region grown across an edge its tolerances
   // could not see (a plane that bent round the 16-degree crease where a cylinder rises out of it,
   // into a 140-mm cylinder). Its points are freed: the neighbours take what their surfaces
   // explain (as far as they reach: the plane that the crease cut off is taken back whole), the
@@ -125,9 +125,10 @@ class Segmenter {
         median = sorted[k].first;
         break;
       }
+    const double reference = std::max(median, noise_);  // not the rounding of noise-free faces
     bool freed = false;
     for (const auto& [r, f] : rms) {
-      if (r <= 1.1 * median) continue;
+      if (r <= 1.1 * reference) continue;
       for (PointId i : members[f]) label_[i] = -1, tried[i] = 0;
       faces_[f].points.clear();
       freed = true;
