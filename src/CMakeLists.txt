@@ -20,7 +20,7 @@ set(C2C_OCCT_LIBS TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKPrim TKBO T
 
 c2c_module(brep
   SOURCES brep/shape.cpp brep/faceted.cpp brep/face_analysis.cpp brep/patches.cpp
-          brep/occt_geometry.cpp brep/solid.cpp brep/tessellation.cpp brep/bounded_unify.cpp
+          brep/occt_geometry.cpp brep/solid.cpp brep/tessellation.cpp brep/guarded_occt.cpp
   PUBLIC_DEPS c2c::core c2c::fit
   PRIVATE_DEPS ${C2C_OCCT_LIBS})
 target_include_directories(c2c_brep SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})

@@ -30,7 +30,9 @@ c2c_test(neigh_test
   LIBS c2c::neigh c2c::io)
 c2c_test(brep_test
   SOURCES brep/faceted_test.cpp brep/solid_test.cpp brep/tessellation_test.cpp brep/read_cad_test.cpp
+          brep/guarded_occt_test.cpp
   LIBS c2c::brep c2c::export c2c::neigh c2c::synth)
+target_include_directories(brep_test PRIVATE ${PROJECT_SOURCE_DIR}/src/brep)  # the guard of OCCT's calls
 c2c_test(cli_test
   SOURCES cli/cli_test.cpp cli/report_cli_test.cpp cli/retrieve_cli_test.cpp
   LIBS c2c::brep c2c::io c2c::synth nlohmann_json::nlohmann_json

@@ -14,8 +14,6 @@
 #include <GProp_GProps.hxx>
 #include <GProp_PrincipalProps.hxx>
 #include <Geom2d_Curve.hxx>
-#include <ShapeBuild_ReShape.hxx>
-#include <ShapeFix_Shape.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
@@ -39,7 +37,7 @@
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
-#include "bounded_unify.h"
+#include "guarded_occt.h"
 #include "min_cut.h"
 #include "occt_geometry.h"
 
@@ -436,7 +434,7 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       out.repair = "faces of one surface left unmerged (UnifySameDomain had already failed on these surfaces)";
     } else {
       std::string why;
-      if (auto u = occt::unify_same_domain(raw, boundary, opt.unify_time_limit_s, why)) {
+      if (auto u = occt::unify_same_domain(raw, {boundary.begin(), boundary.end()}, opt.unify_time_limit_s, why)) {
         result = u->shape;
         piece_images = std::move(u->images);
         unified = true;
@@ -450,19 +448,22 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
     BRepCheck_Analyzer check(result);
     out.valid = check.IsValid();
     if (!out.valid) {
-      ShapeFix_Shape fix(result);
-      fix.Perform();
-      result = fix.Shape();
       // The faces ShapeFix rebuilt keep their pieces' evidence: follow its history.
-      std::vector<std::pair<TopoDS_Shape, int>> fixed;
-      for (const auto& [img, k] : piece_images) {
-        const TopoDS_Shape now = fix.Context()->Value(img);
-        for (TopExp_Explorer e(now, TopAbs_FACE); e.More(); e.Next()) fixed.emplace_back(e.Current(), k);
+      std::vector<TopoDS_Shape> images;
+      for (const auto& [img, k] : piece_images) images.push_back(img);
+      std::string why;
+      std::string outcome;
+      if (auto f = occt::fix_shape(result, images, opt.fix_time_limit_s, why)) {
+        result = f->shape;
+        std::vector<std::pair<TopoDS_Shape, int>> fixed;
+        for (const auto& [img, i] : f->images) fixed.emplace_back(img, piece_images[i].second);
+        piece_images = std::move(fixed);
+        out.valid = BRepCheck_Analyzer(result).IsValid();
+        outcome = std::string("ShapeFix_Shape after the exact construction: ") + (out.valid ? "valid after repair" : "still invalid");
+      } else {
+        outcome = why + " on the exact construction, which is kept as it is";
       }
-      piece_images = std::move(fixed);
-      out.valid = BRepCheck_Analyzer(result).IsValid();
-      out.repair += std::string(out.repair.empty() ? "" : "; ") + "ShapeFix_Shape after the exact construction: " +
-                   (out.valid ? "valid after repair" : "still invalid");
+      out.repair += (out.repair.empty() ? "" : "; ") + outcome;
     }
     out.closed = closed;
     out.shape = make_shape(result);

@@ -248,5 +248,23 @@ TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
   EXPECT_EQ(faces, 9);
 }
 
+// A 3-view scan of the rounded block, with the scanner's normals, on which OCCT 7.6's ShapeFix_Shape
+// overflowed its stack (ShapeBuild_ReShape::Apply recursing without end) and took the whole
+// conversion down: it now runs in a child process, and the conversion ends with what it has.
+TEST(Cli, ConvertOutlivesACrashInOcctsRepair) {
+  test::TempDir dir;
+  const auto scan = dir / "rb.ply";
+  CliRun r = run("synth rounded_block -o " + scan.string() + " --views 3 --resolution 288,288 --noise 0.002 --seed 10",
+                 dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto step = dir / "rb.step", report = dir / "rb.json";
+  r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(std::filesystem::file_size(step), 0u);
+  const auto rep = nlohmann::json::parse(std::ifstream(report));
+  EXPECT_GE(rep["faces"].size(), 20u) << rep["solid"].dump();  // 26 true faces
+  EXPECT_TRUE(rep["solid"]["valid"].get<bool>()) << rep["solid"].dump();
+}
+
 }  // namespace
 }  // namespace c2c

@@ -29,6 +29,7 @@ struct SolidOptions {
   bool span_box = false;     // extend every surface over the scan's whole bounding box too
   double time_limit_s = 60;  // the boolean gives up past it (0: none)
   double unify_time_limit_s = 8;  // merging the faces of one surface gives up past it (0: not run)
+  double fix_time_limit_s = 30;   // ShapeFix's repair of an invalid construction gives up past it
   std::size_t max_points_per_face = 1500;  // evidence is gathered on an even subsample
   double min_support = 0.2;  // a face piece with fewer points than this fraction of its expected count is unsupported
 };

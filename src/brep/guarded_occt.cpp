@@ -1,0 +1,194 @@
+#include "guarded_occt.h"
+
+#include <BRepTools.hxx>
+#include <BRepTools_History.hxx>
+#include <BRep_Builder.hxx>
+#include <ShapeBuild_ReShape.hxx>
+#include <ShapeFix_Shape.hxx>
+#include <ShapeUpgrade_UnifySameDomain.hxx>
+#include <Standard_Failure.hxx>
+#include <TopExp.hxx>
+#include <TopExp_Explorer.hxx>
+#include <TopTools_IndexedMapOfShape.hxx>
+#include <TopTools_ListOfShape.hxx>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace c2c::occt {
+
+namespace {
+
+// The child's answer: "<pairs>\n" then "<result face> <input face>" per line, then the BREP.
+std::string images_to_text(const Images& r) {
+  TopTools_IndexedMapOfShape result_faces;
+  TopExp::MapShapes(r.shape, TopAbs_FACE, result_faces);
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& [face, k] : r.images)
+    if (const int i = result_faces.FindIndex(face); i > 0) pairs.emplace_back(i, k);
+  std::ostringstream out;
+  out << pairs.size() << "\n";
+  for (const auto& [i, k] : pairs) out << i << " " << k << "\n";
+  BRepTools::Write(r.shape, out);
+  return out.str();
+}
+
+std::optional<Images> images_from_text(const std::string& text, std::size_t n_faces, const std::string& what,
+                                       std::string& why) {
+  std::istringstream in(text);
+  std::size_t count = 0;
+  std::vector<std::pair<int, int>> pairs;
+  in >> count;
+  for (std::size_t i = 0; i < count && in; ++i) {
+    int r = 0, k = 0;
+    in >> r >> k;
+    pairs.emplace_back(r, k);
+  }
+  Images u;
+  BRep_Builder builder;
+  try {
+    BRepTools::Read(u.shape, in, builder);
+  } catch (const Standard_Failure&) {
+    u.shape.Nullify();
+  }
+  if (u.shape.IsNull()) {
+    why = what + "'s result could not be read back";
+    return std::nullopt;
+  }
+  TopTools_IndexedMapOfShape result_faces;
+  TopExp::MapShapes(u.shape, TopAbs_FACE, result_faces);
+  for (const auto& [r, k] : pairs) {
+    if (r < 1 || r > result_faces.Extent() || k < 0 || k >= static_cast<int>(n_faces)) {
+      why = what + "'s result does not match its face history";
+      return std::nullopt;
+    }
+    u.images.emplace_back(result_faces(r), k);
+  }
+  return u;
+}
+
+Images unify(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces) {
+  ShapeUpgrade_UnifySameDomain unify(shape, Standard_True, Standard_True, Standard_False);
+  unify.Build();
+  Images r{unify.Shape(), {}};
+  const Handle(BRepTools_History) hist = unify.History();
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const TopTools_ListOfShape& mod = hist->Modified(faces[k]);
+    if (!mod.IsEmpty()) {
+      for (const TopoDS_Shape& m : mod) r.images.emplace_back(m, static_cast<int>(k));
+    } else if (!hist->IsRemoved(faces[k])) {
+      r.images.emplace_back(faces[k], static_cast<int>(k));
+    }
+  }
+  return r;
+}
+
+Images fix(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces) {
+  ShapeFix_Shape fix(shape);
+  fix.Perform();
+  Images r{fix.Shape(), {}};
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    const TopoDS_Shape now = fix.Context()->Value(faces[k]);
+    for (TopExp_Explorer e(now, TopAbs_FACE); e.More(); e.Next()) r.images.emplace_back(e.Current(), static_cast<int>(k));
+  }
+  return r;
+}
+
+}  // namespace
+
+std::optional<Images> run_guarded(const std::string& what, const Operation& op, const TopoDS_Shape& shape,
+                                  const std::vector<TopoDS_Shape>& faces, double seconds, std::string& why) {
+  int fds[2];
+  if (pipe(fds) != 0) {
+    why = "no pipe for " + what;
+    return std::nullopt;
+  }
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    why = "could not fork " + what;
+    return std::nullopt;
+  }
+  if (pid == 0) {  // the child: run, write, leave without running the parent's exit handlers
+    close(fds[0]);
+    int status = 0;
+    try {
+      const std::string text = images_to_text(op(shape, faces));
+      for (std::size_t done = 0; done < text.size();) {
+        const ssize_t n = write(fds[1], text.data() + done, text.size() - done);
+        if (n <= 0) {
+          status = 2;
+          break;
+        }
+        done += static_cast<std::size_t>(n);
+      }
+    } catch (...) {
+      status = 1;
+    }
+    close(fds[1]);
+    _exit(status);
+  }
+  close(fds[1]);
+  std::string text;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  bool timed_out = false;
+  char buf[1 << 16];
+  for (;;) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = poll(&p, 1, static_cast<int>(std::ceil(left * 1000)));
+    if (ready == 0) continue;  // the deadline is checked above
+    if (ready < 0) {
+      if (errno == EINTR) continue;
+      timed_out = true;
+      break;
+    }
+    const ssize_t n = read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // the child closed its end
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+  close(fds[0]);
+  if (timed_out) kill(pid, SIGKILL);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out) {
+    std::ostringstream w;
+    w << what << " ran past its " << seconds << " s";
+    why = w.str();
+    return std::nullopt;
+  }
+  if (WIFSIGNALED(status)) {
+    why = what + " crashed (signal " + std::to_string(WTERMSIG(status)) + ")";
+    return std::nullopt;
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    why = what + " failed";
+    return std::nullopt;
+  }
+  return images_from_text(text, faces.size(), what, why);
+}
+
+std::optional<Images> unify_same_domain(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,
+                                        double seconds, std::string& why) {
+  return run_guarded("UnifySameDomain", unify, shape, faces, seconds, why);
+}
+
+std::optional<Images> fix_shape(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces, double seconds,
+                                std::string& why) {
+  return run_guarded("ShapeFix_Shape", fix, shape, faces, seconds, why);
+}
+
+}  // namespace c2c::occt
