@@ -410,7 +410,7 @@ class Segmenter {
     return true;
   }
 
-  // Faces of one kind that one surface explains (adjacent or not) become one face.
+  // Faces that one surface explains (adjacent or not) become one face.
   void merge_faces() {
     sync_points();
     bool merged = true;
@@ -421,13 +421,19 @@ class Segmenter {
           SegmentFace& fa = faces_[a];
           SegmentFace& fb = faces_[b];
           if (fa.points.empty() || fb.points.empty() || !fa.surface || !fb.surface) continue;
-          if (kind_of(*fa.surface) != kind_of(*fb.surface)) continue;
-          // Cheap test first: b's points near a's surface.
+          // Faces of one kind; or a smaller face of a simpler kind that lies on the larger's
+          // surface (a strip of a cylinder too narrow to show its curvature, fitted as a plane).
+          int host = static_cast<int>(a), guest = static_cast<int>(b);
+          if (kind_of(*fa.surface) != kind_of(*fb.surface)) {
+            if (fb.points.size() > fa.points.size()) std::swap(host, guest);
+            if (curvature_rank(kind_of(*faces_[host].surface)) <= curvature_rank(kind_of(*faces_[guest].surface))) continue;
+          }
+          // Cheap test first: the guest's points near the host's surface.
           std::size_t near = 0;
-          const std::vector<Vec3> sample = subset(fb.points, false);
-          for (const Vec3& p : sample) near += std::abs(signed_distance(*fa.surface, p)) <= eps_;
+          const std::vector<Vec3> sample = subset(faces_[guest].points, false);
+          for (const Vec3& p : sample) near += std::abs(signed_distance(*faces_[host].surface, p)) <= eps_;
           if (near < sample.size() * 8 / 10) continue;
-          merged = merge_if_explained(static_cast<int>(a), static_cast<int>(b), *fa.surface);
+          merged = merge_if_explained(host, guest, *faces_[host].surface);
         }
     }
   }
