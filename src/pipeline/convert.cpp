@@ -171,7 +171,11 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt, c
   r.timings.emplace_back("neighbourhoods", clock.lap());
   r.normals = oriented_normals(cloud, graph, index, r.stats, opt.reestimate_normals, std::move(pca), progress);
   r.timings.emplace_back("normals", clock.lap());
-  r.segmentation = segment_by_fitting(cloud, graph, r.normals, r.stats, opt.segment, progress);
+  SegmentOptions segment = opt.segment;
+  const bool pca_normals = !cloud.has_normals() || opt.reestimate_normals;
+  if (pca_normals && !segment.normal_neighbours && kn > 12 && cloud.size() > std::size_t(kn))
+    segment.normal_neighbours = kn;  // as oriented_normals estimated them
+  r.segmentation = segment_by_fitting(cloud, graph, r.normals, r.stats, segment, progress);
   r.timings.emplace_back("segmentation", clock.lap());
   const Segmentation& seg = r.segmentation;
 

@@ -42,7 +42,9 @@ class Segmenter {
     eps_ = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * stats.spacing));
     // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
     // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that.
-    const double k = graph.size() ? double(graph.ids.size()) / double(graph.size()) : 12.0;
+    const double k = options.normal_neighbours ? double(*options.normal_neighbours)
+                     : graph.size()             ? double(graph.ids.size()) / double(graph.size())
+                                                : 12.0;
     const double radius = std::max(stats.spacing, 1e-300) * std::sqrt(k / std::numbers::pi);
     const double normal_noise = std::atan(2 * stats.noise / (radius * std::sqrt(k)));
     const double angle = std::clamp(std::max(options.max_angle_deg * std::numbers::pi / 180, 3 * normal_noise),
@@ -231,13 +233,16 @@ class Segmenter {
   }
 
   // `seed`: a small patch, where only the simple kinds are told apart; growth re-selects later.
-  std::optional<Surface> select(const std::vector<PointId>& ids, bool seed = false) const {
+  std::optional<Selection> selection(const std::vector<PointId>& ids, bool seed) const {
     const std::vector<Vec3> p = subset(ids, false), n = subset(ids, true);
     SelectOptions opt;
     opt.noise = noise_;
     opt.truncate_sigmas = 2.5;
     if (seed) opt.kinds = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder};
-    const auto sel = select_surface({p, n}, opt);
+    return select_surface({p, n}, opt);
+  }
+  std::optional<Surface> select(const std::vector<PointId>& ids) const {
+    const auto sel = selection(ids, false);
     if (!sel) return std::nullopt;
     return sel->best.surface;
   }
@@ -299,36 +304,57 @@ class Segmenter {
     for (PointId i : region) label_[i] = id;
   }
 
-  std::optional<SegmentFace> grow_from(PointId seed, std::vector<char>& tried) {
-    const int id = static_cast<int>(faces_.size());
-    // Seed patch: the nearest free points through the graph.
-    std::vector<PointId> patch{seed};
-    label_[seed] = id;
-    for (std::size_t h = 0; h < patch.size() && patch.size() < std::size_t(seed_size_); ++h)
+  // The surface of the seed's patch (its `size` nearest free points through the graph) and the
+  // patch points it accepts, or nullopt when most of the patch rejects every candidate. The
+  // surface must agree with the points' normals too: under noise of a third of the patch's
+  // radius a sphere bent through the noisy slab beats the plane on distances alone, its normals
+  // 30-50 degrees off; the best-scoring candidate most of the patch accepts wins.
+  std::optional<Surface> seed_surface(PointId seed, std::size_t size, std::vector<PointId>& patch,
+                                      std::vector<PointId>& region) {
+    constexpr int kInPatch = -3;
+    patch.assign(1, seed);
+    region.clear();
+    label_[seed] = kInPatch;
+    for (std::size_t h = 0; h < patch.size() && patch.size() < size; ++h)
       for (PointId q : graph_.of(patch[h]))
-        if (label_[q] < 0 && patch.size() < std::size_t(seed_size_) && !colour_edge(patch[h], q)) {
-          label_[q] = id;
+        if (label_[q] == -1 && patch.size() < size && !colour_edge(patch[h], q)) {
+          label_[q] = kInPatch;
           patch.push_back(q);
         }
     for (PointId i : patch) label_[i] = -1;
-    // A failed seed marks its whole patch as tried: its neighbours would fail the same way.
-    auto fail = [&]() -> std::optional<SegmentFace> {
+    if (patch.size() < size / 2) return std::nullopt;
+    const auto sel = selection(patch, /*seed=*/true);
+    if (!sel) return std::nullopt;
+    std::vector<std::size_t> by_score;
+    for (std::size_t c = 0; c < sel->candidates.size(); ++c) by_score.push_back(c);
+    std::stable_sort(by_score.begin(), by_score.end(),
+                     [&](std::size_t a, std::size_t b) { return sel->scores[a] < sel->scores[b]; });
+    std::vector<Surface> tries{sel->best.surface};
+    for (std::size_t c : by_score) tries.push_back(sel->candidates[c].surface);
+    for (const Surface& t : tries) {
+      region.clear();
+      for (PointId i : patch)
+        if (accepts(t, i)) region.push_back(i);
+      if (region.size() >= patch.size() * 3 / 4) return t;
+    }
+    return std::nullopt;
+  }
+
+  std::optional<SegmentFace> grow_from(PointId seed, std::vector<char>& tried) {
+    const int id = static_cast<int>(faces_.size());
+    // A patch that straddles an edge fails; a quarter of it (half the radius) may lie on one
+    // face: a 5-mm ring at the end of a tube under 0.7-mm noise holds no full-size patch.
+    std::vector<PointId> patch, region;
+    std::optional<Surface> surface;
+    for (const std::size_t size : {std::size_t(seed_size_), std::size_t(seed_size_) / 4}) {
+      if (size < 30) break;
+      if ((surface = seed_surface(seed, size, patch, region))) break;
+    }
+    if (!surface) {  // its neighbours would fail the same way
       for (PointId i : patch) tried[i] = 1;
       return std::nullopt;
-    };
-    if (patch.size() < std::size_t(seed_size_) / 2) return fail();
-    std::optional<Surface> surface = select(patch, /*seed=*/true);
-    if (!surface) return fail();
-    std::vector<PointId> region;
-    for (PointId i : patch)
-      if (accepts(*surface, i)) {
-        region.push_back(i);
-        label_[i] = id;
-      }
-    if (region.size() < patch.size() * 3 / 4) {
-      for (PointId i : region) label_[i] = -1;
-      return fail();
     }
+    for (PointId i : region) label_[i] = id;
     std::vector<PointId> frontier = region;
     std::size_t next_refit = region.size() * 2, next_select = region.size() * 8;
     while (!frontier.empty()) {

@@ -34,6 +34,9 @@ struct SegmentOptions {
   // Distance tolerance; default max(3 noise, 0.2 spacing) from ScanStats.
   std::optional<double> tolerance;
   double max_angle_deg = 25;       // normal deviation allowed while growing
+  // Points each PCA normal was estimated over, which sets how far the noise tilts the normals
+  // (and so the angle tolerance, at least 3 times that tilt); default the graph's neighbours.
+  std::optional<int> normal_neighbours;
   // Points in a seed patch; default max(30, pi (5 noise / spacing)^2): wide against the noise.
   std::optional<int> seed_size;
   // Smallest face kept; default max(30, 0.05% of the points): a 4-mm chamfer's corner triangle
