@@ -41,7 +41,10 @@ class Segmenter {
     }
     eps_ = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * stats.spacing));
     // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
-    // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that.
+    // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that,
+    // with k the neighbours the normals were estimated over (64 at 1% noise: 25 degrees, where
+    // the graph's 12 would allow 75 and a 4-mm chamfer under 0.7-mm noise would join the faces
+    // beside it).
     const double k = options.normal_neighbours ? double(*options.normal_neighbours)
                      : graph.size()             ? double(graph.ids.size()) / double(graph.size())
                                                 : 12.0;
@@ -139,9 +142,12 @@ class Segmenter {
     return freed;
   }
 
+  // Growth takes a point on distance and normal; the stages after it judge a face's surface on
+  // distances (and rms) alone, since within a normal neighbourhood's radius of an edge the
+  // normals are blurred, and on a 6-mm face that is half of it.
+  bool within(const Surface& s, PointId i) const { return std::abs(signed_distance(s, pts_[i])) <= eps_; }
   bool accepts(const Surface& s, PointId i) const {
-    if (std::abs(signed_distance(s, pts_[i])) > eps_) return false;
-    return std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
+    return within(s, i) && std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
   }
   // The points of `ids`, in order, that have a neighbour q with outside(q): found in parallel.
   template <typename Outside>
@@ -421,7 +427,7 @@ class Segmenter {
     const auto s = refine(start, both);
     if (!s) return false;
     std::size_t ok = 0;
-    for (PointId i : both) ok += accepts(*s, i);
+    for (PointId i : both) ok += within(*s, i);
     if (ok < both.size() * 95 / 100) return false;
     // ... and explains them about as well as their own surfaces do (or the noise): a cone
     // through a sphere corner and the ends of its three fillets accepts them all but misses by
@@ -722,6 +728,8 @@ class Segmenter {
         continue;  // a patch of its own colour (not the blend along a colour edge)
       std::vector<int> to(members[f].size(), -1);
       std::size_t explained = 0;
+      double squares = 0;  // of the explained points' distances to the neighbours taking them
+      std::size_t agreeing = 0;  // explained points whose normals the neighbour accepts too
       for (std::size_t k = 0; k < members[f].size(); ++k) {
         double best = eps_;
         for (int l : adjacent) {
@@ -731,9 +739,21 @@ class Segmenter {
             to[k] = l;
           }
         }
-        explained += to[k] >= 0;
+        if (to[k] >= 0) {
+          ++explained;
+          squares += best * best;
+          agreeing += accepts(*faces_[to[k]].surface, members[f][k]);
+        }
       }
       if (explained < members[f].size() * 9 / 10) continue;
+      // ... about as well as its own surface does (or the noise), or with the normals too: under
+      // noise of a third of a 5-mm fillet's depth the planes beside it are within the tolerance
+      // everywhere, but miss its points clearly more than its own surface, and its normals by 25
+      // to 45 degrees (a piece of a cone seen at a grazing angle misses more, normals agreeing).
+      const double own = std::sqrt(sum_squares(*faces_[f].surface, members[f]) / double(members[f].size()));
+      if (std::sqrt(squares / double(explained)) > 1.1 * std::max(own, noise_) &&
+          agreeing < members[f].size() * 9 / 10)
+        continue;
       for (std::size_t k = 0; k < members[f].size(); ++k) {
         const PointId i = members[f][k];
         label_[i] = to[k];
@@ -754,10 +774,20 @@ class Segmenter {
     for (std::size_t f = 0; f < faces_.size(); ++f) {
       if (members[f].size() < min_face_ || !faces_[f].surface) continue;
       auto s = select(members[f]);
+      // A curved face that a plane explains about as well is a plane: a few of its neighbours'
+      // points along the edges of a 6 x 12 mm face bend the choice into a cylinder.
+      if (s && kind_of(*s) != SurfaceKind::kPlane) {
+        const std::vector<Vec3> p = subset(members[f], false);
+        const auto plane = fit_plane(p);
+        const double n = double(p.size());
+        double curved = 0;
+        for (const Vec3& x : p) curved += signed_distance(*s, x) * signed_distance(*s, x);
+        if (plane && plane->rms <= 1.1 * std::max(std::sqrt(curved / n), noise_)) s = plane->surface;
+      }
       if (!s || kind_of(*s) == kind_of(*faces_[f].surface)) continue;
       if (auto r = refine(*s, members[f])) s = r;
       std::size_t ok = 0;
-      for (PointId i : members[f]) ok += accepts(*s, i);
+      for (PointId i : members[f]) ok += within(*s, i);
       if (ok < members[f].size() * 9 / 10) continue;
       // A kind with more curvature must also explain the points clearly better than the old
       // kind refitted on them (a fillet whose ends reach into its sphere corners is no cone).
@@ -771,7 +801,7 @@ class Segmenter {
       }
       faces_[f].surface = s;
       for (PointId i : members[f])
-        if (!accepts(*s, i)) label_[i] = -1;
+        if (!within(*s, i)) label_[i] = -1;
     }
     join_free_points();
   }

@@ -31,7 +31,9 @@ SegRun segment_model(const std::string& model, std::size_t points, double noise)
   const Neighborhoods graph = knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
   const int kn = normal_neighbours(stats);
   const auto normals = kn <= 12 ? estimate_normals(cloud.positions, graph) : estimate_normals(cloud.positions, index, kn);
-  r.seg = segment_by_fitting(cloud, graph, normals, stats);
+  SegmentOptions opt;
+  if (kn > 12) opt.normal_neighbours = kn;  // as convert_scan does
+  r.seg = segment_by_fitting(cloud, graph, normals, stats, opt);
   eval::Labelled truth, pred;
   truth.labels = r.scan.truth.group;
   for (const auto& f : r.scan.truth.faces) truth.surfaces[f.group] = f.surface;
@@ -112,6 +114,20 @@ TEST(Segmentation, RoundedEdgesGetTheirWholeArcs) {
   EXPECT_GE(r.metrics.mean_iou, 0.85);
   EXPECT_GE(r.metrics.type_accuracy, 0.85);
   EXPECT_LT(r.metrics.radius_error, 0.03);
+}
+
+// Noise of 1% of the diagonal (0.7 mm on a 50-mm block, a third of the depth of its 4-mm
+// chamfers): the normals over 64 neighbours still tell the chamfers from the faces beside them
+// where the distances cannot. The angle tolerance must come from those 64 (the graph's 12 would
+// allow 75 degrees); a seed patch straddling an edge retries at a quarter; and a chamfer the big
+// planes reach within the distance tolerance is kept while its own plane explains it clearly
+// better. (Before, in the benchmark: IoU 0.27, 0.39 segments per face, the chamfers taken by the
+// faces beside them; now 0.77, 1.0.)
+TEST(Segmentation, NoisyChamfersKeepTheirFaces) {
+  const SegRun r = segment_model("chamfered_block", 100000, 0.01);
+  EXPECT_GE(r.metrics.mean_iou, 0.7);
+  EXPECT_GE(r.metrics.segments_per_group, 0.9);
+  EXPECT_GE(r.metrics.type_accuracy, 0.85);
 }
 
 // A plate painted half red, half blue: one plane to the geometry; with the colour cue, two faces
