@@ -114,15 +114,15 @@ class Segmenter {
   // rest grows again (returns whether any face was freed).
   bool free_misfits(std::vector<char>& tried) {
     const std::vector<std::vector<PointId>> members = face_members();
-    std::vector<std::pair<double, std::size_t>> rms;  // (rms, points) per face
+    std::vector<std::pair<double, std::size_t>> misses;  // (rms, face)
     std::size_t total = 0;
     for (std::size_t f = 0; f < faces_.size(); ++f)
       if (faces_[f].surface && members[f].size() >= min_face_) {
-        rms.emplace_back(std::sqrt(sum_squares(*faces_[f].surface, members[f]) / double(members[f].size())), f);
+        misses.emplace_back(rms(*faces_[f].surface, members[f]), f);
         total += members[f].size();
       }
-    if (rms.size() < 2) return false;
-    std::vector<std::pair<double, std::size_t>> sorted = rms;
+    if (misses.size() < 2) return false;
+    std::vector<std::pair<double, std::size_t>> sorted = misses;
     std::sort(sorted.begin(), sorted.end());
     double median = sorted.back().first;
     for (std::size_t k = 0, seen = 0; k < sorted.size(); ++k)
@@ -132,7 +132,7 @@ class Segmenter {
       }
     const double reference = std::max(median, noise_);  // not the rounding of noise-free faces
     bool freed = false;
-    for (const auto& [r, f] : rms) {
+    for (const auto& [r, f] : misses) {
       if (r <= 1.1 * reference) continue;
       for (PointId i : members[f]) label_[i] = -1, tried[i] = 0;
       faces_[f].points.clear();
@@ -189,6 +189,9 @@ class Segmenter {
       sum += d * d;
     }
     return sum;
+  }
+  double rms(const Surface& s, const std::vector<PointId>& ids) const {
+    return ids.empty() ? 0.0 : std::sqrt(sum_squares(s, ids) / double(ids.size()));
   }
 
   // Each face's point list made what the labels say (the stages after growth move labels only).
@@ -434,7 +437,7 @@ class Segmenter {
     // 1.2-1.6 times as much; fragments of one surface by under 1.05 times.
     const double n = double(both.size());
     const double pooled = std::sqrt((sum_squares(*fa.surface, fa.points) + sum_squares(*fb.surface, fb.points)) / n);
-    if (std::sqrt(sum_squares(*s, both) / n) > 1.1 * std::max(pooled, noise_)) return false;
+    if (rms(*s, both) > 1.1 * std::max(pooled, noise_)) return false;
     fa.surface = s;
     fa.points = std::move(both);
     fb.points.clear();
@@ -750,7 +753,7 @@ class Segmenter {
       // noise of a third of a 5-mm fillet's depth the planes beside it are within the tolerance
       // everywhere, but miss its points clearly more than its own surface, and its normals by 25
       // to 45 degrees (a piece of a cone seen at a grazing angle misses more, normals agreeing).
-      const double own = std::sqrt(sum_squares(*faces_[f].surface, members[f]) / double(members[f].size()));
+      const double own = rms(*faces_[f].surface, members[f]);
       if (std::sqrt(squares / double(explained)) > 1.1 * std::max(own, noise_) &&
           agreeing < members[f].size() * 9 / 10)
         continue;
@@ -793,8 +796,7 @@ class Segmenter {
       // kind refitted on them (a fillet whose ends reach into its sphere corners is no cone).
       if (curvature_rank(kind_of(*s)) > curvature_rank(kind_of(*faces_[f].surface))) {
         const auto old = refine(*faces_[f].surface, members[f]);
-        const double n = double(members[f].size());
-        if (old && std::sqrt(sum_squares(*old, members[f]) / n) <= 1.1 * std::max(std::sqrt(sum_squares(*s, members[f]) / n), noise_)) {
+        if (old && rms(*old, members[f]) <= 1.1 * std::max(rms(*s, members[f]), noise_)) {
           faces_[f].surface = old;
           continue;
         }
