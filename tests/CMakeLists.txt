@@ -26,7 +26,7 @@ c2c_test(io_test
   LIBS c2c::io c2c::neigh liblzf::liblzf)
 c2c_test(neigh_test
   SOURCES neigh/knn_test.cpp neigh/normals_test.cpp neigh/scan_stats_test.cpp
-          neigh/grid_test.cpp
+          neigh/grid_test.cpp neigh/coarsen_test.cpp
   LIBS c2c::neigh c2c::io)
 c2c_test(brep_test
   SOURCES brep/faceted_test.cpp brep/solid_test.cpp brep/tessellation_test.cpp brep/read_cad_test.cpp

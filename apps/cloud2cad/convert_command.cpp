@@ -35,6 +35,7 @@ struct ConvertArgs {
   bool no_snap = false;
   bool no_solid = false;
   double time_limit = 0;
+  std::size_t coarse_points = SegmentOptions{}.coarse_points;
   std::size_t html_points = report::HtmlOptions{}.max_points;
   std::string unit = "MM";
 };
@@ -80,6 +81,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
                     const ProgressFn& progress, double read_s) {
   ConvertOptions opt;
   opt.segment.time_limit_s = a.time_limit;
+  opt.segment.coarse_points = a.coarse_points;
   opt.reestimate_normals = a.reestimate_normals;
   opt.segment.use_color = a.use_color;
   if (a.use_color && !cloud.has_colors()) info(g, "note: the scan has no colours; --use-color changes nothing");
@@ -190,6 +192,10 @@ void add_convert_command(CLI::App& app, const Globals& g) {
                 "Let colour edges stop region growth and keep faces of different colour apart (scans with colours)");
   cmd->add_option("--time-limit", a->time_limit,
                   "Seconds for segmentation; snapping and the solid get what is left (0: no limit)");
+  cmd->add_option("--coarse-points", a->coarse_points,
+                  "Scans of over twice this many points are segmented on an even subsample of this many, "
+                  "the labels then settled on every point (0: segment every point)")
+      ->capture_default_str();
   cmd->add_flag("-f,--force", a->force, "Overwrite the output files if they exist");
   cmd->add_option("--unit", a->unit, "Length unit of the scan's coordinates (MM, M, INCH, ...)")
       ->default_val("MM");

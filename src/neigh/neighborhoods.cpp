@@ -1,6 +1,7 @@
 #include "c2c/neigh/neighborhoods.h"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -81,6 +82,66 @@ Neighborhoods symmetrize(const Neighborhoods& graph) {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) merge(i, out.ids.data() + out.offsets[i]);
   });
+  return out;
+}
+
+CoarseGraph coarsen(const Neighborhoods& graph, std::size_t stride) {
+  const std::size_t n = graph.size();
+  stride = std::max<std::size_t>(stride, 1);
+  CoarseGraph out;
+  out.cell.assign(n, -1);
+  std::vector<PointId> queue;
+  queue.reserve(n);
+  const auto start = [&](std::size_t i) {
+    out.cell[i] = static_cast<PointId>(out.points.size());
+    out.points.push_back(static_cast<PointId>(i));
+    queue.push_back(static_cast<PointId>(i));
+  };
+  for (std::size_t i = 0; i < n; i += stride) start(i);
+  for (std::size_t h = 0, unreached = 0;;) {
+    for (; h < queue.size(); ++h)
+      for (PointId q : graph.of(queue[h]))
+        if (out.cell[q] < 0) {
+          out.cell[q] = out.cell[queue[h]];
+          queue.push_back(q);
+        }
+    while (unreached < n && out.cell[unreached] >= 0) ++unreached;
+    if (unreached == n) break;
+    start(unreached);
+  }
+  // The cells' members, then each cell's adjacent cells (once each).
+  const std::size_t m = out.points.size();
+  std::vector<std::int64_t> first(m + 1, 0);
+  for (PointId c : out.cell) ++first[static_cast<std::size_t>(c) + 1];
+  for (std::size_t c = 0; c < m; ++c) first[c + 1] += first[c];
+  std::vector<PointId> members(n);
+  {
+    std::vector<std::int64_t> fill(first.begin(), first.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) members[fill[out.cell[i]]++] = static_cast<PointId>(i);
+  }
+  // Each cell's adjacent cells, sorted, in parallel (each thread marks the cells it has listed
+  // for cell c with c).
+  std::vector<std::vector<PointId>> lists(m);
+  tbb::enumerable_thread_specific<std::vector<PointId>> marks(m, PointId(-1));
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, m, 1024), [&](const auto& r) {
+    std::vector<PointId>& seen = marks.local();
+    for (std::size_t c = r.begin(); c != r.end(); ++c) {
+      for (std::int64_t k = first[c]; k < first[c + 1]; ++k)
+        for (PointId q : graph.of(members[k])) {
+          const PointId d = out.cell[q];
+          if (d != static_cast<PointId>(c) && seen[d] != static_cast<PointId>(c)) {
+            seen[d] = static_cast<PointId>(c);
+            lists[c].push_back(d);
+          }
+        }
+      std::sort(lists[c].begin(), lists[c].end());
+    }
+  });
+  Neighborhoods& g = out.graph;
+  g.offsets.assign(m + 1, 0);
+  for (std::size_t c = 0; c < m; ++c) g.offsets[c + 1] = g.offsets[c] + static_cast<std::int64_t>(lists[c].size());
+  g.ids.reserve(static_cast<std::size_t>(g.offsets[m]));
+  for (const auto& l : lists) g.ids.insert(g.ids.end(), l.begin(), l.end());
   return out;
 }
 

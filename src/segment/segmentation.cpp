@@ -22,12 +22,50 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 constexpr std::size_t kFitPoints = 2048;  // refits use at most this many (strided) points
 
+// What the segmenter derives from the scan: its tolerances and sizes.
+struct Tolerances {
+  double eps = 0;      // distance tolerance
+  double cos_max = 0;  // cosine of the normal-angle tolerance
+  double noise = 0;    // sigma the kind choice scores against
+  std::size_t min_face = 30;
+  int seed_size = 30;
+  int core_rings = 3;  // border rings left out when a region's kind is decided
+};
+
+// The tolerances for `n` points `spacing` apart, whose normals were estimated over
+// `normal_neighbours` points.
+Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighbours, const ScanStats& stats,
+                             const SegmentOptions& options) {
+  Tolerances t;
+  spacing = std::max(spacing, 1e-300);
+  t.eps = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * spacing));
+  // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
+  // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that,
+  // with k the neighbours the normals were estimated over (64 at 1% noise: 25 degrees, where
+  // the graph's 12 would allow 75 and a 4-mm chamfer under 0.7-mm noise would join the faces
+  // beside it).
+  const double k = options.normal_neighbours ? double(*options.normal_neighbours) : normal_neighbours;
+  const double radius = spacing * std::sqrt(k / std::numbers::pi);
+  const double normal_noise = std::atan(2 * stats.noise / (radius * std::sqrt(k)));
+  const double angle = std::clamp(std::max(options.max_angle_deg * std::numbers::pi / 180, 3 * normal_noise),
+                                  0.0, 75 * std::numbers::pi / 180);
+  t.cos_max = std::cos(angle);
+  t.min_face = options.min_face_points.value_or(std::max<std::size_t>(30, n / 2000));
+  t.noise = std::max(stats.noise, 0.05 * spacing);
+  const double r = 5 * stats.noise / spacing;
+  t.core_rings = static_cast<int>(std::clamp(std::ceil(1.5 * t.eps / spacing), 3.0, 20.0));
+  t.seed_size = options.seed_size.value_or(static_cast<int>(std::clamp(std::numbers::pi * r * r, 30.0, 2000.0)));
+  return t;
+}
+
 class Segmenter {
  public:
   Segmenter(const PointCloud& cloud, const Neighborhoods& graph, const std::vector<Vec3>& normals,
-            const ScanStats& stats, const SegmentOptions& options)
+            const Tolerances& tolerances, const SegmentOptions& options)
       : pts_(cloud.positions), graph_(graph), normals_(normals), options_(options),
-        label_(cloud.size(), -1), scratch_(cloud.size(), 0) {
+        label_(cloud.size(), -1), scratch_(cloud.size(), 0), eps_(tolerances.eps),
+        cos_max_(tolerances.cos_max), noise_(tolerances.noise), min_face_(tolerances.min_face),
+        seed_size_(tolerances.seed_size), core_rings_(tolerances.core_rings) {
     if (options.use_color && cloud.has_colors()) {
       colors_ = &cloud.colors;
       // Each point's colour averaged over its neighbourhood: texture and sensor speckle average
@@ -39,26 +77,6 @@ class Segmenter {
         colour_[i] = sum / float(graph.of(i).size() + 1);
       }
     }
-    eps_ = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * stats.spacing));
-    // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
-    // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that,
-    // with k the neighbours the normals were estimated over (64 at 1% noise: 25 degrees, where
-    // the graph's 12 would allow 75 and a 4-mm chamfer under 0.7-mm noise would join the faces
-    // beside it).
-    const double k = options.normal_neighbours ? double(*options.normal_neighbours)
-                     : graph.size()             ? double(graph.ids.size()) / double(graph.size())
-                                                : 12.0;
-    const double radius = std::max(stats.spacing, 1e-300) * std::sqrt(k / std::numbers::pi);
-    const double normal_noise = std::atan(2 * stats.noise / (radius * std::sqrt(k)));
-    const double angle = std::clamp(std::max(options.max_angle_deg * std::numbers::pi / 180, 3 * normal_noise),
-                                    0.0, 75 * std::numbers::pi / 180);
-    cos_max_ = std::cos(angle);
-    min_face_ = options.min_face_points.value_or(std::max<std::size_t>(30, cloud.size() / 2000));
-    noise_ = std::max(stats.noise, 0.05 * stats.spacing);
-    const double r = 5 * stats.noise / std::max(stats.spacing, 1e-300);
-    // Borders as wide as the tolerance band are left out when a region's kind is decided.
-    core_rings_ = static_cast<int>(std::clamp(std::ceil(1.5 * eps_ / std::max(stats.spacing, 1e-300)), 3.0, 20.0));
-    seed_size_ = options.seed_size.value_or(static_cast<int>(std::clamp(std::numbers::pi * r * r, 30.0, 2000.0)));
   }
 
   Segmentation run(const ProgressFn& progress) {
@@ -83,6 +101,24 @@ class Segmenter {
     }
     mark_unknown_regions();
     report_progress(progress, "segmenting", 1.0);
+    return finish();
+  }
+
+  // The labels of a segmentation of a subsample (`cell`: each point's subsample point) carried
+  // to every point: a point takes its cell's face where that face's surface accepts it (an
+  // unknown region takes all of its cells' points); then the boundaries are settled at full
+  // resolution, and what no face reaches is unknown or unassigned as before.
+  Segmentation refine_from(const Segmentation& coarse, const std::vector<PointId>& cell) {
+    for (const SegmentFace& f : coarse.faces) faces_.push_back(SegmentFace{f.surface, {}, 0.0, 0.0});
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts_.size(), 4096), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i != r.end(); ++i) {
+        const int l = coarse.labels[cell[i]];
+        const bool keep = l >= 0 && (!faces_[l].surface || accepts(*faces_[l].surface, static_cast<PointId>(i)));
+        label_[i] = keep ? l : -1;
+      }
+    });
+    reassign_boundaries();
+    mark_unknown_regions();
     return finish();
   }
 
@@ -872,10 +908,10 @@ class Segmenter {
   std::chrono::steady_clock::time_point start_;
   const std::vector<Rgb>* colors_ = nullptr;  // the scan's colours, with the colour cue
   std::vector<Eigen::Vector3f> colour_;       // with the colour cue: colours averaged over each neighbourhood
-  double eps_ = 0, cos_max_ = 0, noise_ = 0;
-  std::size_t min_face_ = 30;
-  int seed_size_ = 30;
-  int core_rings_ = 3;
+  const double eps_, cos_max_, noise_;
+  const std::size_t min_face_;
+  const int seed_size_;
+  const int core_rings_;
 };
 
 }  // namespace
@@ -883,8 +919,33 @@ class Segmenter {
 Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
                                 const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
                                 const SegmentOptions& options, const ProgressFn& progress) {
-  Segmenter s(cloud, graph, normals, stats, options);
-  return s.run(progress);
+  const std::size_t n = cloud.size();
+  const double degree = graph.size() ? double(graph.ids.size()) / double(graph.size()) : 12.0;
+  const Tolerances fine = derive_tolerances(n, stats.spacing, degree, stats, options);
+  if (!options.coarse_points || n <= 2 * options.coarse_points)
+    return Segmenter(cloud, graph, normals, fine, options).run(progress);
+  // The subsample is segmented with the scan's own distance, angle and noise, with its sizes
+  // (seed patches, the smallest face, border rings) in its own points.
+  const CoarseGraph coarse = coarsen(graph, (n + options.coarse_points - 1) / options.coarse_points);
+  const std::size_t m = coarse.points.size();
+  PointCloud sub;
+  std::vector<Eigen::Vector3d> sub_normals;
+  sub.positions.reserve(m);
+  sub_normals.reserve(m);
+  for (PointId i : coarse.points) {
+    sub.positions.push_back(cloud.positions[i]);
+    sub_normals.push_back(normals[i]);
+    if (cloud.has_colors()) sub.colors.push_back(cloud.colors[i]);
+  }
+  SegmentOptions sub_options = options;
+  if (options.min_face_points) sub_options.min_face_points = std::max<std::size_t>(10, *options.min_face_points * m / n);
+  const double sub_degree = m ? double(coarse.graph.ids.size()) / double(m) : 12.0;
+  Tolerances t = derive_tolerances(m, stats.spacing * std::sqrt(double(n) / double(m)), sub_degree, stats, sub_options);
+  t.eps = fine.eps;
+  t.cos_max = fine.cos_max;
+  t.noise = fine.noise;
+  const Segmentation s = Segmenter(sub, coarse.graph, sub_normals, t, sub_options).run(progress);
+  return Segmenter(cloud, graph, normals, fine, options).refine_from(s, coarse.cell);
 }
 
 }  // namespace c2c

@@ -22,7 +22,7 @@ struct SegRun {
 
 // Positions only, as a scan would come: normals estimated here, over as many neighbours as
 // `convert` takes at this noise.
-SegRun segment_model(const std::string& model, std::size_t points, double noise) {
+SegRun segment_model(const std::string& model, std::size_t points, double noise, SegmentOptions opt = {}) {
   SegRun r{synth::sample_model(synth::build_model(model), {.points = points, .noise = noise, .seed = 5}), {}, {}};
   PointCloud cloud;
   cloud.positions = r.scan.cloud.positions;
@@ -31,7 +31,6 @@ SegRun segment_model(const std::string& model, std::size_t points, double noise)
   const Neighborhoods graph = knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
   const int kn = normal_neighbours(stats);
   const auto normals = kn <= 12 ? estimate_normals(cloud.positions, graph) : estimate_normals(cloud.positions, index, kn);
-  SegmentOptions opt;
   if (kn > 12) opt.normal_neighbours = kn;  // as convert_scan does
   r.seg = segment_by_fitting(cloud, graph, normals, stats, opt);
   eval::Labelled truth, pred;
@@ -55,6 +54,32 @@ TEST(Segmentation, CounterboreFacesKindsAndParameters) {
     if (f.points.size() > 300) ++kinds[kind_of(*f.surface)];
   EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
   EXPECT_EQ(kinds[SurfaceKind::kCylinder], 2);
+}
+
+// A scan of more than twice `coarse_points` is segmented on a subsample of about that many and
+// its labels carried to every point: the same faces, kinds and parameters as the whole scan's.
+TEST(Segmentation, LargeScansSegmentOnASubsampleWithTheWholeScansQuality) {
+  SegmentOptions coarse;
+  coarse.coarse_points = 8000;  // a subsample of 8,572 (every 7th point)
+  const SegRun r = segment_model("counterbore", 60000, 0.001, coarse);
+  SegmentOptions whole;
+  whole.coarse_points = 0;
+  const SegRun w = segment_model("counterbore", 60000, 0.001, whole);
+  EXPECT_GE(r.metrics.mean_iou, 0.9);
+  EXPECT_GE(r.metrics.mean_iou, w.metrics.mean_iou - 0.02);
+  EXPECT_EQ(r.metrics.type_accuracy, 1.0);
+  EXPECT_GE(r.metrics.coverage, 0.97);
+  EXPECT_NEAR(r.metrics.segments_per_group, 1.0, 0.15);
+  EXPECT_LT(r.metrics.radius_error, 0.01);
+  // Every labelled point lies within the tolerance of its face (3 sigma: the noise is 0.1% of
+  // the diagonal), and its residual is its distance.
+  const double tolerance = 3.5 * 0.001 * r.scan.truth.diagonal;
+  for (std::size_t i = 0; i < r.seg.labels.size(); ++i) {
+    const int l = r.seg.labels[i];
+    if (l < 0 || !r.seg.faces[l].surface) continue;
+    ASSERT_LE(std::abs(r.seg.residuals[i]), tolerance) << "point " << i;
+    ASSERT_NEAR(r.seg.residuals[i], signed_distance(*r.seg.faces[l].surface, r.scan.cloud.positions[i]), 1e-9);
+  }
 }
 
 // A flat plate scanned whole has walls as tall as a few noise sigmas: its hole walls must stay

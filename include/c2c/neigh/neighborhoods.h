@@ -49,4 +49,17 @@ Neighborhoods grid_graph(const PointCloud& cloud, const GridGraphOptions& option
 // Makes every edge two-way, sorts each list and removes duplicates.
 Neighborhoods symmetrize(const Neighborhoods& graph);
 
+// A coarser graph over a subsample: every `stride`-th point by index (on points in spatial
+// order, an even subsample), and a point of each connected component that none of them
+// reaches. Each point belongs to the cell of the subsample point nearest it through the graph
+// (breadth-first from all of them at once); two subsample points are adjacent when an edge
+// joins their cells (so breaks in the graph, such as a range grid's depth jumps, stay breaks;
+// and the coarse graph is undirected when the graph is).
+struct CoarseGraph {
+  std::vector<PointId> points;  // the subsample, by index into the fine points
+  std::vector<PointId> cell;    // per fine point: its cell, an index into `points`
+  Neighborhoods graph;          // over `points`, each list sorted
+};
+CoarseGraph coarsen(const Neighborhoods& graph, std::size_t stride);
+
 }  // namespace c2c

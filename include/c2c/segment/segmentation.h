@@ -43,6 +43,11 @@ struct SegmentOptions {
   // on a 50-mm block holds 0.16% of a scan of the whole part.
   std::optional<std::size_t> min_face_points;
   double time_limit_s = 0;         // 0: none; past it, remaining points stay unassigned
+  // Scans of more than twice this many points are segmented on an even subsample of about this
+  // many (every k-th point, each standing for its cell of the adjacency graph), the labels then
+  // carried to every point and the faces' boundaries settled at full resolution (0: never).
+  // The fits use at most a few thousand points of a face either way.
+  std::size_t coarse_points = 60000;
   // Colour cue (scans with colours only): no region grows across neighbours whose colours differ
   // by more than color_edge (Euclidean, 0-255 per channel), and faces of clearly different mean
   // colour are not merged or dissolved into each other (a label painted on a plane stays a face).
