@@ -99,6 +99,7 @@ class Segmenter {
       merge_faces();
       if (pass == 1 || !free_misfits(tried)) break;
     }
+    split_double_walls();
     mark_unknown_regions();
     report_progress(progress, "segmenting", 1.0);
     return finish();
@@ -842,6 +843,56 @@ class Segmenter {
         if (!within(*s, i)) label_[i] = -1;
     }
     join_free_points();
+  }
+
+  // Two walls a few noise sigmas apart (a thin tube's inner and outer wall under noise that the
+  // local fits, straddling both, read as twice what it is) grow into one face whose surface runs
+  // between them: its residuals fall into two clusters with a valley between them (a face on one
+  // surface has one cluster; a wrong kind's residuals spread without a valley). Such a face is
+  // split: the clusters found by 1-D 2-means on the signed residuals, each cluster's surface
+  // refined on it, every point to the nearer of the two; kept when each explains its points
+  // clearly better than the one surface did.
+  void split_double_walls() {
+    const std::vector<std::vector<PointId>> members = face_members();
+    for (std::size_t f = 0, count = faces_.size(); f < count; ++f) {
+      const std::vector<PointId>& ids = members[f];
+      if (!faces_[f].surface || ids.size() < 2 * min_face_) continue;
+      const Surface& whole = *faces_[f].surface;
+      std::vector<double> d(ids.size());
+      double mean = 0;
+      for (std::size_t k = 0; k < ids.size(); ++k) mean += d[k] = signed_distance(whole, pts_[ids[k]]);
+      mean /= double(ids.size());
+      double lo = *std::min_element(d.begin(), d.end()), hi = *std::max_element(d.begin(), d.end());
+      for (int it = 0; it < 30; ++it) {
+        const double t = 0.5 * (lo + hi);
+        double sum[2] = {0, 0}, n[2] = {0, 0};
+        for (double x : d) sum[x >= t] += x, n[x >= t] += 1;
+        if (!n[0] || !n[1]) break;
+        lo = sum[0] / n[0];
+        hi = sum[1] / n[1];
+      }
+      const double t = 0.5 * (lo + hi), w = 0.25 * (hi - lo);
+      if (!(hi - lo > 0.5 * eps_)) continue;
+      std::size_t valley = 0, peak_lo = 0, peak_hi = 0;
+      for (double x : d) {
+        valley += std::abs(x - t) <= 0.5 * w;
+        peak_lo += std::abs(x - lo) <= 0.5 * w;
+        peak_hi += std::abs(x - hi) <= 0.5 * w;
+      }
+      if (valley * 2 >= std::min(peak_lo, peak_hi)) continue;
+      std::vector<PointId> side[2];
+      for (std::size_t k = 0; k < ids.size(); ++k) side[d[k] >= t].push_back(ids[k]);
+      if (side[0].size() < min_face_ || side[1].size() < min_face_) continue;
+      const auto a = refine(whole, side[0]), b = refine(whole, side[1]);
+      if (!a || !b) continue;
+      const double before = rms(whole, ids);
+      if (rms(*a, side[0]) > 0.7 * before || rms(*b, side[1]) > 0.7 * before) continue;
+      const int other = static_cast<int>(faces_.size());
+      faces_.push_back(SegmentFace{b, {}, 0.0, 0.0});
+      faces_[f].surface = a;
+      for (PointId i : ids)
+        label_[i] = std::abs(signed_distance(*a, pts_[i])) <= std::abs(signed_distance(*b, pts_[i])) ? int(f) : other;
+    }
   }
 
   // What no engineering surface explains (an organic shape, foliage, a random walk) is kept as
