@@ -58,6 +58,40 @@ Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighb
   return t;
 }
 
+// Two clusters of values by 1-D 2-means: their means, the threshold between them, and whether a
+// valley divides them: values within an eighth of the gap of the threshold under 3/4 as dense as
+// about the sparser mean (a normal law split so is 1.4 times as dense at the threshold, a
+// uniform one as dense; two walls four sigmas apart, one holding 60% of the points, 0.4 times).
+struct Clusters {
+  double lo = 0, hi = 0, threshold = 0;
+  bool valley = false;
+};
+
+Clusters two_means(const std::vector<double>& d) {
+  Clusters c;
+  if (d.empty()) return c;
+  c.lo = *std::min_element(d.begin(), d.end());
+  c.hi = *std::max_element(d.begin(), d.end());
+  for (int it = 0; it < 30; ++it) {
+    const double t = 0.5 * (c.lo + c.hi);
+    double sum[2] = {0, 0}, n[2] = {0, 0};
+    for (double x : d) sum[x >= t] += x, n[x >= t] += 1;
+    if (!n[0] || !n[1]) break;
+    c.lo = sum[0] / n[0];
+    c.hi = sum[1] / n[1];
+  }
+  c.threshold = 0.5 * (c.lo + c.hi);
+  const double w = 0.125 * (c.hi - c.lo);
+  std::size_t valley = 0, lo = 0, hi = 0;
+  for (double x : d) {
+    valley += std::abs(x - c.threshold) <= w;
+    lo += std::abs(x - c.lo) <= w;
+    hi += std::abs(x - c.hi) <= w;
+  }
+  c.valley = valley * 4 < 3 * std::min(lo, hi);
+  return c;
+}
+
 class Segmenter {
  public:
   Segmenter(const PointCloud& cloud, const Neighborhoods& graph, const std::vector<Vec3>& normals,
@@ -847,51 +881,47 @@ class Segmenter {
 
   // Two walls a few noise sigmas apart (a thin tube's inner and outer wall under noise that the
   // local fits, straddling both, read as twice what it is) grow into one face whose surface runs
-  // between them: its residuals fall into two clusters with a valley between them (a face on one
-  // surface has one cluster; a wrong kind's residuals spread without a valley). Such a face is
-  // split: the clusters found by 1-D 2-means on the signed residuals, each cluster's surface
-  // refined on it, every point to the nearer of the two; kept when each explains its points
-  // clearly better than the one surface did.
+  // between them. Each face is tried as two: its points split where their signed residuals'
+  // two clusters (1-D 2-means) divide, each part's surface refined on it and every point given
+  // to the nearer, three rounds; the split stands when the residuals about one of the two
+  // surfaces fall into two clusters with a valley between them (one surface's residuals,
+  // split so, stay one cluster however the halves are refitted) and each part is a face.
   void split_double_walls() {
     const std::vector<std::vector<PointId>> members = face_members();
     for (std::size_t f = 0, count = faces_.size(); f < count; ++f) {
       const std::vector<PointId>& ids = members[f];
       if (!faces_[f].surface || ids.size() < 2 * min_face_) continue;
       const Surface& whole = *faces_[f].surface;
-      std::vector<double> d(ids.size());
-      double mean = 0;
-      for (std::size_t k = 0; k < ids.size(); ++k) mean += d[k] = signed_distance(whole, pts_[ids[k]]);
-      mean /= double(ids.size());
-      double lo = *std::min_element(d.begin(), d.end()), hi = *std::max_element(d.begin(), d.end());
-      for (int it = 0; it < 30; ++it) {
-        const double t = 0.5 * (lo + hi);
-        double sum[2] = {0, 0}, n[2] = {0, 0};
-        for (double x : d) sum[x >= t] += x, n[x >= t] += 1;
-        if (!n[0] || !n[1]) break;
-        lo = sum[0] / n[0];
-        hi = sum[1] / n[1];
+      const auto residuals = [&](const Surface& s) {
+        std::vector<double> d(ids.size());
+        for (std::size_t k = 0; k < ids.size(); ++k) d[k] = signed_distance(s, pts_[ids[k]]);
+        return d;
+      };
+      const auto divide = two_means(residuals(whole));
+      std::vector<char> in_b(ids.size());
+      {
+        const std::vector<double> d = residuals(whole);
+        for (std::size_t k = 0; k < ids.size(); ++k) in_b[k] = d[k] >= divide.threshold;
       }
-      const double t = 0.5 * (lo + hi), w = 0.25 * (hi - lo);
-      if (!(hi - lo > 0.5 * eps_)) continue;
-      std::size_t valley = 0, peak_lo = 0, peak_hi = 0;
-      for (double x : d) {
-        valley += std::abs(x - t) <= 0.5 * w;
-        peak_lo += std::abs(x - lo) <= 0.5 * w;
-        peak_hi += std::abs(x - hi) <= 0.5 * w;
+      std::optional<Surface> a = whole, b = whole;
+      for (int round = 0; round < 3 && a && b; ++round) {
+        std::vector<PointId> part[2];
+        for (std::size_t k = 0; k < ids.size(); ++k) part[in_b[k] ? 1 : 0].push_back(ids[k]);
+        if (part[0].size() < min_face_ || part[1].size() < min_face_) a.reset();
+        else a = refine(*a, part[0]), b = refine(*b, part[1]);
+        if (!a || !b) break;
+        for (std::size_t k = 0; k < ids.size(); ++k)
+          in_b[k] = std::abs(signed_distance(*b, pts_[ids[k]])) < std::abs(signed_distance(*a, pts_[ids[k]]));
       }
-      if (valley * 2 >= std::min(peak_lo, peak_hi)) continue;
-      std::vector<PointId> side[2];
-      for (std::size_t k = 0; k < ids.size(); ++k) side[d[k] >= t].push_back(ids[k]);
-      if (side[0].size() < min_face_ || side[1].size() < min_face_) continue;
-      const auto a = refine(whole, side[0]), b = refine(whole, side[1]);
       if (!a || !b) continue;
-      const double before = rms(whole, ids);
-      if (rms(*a, side[0]) > 0.7 * before || rms(*b, side[1]) > 0.7 * before) continue;
+      const std::size_t nb = std::count(in_b.begin(), in_b.end(), 1);
+      if (nb < min_face_ || ids.size() - nb < min_face_) continue;
+      const Clusters c = two_means(residuals(*a));
+      if (!(c.hi - c.lo > 0.5 * eps_) || !c.valley) continue;
       const int other = static_cast<int>(faces_.size());
       faces_.push_back(SegmentFace{b, {}, 0.0, 0.0});
       faces_[f].surface = a;
-      for (PointId i : ids)
-        label_[i] = std::abs(signed_distance(*a, pts_[i])) <= std::abs(signed_distance(*b, pts_[i])) ? int(f) : other;
+      for (std::size_t k = 0; k < ids.size(); ++k) label_[ids[k]] = in_b[k] ? other : int(f);
     }
   }
 

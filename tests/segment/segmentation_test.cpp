@@ -82,6 +82,22 @@ TEST(Segmentation, LargeScansSegmentOnASubsampleWithTheWholeScansQuality) {
   }
 }
 
+// An elbow's 3-mm wall under 1% noise (0.73 mm), which the scan's local fits read as 1.4 mm: the
+// walls grow into one face, which the valley between its residuals' two clusters splits into
+// the inner and the outer torus (before, one torus of tube radius 9.4 took both).
+TEST(Segmentation, ThinWallsUnderHeavyNoiseComeApart) {
+  const SegRun r = segment_model("elbow", 60000, 0.01);
+  std::vector<double> tubes;
+  for (const auto& f : r.seg.faces)
+    if (f.surface && kind_of(*f.surface) == SurfaceKind::kTorus && f.points.size() > 10000)
+      tubes.push_back(std::get<Torus>(*f.surface).minor_radius);
+  std::sort(tubes.begin(), tubes.end());
+  ASSERT_EQ(tubes.size(), 2u);
+  EXPECT_NEAR(tubes[0], 7.0, 0.4);
+  EXPECT_NEAR(tubes[1], 10.0, 0.4);
+  EXPECT_GE(r.metrics.mean_iou, 0.3);  // now 0.34; the end rings (3 mm wide) are not found
+}
+
 // A flat plate scanned whole has walls as tall as a few noise sigmas: its hole walls must stay
 // cylinders and the 6 x 12 mm end of its jaw a plane, whatever the region saw while it grew.
 TEST(Segmentation, NarrowFacesOfAPlateKeepTheirKinds) {
