@@ -897,12 +897,10 @@ class Segmenter {
         for (std::size_t k = 0; k < ids.size(); ++k) d[k] = signed_distance(s, pts_[ids[k]]);
         return d;
       };
-      const auto divide = two_means(residuals(whole));
+      const std::vector<double> d = residuals(whole);
+      const double threshold = two_means(d).threshold;
       std::vector<char> in_b(ids.size());
-      {
-        const std::vector<double> d = residuals(whole);
-        for (std::size_t k = 0; k < ids.size(); ++k) in_b[k] = d[k] >= divide.threshold;
-      }
+      for (std::size_t k = 0; k < ids.size(); ++k) in_b[k] = d[k] >= threshold;
       std::optional<Surface> a = whole, b = whole;
       for (int round = 0; round < 3 && a && b; ++round) {
         std::vector<PointId> part[2];

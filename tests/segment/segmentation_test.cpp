@@ -60,7 +60,7 @@ TEST(Segmentation, CounterboreFacesKindsAndParameters) {
 // its labels carried to every point: the same faces, kinds and parameters as the whole scan's.
 TEST(Segmentation, LargeScansSegmentOnASubsampleWithTheWholeScansQuality) {
   SegmentOptions coarse;
-  coarse.coarse_points = 8000;  // a subsample of 8,572 (every 7th point)
+  coarse.coarse_points = 8000;  // a subsample of every 8th point
   const SegRun r = segment_model("counterbore", 60000, 0.001, coarse);
   SegmentOptions whole;
   whole.coarse_points = 0;
@@ -82,9 +82,9 @@ TEST(Segmentation, LargeScansSegmentOnASubsampleWithTheWholeScansQuality) {
   }
 }
 
-// An elbow's 3-mm wall under 1% noise (0.73 mm), which the scan's local fits read as 1.4 mm: the
-// walls grow into one face, which the valley between its residuals' two clusters splits into
-// the inner and the outer torus (before, one torus of tube radius 9.4 took both).
+// An elbow's 3-mm wall under 1% noise (0.73 mm), which the scan's local fits read as about twice
+// that: the walls grow into one face, which the valley between its residuals' two clusters
+// splits into the inner and the outer torus (without the split, one torus takes both).
 TEST(Segmentation, ThinWallsUnderHeavyNoiseComeApart) {
   const SegRun r = segment_model("elbow", 60000, 0.01);
   std::vector<double> tubes;
