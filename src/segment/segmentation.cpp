@@ -301,6 +301,11 @@ class Segmenter {
     return spread / double(ids.size()) < 0.5 * options_.color_edge;
   }
 
+  // The surface of face l; null for no face (l < 0) and for an unknown region.
+  const Surface* surface_of(int l) const {
+    return l >= 0 && faces_[l].surface ? &*faces_[l].surface : nullptr;
+  }
+
   std::vector<Vec3> subset(const std::vector<PointId>& ids, bool normals) const {
     std::vector<Vec3> out;
     const std::size_t n = ids.size(), m = std::min(n, kFitPoints);
@@ -603,12 +608,14 @@ class Segmenter {
   // Boundary points go to the neighbouring face that explains them best, ring after ring (a
   // region grown across a tangent edge gives its intruding points back); free points next to a
   // face that explains them join it.
+  // Unknown regions (surface-less faces, present when a coarse segmentation is carried to every
+  // point) neither give nor take points.
   void reassign_boundaries() {
     std::vector<char> queued(pts_.size(), 0);
     std::vector<PointId> work;
     for (std::size_t i = 0; i < pts_.size(); ++i)
       for (PointId q : graph_.of(i))
-        if (label_[q] != label_[i] && label_[i] >= 0) {
+        if (label_[q] != label_[i] && surface_of(label_[i])) {
           work.push_back(static_cast<PointId>(i));
           queued[i] = 1;
           break;
@@ -619,15 +626,16 @@ class Segmenter {
       for (PointId i : work) {
         queued[i] = 0;
         const int own = label_[i];
-        if (own < 0) continue;
-        double best = std::abs(signed_distance(*faces_[own].surface, pts_[i]));
+        const Surface* own_surface = surface_of(own);
+        if (!own_surface) continue;
+        double best = std::abs(signed_distance(*own_surface, pts_[i]));
         int to = own;
         for (PointId q : graph_.of(i)) {
           const int l = label_[q];
-          if (l < 0 || l == to || l == own || colour_edge(i, q)) continue;
-          const Surface& s = *faces_[l].surface;
-          const double d = std::abs(signed_distance(s, pts_[i]));
-          if (d < best && accepts(s, i)) {
+          const Surface* s = surface_of(l);
+          if (!s || l == to || l == own || colour_edge(i, q)) continue;
+          const double d = std::abs(signed_distance(*s, pts_[i]));
+          if (d < best && accepts(*s, i)) {
             best = d;
             to = l;
           }
@@ -636,7 +644,7 @@ class Segmenter {
         label_[i] = to;
         --budget;
         for (PointId q : graph_.of(i))
-          if (!queued[q] && label_[q] >= 0 && label_[q] != to) {
+          if (!queued[q] && surface_of(label_[q]) && label_[q] != to) {
             queued[q] = 1;
             next.push_back(q);
           }
@@ -658,8 +666,9 @@ class Segmenter {
         int to = -1;
         for (PointId q : graph_.of(i)) {
           const int l = label_[q];
-          if (l < 0 || l == to) continue;
-          const double d = std::abs(signed_distance(*faces_[l].surface, pts_[i]));
+          const Surface* s = surface_of(l);
+          if (!s || l == to) continue;
+          const double d = std::abs(signed_distance(*s, pts_[i]));
           if (d <= best) {
             best = d;
             to = l;

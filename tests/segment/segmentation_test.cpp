@@ -234,6 +234,40 @@ TEST(Segmentation, RandomWalkHasNoSurfacesAndEndsInItsTimeLimit) {
   EXPECT_GT(unknown, c.size() / 2);
 }
 
+// The coarse route with an unknown region touching a face: the region is carried to every point
+// and the face's boundary settles beside it (a Kinect scene's clutter on a table crashed here:
+// the boundary pass read the unknown region's absent surface).
+TEST(Segmentation, CoarseRouteKeepsUnknownRegionsBesideFaces) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  PointCloud c;
+  for (int i = 0; i < 120; ++i)
+    for (int j = 0; j < 120; ++j) c.positions.emplace_back(i, j, 0);  // a plane, spacing 1
+  const std::size_t plane = c.positions.size();
+  for (int k = 0; k < 8000; ++k)  // a cloud filling a box that stands on the plane
+    c.positions.emplace_back(50 + 20 * u(rng), 50 + 20 * u(rng), 0.5 + 20 * u(rng));
+  const KnnIndex index(c.positions);
+  const ScanStats stats = compute_scan_stats(c.positions, index);
+  const Neighborhoods graph = knn_graph(c.positions, index, {.k = 12, .symmetric = true});
+  SegmentOptions opt;
+  opt.coarse_points = 4000;  // 22,400 points: the coarse route
+  const Segmentation s = segment_by_fitting(c, graph, estimate_normals(c.positions, graph), stats, opt);
+  std::map<int, std::size_t> plane_faces;
+  std::size_t unknown = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const int l = s.labels[i];
+    if (l < 0) continue;
+    if (i < plane && s.faces[l].surface) ++plane_faces[l];
+    if (i >= plane && !s.faces[l].surface) ++unknown;
+  }
+  ASSERT_FALSE(plane_faces.empty());
+  const auto largest = std::max_element(plane_faces.begin(), plane_faces.end(),
+                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+  EXPECT_EQ(kind_of(*s.faces[largest->first].surface), SurfaceKind::kPlane);
+  EXPECT_GT(largest->second, plane * 9 / 10);  // the plane but the points under the box's edge
+  EXPECT_GT(unknown, (c.size() - plane) / 2);
+}
+
 TEST(Segmentation, Deterministic) {
   const SegRun a = segment_model("flange", 20000, 0.002);
   const SegRun b = segment_model("flange", 20000, 0.002);
