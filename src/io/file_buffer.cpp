@@ -3,12 +3,20 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iostream>
+#include <iterator>
 
 #include "c2c/core/error.h"
 
 namespace c2c::io::detail {
 
 std::string read_file(const std::filesystem::path& path) {
+  if (path == "-") {  // standard input, as pipelines from other tools give it
+    std::string data{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
+    if (std::cin.bad()) throw Error(ErrorCode::kIo, "-: reading standard input failed");
+    if (data.empty()) throw Error(ErrorCode::kFormat, "-: standard input is empty");
+    return data;
+  }
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
@@ -37,10 +45,10 @@ std::optional<std::string_view> LineCursor::next() {
   return line;
 }
 
-std::string_view next_token(std::string_view& rest, bool commas) {
-  auto is_sep = [commas](char c) {
+std::string_view next_token(std::string_view& rest, std::string_view separators) {
+  auto is_sep = [separators](char c) {
     return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v' ||
-           (commas && (c == ',' || c == ';'));
+           separators.find(c) != std::string_view::npos;
   };
   std::size_t i = 0;
   while (i < rest.size() && is_sep(rest[i])) ++i;

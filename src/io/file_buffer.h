@@ -10,7 +10,8 @@
 
 namespace c2c::io::detail {
 
-// Reads the whole file; throws c2c::Error naming the file when it is missing, unreadable or empty.
+// Reads the whole file ("-": standard input); throws c2c::Error naming the file when it is
+// missing, unreadable or empty.
 std::string read_file(const std::filesystem::path& path);
 
 // Walks a text buffer line by line, counting lines from 1 and stripping a trailing '\r'.
@@ -28,8 +29,9 @@ class LineCursor {
   std::int64_t line_ = 0;
 };
 
-// Splits off the next token separated by blanks (and by ',' and ';' when commas is true).
-std::string_view next_token(std::string_view& rest, bool commas = false);
+// Splits off the next token separated by blanks and by any of `separators`.
+std::string_view next_token(std::string_view& rest, std::string_view separators = {});
+inline constexpr std::string_view kCsvSeparators = ",;";
 
 inline std::optional<double> parse_double(std::string_view tok) {
   double v = 0;

@@ -39,6 +39,10 @@ struct Header {
   std::array<double, 7> viewpoint{0, 0, 0, 1, 0, 0, 0};
 };
 
+constexpr std::int64_t kMaxFieldCount = 1 << 16;
+constexpr std::uint64_t kMaxSide = std::uint64_t(1) << 31;
+constexpr std::uint64_t kLzfMaxRatio = 88;  // LZF expands at most about 88 times (a 3-byte back reference copies 264)
+
 std::optional<Scalar> pcd_scalar(char type, std::size_t size) {
   if (type == 'F' && size == 4) return Scalar::kF32;
   if (type == 'F' && size == 8) return Scalar::kF64;
@@ -86,7 +90,8 @@ Header parse_header(const std::filesystem::path& path, std::string_view data) {
     } else if (key == "COUNT") {
       for (auto t = detail::next_token(rest); !t.empty(); t = detail::next_token(rest)) {
         auto v = detail::parse_int(t);
-        if (!v || *v <= 0) fail("bad COUNT entry '" + std::string(t) + "'");
+        // A field of a point holds a handful of values (FPFH descriptors: 33, VFH: 308).
+        if (!v || *v <= 0 || *v > kMaxFieldCount) fail("bad COUNT entry '" + std::string(t) + "'");
         counts.push_back(static_cast<std::size_t>(*v));
       }
     } else if (key == "WIDTH") {
@@ -113,6 +118,9 @@ Header parse_header(const std::filesystem::path& path, std::string_view data) {
       if (counts.empty()) counts.assign(names.size(), 1);
       if (counts.size() != names.size()) fail("COUNT and FIELDS have different lengths");
       if (!have_width) fail("header has no WIDTH line");
+      if (h.width > kMaxSide || h.height > kMaxSide)
+        fail("WIDTH x HEIGHT (" + std::to_string(h.width) + " x " + std::to_string(h.height) +
+             ") is more points than cloud2cad supports (2^31 - 1)");
       if (!have_points) h.points = h.width * h.height;
       if (h.width * h.height != h.points)
         fail("WIDTH x HEIGHT (" + std::to_string(h.width) + " x " + std::to_string(h.height) +
@@ -170,7 +178,14 @@ PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
   if (fx < 0 || fy < 0 || fz < 0) throw_format_error(path, 0, "FIELDS has no x, y and z");
   const int fnx = find_field(h, {"normal_x"}), fny = find_field(h, {"normal_y"}),
             fnz = find_field(h, {"normal_z"});
-  const int frgb = find_field(h, {"rgb", "rgba"});
+  // A packed colour is 4 bytes; an "rgb" of another size stays an attribute, never over-read.
+  int frgb = find_field(h, {"rgb", "rgba"});
+  if (frgb >= 0 && h.fields[frgb].size != 4) {
+    detail::add_warning(report, path.string() + ": field " + h.fields[frgb].name + " has " +
+                                    std::to_string(h.fields[frgb].size) +
+                                    " bytes, not a packed 4-byte colour: kept as an attribute");
+    frgb = -1;
+  }
   const int fint = find_field(h, {"intensity"});
   const bool normals = fnx >= 0 && fny >= 0 && fnz >= 0;
 
@@ -218,13 +233,17 @@ PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
     if (body.size() < 8) throw_format_error(path, 0, "binary_compressed body is truncated");
     const auto csize = detail::load<std::uint32_t>(body.data(), std::endian::native == std::endian::big);
     const auto usize = detail::load<std::uint32_t>(body.data() + 4, std::endian::native == std::endian::big);
-    if (usize != n * h.point_step)
+    if (std::uint64_t(usize) != std::uint64_t(n) * h.point_step)
       throw_format_error(path, 0, "binary_compressed: uncompressed size " + std::to_string(usize) +
                                       " does not match " + std::to_string(n) + " points of " +
                                       std::to_string(h.point_step) + " bytes");
     if (csize > body.size() - 8)
       throw_format_error(path, 0, "binary_compressed: compressed size " + std::to_string(csize) +
                                       " exceeds the file (truncated file?)");
+    if (usize > kLzfMaxRatio * std::uint64_t(csize) + 64)
+      throw_format_error(path, 0, "binary_compressed: " + std::to_string(csize) + " compressed bytes cannot hold " +
+                                      std::to_string(usize) + " (LZF expands at most " +
+                                      std::to_string(kLzfMaxRatio) + " times)");
     decompressed.resize(usize);
     if (usize > 0) {
       const unsigned got = lzf_decompress(body.data() + 8, csize, decompressed.data(), usize);

@@ -1,5 +1,7 @@
 // PLY 1.0 reader (Turk's format as written by Stanford tools, MeshLab, CloudCompare, Open3D).
 #include <array>
+#include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -131,6 +133,9 @@ class Body {
       if (tok.empty()) fail("fewer values than the header declares");
       auto v = detail::parse_double(tok);
       if (!v) fail("non-numeric value '" + std::string(tok) + "'");
+      // An integer property (a list length, a vertex index) holds an integer, never nan or 1.5.
+      if (!detail::scalar_is_float(t) && !(std::isfinite(*v) && *v == std::floor(*v)))
+        fail("value '" + std::string(tok) + "' of an integer property is not an integer");
       return *v;
     }
     const std::size_t n = detail::scalar_size(t);
@@ -147,6 +152,18 @@ class Body {
     // Even one byte per entry must fit in what is left.
     if (!ascii_ && n * detail::scalar_size(p.type) > data_.size() - pos_) truncated();
     return n;
+  }
+
+  // A vertex index (of a face or a range-grid cell): an integer below the vertex count.
+  PointId vertex_index(Scalar t, std::uint64_t vertex_count) {
+    const double v = value(t);
+    if (!(v >= 0 && v < static_cast<double>(vertex_count)) || v != std::floor(v)) {
+      char shown[32];
+      std::snprintf(shown, sizeof shown, "%.17g", v);
+      fail("vertex index " + std::string(shown) + " out of range (the file has " + std::to_string(vertex_count) +
+           " vertices)");
+    }
+    return static_cast<PointId>(v);
   }
 
   void skip(const Property& p) {
@@ -299,11 +316,7 @@ void read_faces(Body& body, const Element& e, PointCloud& cloud, std::uint64_t v
       if (n < 3) body.fail("face with " + std::to_string(n) + " vertices (a face needs 3 or more)");
       poly.clear();
       for (std::uint64_t j = 0; j < n; ++j) {
-        const double v = body.value(e.props[k].type);
-        if (v < 0 || v >= static_cast<double>(vertex_count))
-          body.fail("vertex index " + std::to_string(static_cast<long long>(v)) +
-                    " out of range (the file has " + std::to_string(vertex_count) + " vertices)");
-        poly.push_back(static_cast<PointId>(v));
+        poly.push_back(body.vertex_index(e.props[k].type, vertex_count));
       }
       detail::add_polygon(cloud, poly, report);
     }
@@ -328,10 +341,7 @@ void read_range_grid(Body& body, const Element& e, const Header& h, PointCloud& 
       const std::uint64_t n = body.list_count(p);
       if (n == 0) ++report.missing_returns;
       for (std::uint64_t j = 0; j < n; ++j) {
-        const double v = body.value(p.type);
-        if (v < 0 || v >= static_cast<double>(vertex_count))
-          body.fail("vertex index out of range");
-        pixel[static_cast<std::size_t>(v)] = static_cast<std::int32_t>(i);
+        pixel[static_cast<std::size_t>(body.vertex_index(p.type, vertex_count))] = static_cast<std::int32_t>(i);
       }
     }
   }

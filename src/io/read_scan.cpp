@@ -52,7 +52,7 @@ bool starts_numeric(std::string_view head) {
   detail::LineCursor lines(head);
   while (auto line = lines.next()) {
     std::string_view rest = *line;
-    const std::string_view tok = detail::next_token(rest, true);
+    const std::string_view tok = detail::next_token(rest, detail::kCsvSeparators);
     if (tok.empty() || tok.front() == '#' || tok.starts_with("//") || tok.front() == '%') continue;
     if (detail::parse_double(tok)) return true;
     // A header line naming the columns: the next content line decides.

@@ -71,12 +71,15 @@ PointCloud parse_stl(const std::filesystem::path& path, std::string_view data,
       detail::add_polygon(cloud, tri, report);
     }
   } else {
-    if (!data.starts_with("solid")) {
-      if (data.size() >= 84)
-        throw_format_error(path, 0, "binary STL size does not match its facet count "
-                                    "(truncated file, or a count larger than the body)");
-      throw_format_error(path, 0, "not an STL file (too short for binary, no 'solid' line)");
+    // Binary STL headers often start with "solid" too; an ascii STL has "facet" lines.
+    const bool ascii = data.starts_with("solid") && data.find("facet") != std::string_view::npos;
+    if (!ascii && data.size() >= 84) {
+      const auto n = detail::load<std::uint32_t>(data.data() + 80, std::endian::native == std::endian::big);
+      throw_format_error(path, 0, "binary STL of " + std::to_string(data.size()) + " bytes, but its " +
+                                      std::to_string(n) + " facets need " + std::to_string(84 + std::uint64_t(n) * 50) +
+                                      " (truncated file, or a count larger than the body)");
     }
+    if (!ascii) throw_format_error(path, 0, "not an STL file (too short for binary, no 'solid' line with facets)");
     detail::LineCursor lines(data);
     int corner = 0;
     std::uint64_t facets = 0;

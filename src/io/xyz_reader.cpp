@@ -1,4 +1,5 @@
 // Delimited text point clouds: XYZ, PTS, CSV, TXT, ASC.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -12,10 +13,20 @@ namespace c2c::io {
 
 namespace {
 
+constexpr std::size_t kMaxColumns = 256;  // a point of a scan has a few dozen values at most
+
 bool is_comment(std::string_view line) {
   std::string_view rest = line;
-  const std::string_view t = detail::next_token(rest, true);
+  const std::string_view t = detail::next_token(rest, detail::kCsvSeparators);
   return t.empty() || t.front() == '#' || t.starts_with("//") || t.front() == '%';
+}
+
+// A value with a decimal comma ("1,5", as a spreadsheet in a German or French locale writes with
+// ';' between the columns) read as 1.5.
+std::optional<double> parse_decimal_comma(std::string_view tok) {
+  std::string s(tok);
+  std::replace(s.begin(), s.end(), ',', '.');
+  return detail::parse_double(s);
 }
 
 bool looks_like_name(std::string_view tok) {
@@ -98,6 +109,17 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
                      const ReadOptions& options, ReadReport& report) {
   report.format = "xyz";
   const bool pts = detail::lower(path.extension().string()) == ".pts";
+  if (data.starts_with("\xEF\xBB\xBF")) data.remove_prefix(3);  // the UTF-8 byte order mark Excel writes
+  // Columns split by ';' mean the commas are decimal commas (a spreadsheet's CSV in a locale that
+  // writes 1,5); otherwise ',' and ';' both split columns.
+  // The first three lines that are not comments decide (the first may name the columns).
+  bool decimal_commas = false;
+  int looked = 0;
+  for (detail::LineCursor probe(data); auto line = probe.next();) {
+    if (is_comment(*line)) continue;
+    decimal_commas |= line->find(';') != std::string_view::npos && line->find(',') != std::string_view::npos;
+    if (++looked == 3) break;
+  }
   detail::LineCursor lines(data);
   std::vector<std::string> names;
   std::optional<std::uint64_t> count_line;
@@ -109,6 +131,7 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
   const bool allow_missing = options.grid.has_value();
   bool seen_content = false;
 
+  const std::string_view separators = decimal_commas ? ";" : detail::kCsvSeparators;
   while (auto line = lines.next()) {
     if (is_comment(*line)) continue;
     std::string_view rest = *line;
@@ -116,10 +139,12 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
     std::string bad;
     std::size_t tokens = 0;
     std::vector<std::string_view> toks;
-    for (auto t = detail::next_token(rest, true); !t.empty(); t = detail::next_token(rest, true)) {
-      ++tokens;
+    for (auto t = detail::next_token(rest, separators); !t.empty(); t = detail::next_token(rest, separators)) {
+      if (++tokens > kMaxColumns)
+        throw_format_error(path, lines.line(), "more than " + std::to_string(kMaxColumns) +
+                                                   " values on one line (not a point per line)");
       toks.push_back(t);
-      auto v = detail::parse_double(t);
+      auto v = decimal_commas ? parse_decimal_comma(t) : detail::parse_double(t);
       if (!v) {
         if (bad.empty()) bad = "column " + std::to_string(tokens) + ": non-numeric value '" +
                                std::string(t) + "'";
@@ -138,9 +163,12 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
         continue;
       }
     }
-    if (first && names.empty() && bad.empty() && row.size() == 1 && row[0] >= 0 &&
-        row[0] == std::floor(row[0])) {
-      count_line = static_cast<std::uint64_t>(row[0]);  // PTS point count
+    if (first && names.empty() && bad.empty() && row.size() == 1) {
+      // A PTS point count: a whole number a file could hold.
+      if (!(row[0] >= 0 && row[0] <= 1e15 && row[0] == std::floor(row[0])))
+        throw_format_error(path, lines.line(), "the count line '" + std::string(toks[0]) +
+                                                   "' is not a point count (a whole number of points)");
+      count_line = static_cast<std::uint64_t>(row[0]);
       continue;
     }
     auto reject = [&](const std::string& problem) {

@@ -78,6 +78,36 @@ std::vector<Case> cases() {
        "property float z\nend_header\n",
        ErrorCode::kInput, {"no points"}},
       {"OnlyComments", "c.xyz", "# nothing\n# here\n", ErrorCode::kFormat, {"no points"}},
+      {"PlyFaceIndexNan", "fn.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+       "0 0 0\n1 0 0\n0 1 0\n3 0 1 nan\n",
+       ErrorCode::kFormat, {"line 13", "element face 0", "'nan'", "not an integer"}},
+      {"PlyRangeGridIndexNan", "gn.ply",
+       "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 1\nelement vertex 2\n"
+       "property float x\nproperty float y\nproperty float z\nelement range_grid 2\n"
+       "property list uchar int vertex_indices\nend_header\n0 0 1\n1 0 1\n1 0\n1 nan\n",
+       ErrorCode::kFormat, {"line 15", "element range_grid 1", "not an integer"}},
+      {"PcdCountOverflowsTheFieldSize", "count.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 4611686018427387904\nWIDTH 2\n"
+       "HEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6\n",
+       ErrorCode::kFormat, {"line 5", "bad COUNT entry"}},
+      {"PcdCompressedSizeNoLzfCouldHold", "lzf.pcd",
+       "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 357913941\n"
+       "HEIGHT 1\nPOINTS 357913941\nDATA binary_compressed\n" + test::bytes_of(std::uint32_t{4}) +
+           test::bytes_of(std::uint32_t{357913941u * 12u}) + "abcd",
+       ErrorCode::kFormat, {"4 compressed bytes cannot hold 4294967292"}},
+      {"PtsCountLineHuge", "huge.pts", "1e300\n1 2 3\n", ErrorCode::kFormat,
+       {"line 1", "'1e300' is not a point count"}},
+      {"PtsCountLineInfinite", "inf.pts", "inf\n1 2 3\n", ErrorCode::kFormat, {"line 1", "'inf' is not a point count"}},
+      {"OneLineOfManyNumbers", "long.xyz", [] {
+         std::string s;
+         for (int i = 0; i < 2000000; ++i) s += "1 ";
+         return s + "\n";
+       }(), ErrorCode::kFormat, {"line 1", "more than 256 values on one line"}},
+      {"BinaryStlSaysSolidAndIsTruncated", "t.stl",
+       "solid binary header" + std::string(61, ' ') + test::bytes_of(std::uint32_t{2}) + std::string(60, '\0'),
+       ErrorCode::kFormat, {"binary STL of 144 bytes", "2 facets need 184", "truncated"}},
       {"BadPcdEncoding", "e.pcd",
        "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
        "POINTS 1\nDATA zipped\n",

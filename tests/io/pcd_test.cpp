@@ -87,6 +87,19 @@ TEST(PcdReader, BinaryCompressedLzf) {
   EXPECT_THROW(io::read_scan(write_file(dir / "bad.pcd", bad)), Error);
 }
 
+TEST(PcdReader, AnRgbFieldOfOtherThanFourBytesIsAnAttributeNotAColour) {
+  TempDir dir;
+  std::string body;
+  for (float v : {1.f, 2.f, 3.f}) body += test::bytes_of(v);
+  body += test::bytes_of(std::uint16_t{7});  // the last point's rgb: two bytes, at the end of the file
+  const PointCloud c = io::read_scan(write_file(
+      dir / "rgb2.pcd", "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\n"
+                        "HEIGHT 1\nPOINTS 1\nDATA binary\n" + body));
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_FALSE(c.has_colors());
+  EXPECT_EQ(c.attributes.at("rgb"), std::vector<double>{7});
+}
+
 TEST(PcdReader, WidthTimesHeightMustMatchPoints) {
   TempDir dir;
   std::string h = header("ascii");

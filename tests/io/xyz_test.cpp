@@ -19,6 +19,22 @@ TEST(XyzReader, ThreeColumnsWithCommentsAndBlankLines) {
   EXPECT_FALSE(c.has_normals());
 }
 
+TEST(XyzReader, CsvSavedByExcelWithAByteOrderMark) {
+  TempDir dir;
+  const PointCloud c = io::read_scan(write_file(dir / "excel.csv", "\xEF\xBB\xBFx,y,z\r\n1,2,3\r\n4,5,6\r\n"));
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.positions[1], Eigen::Vector3d(4, 5, 6));
+}
+
+TEST(XyzReader, SemicolonColumnsWithDecimalCommas) {
+  TempDir dir;
+  const PointCloud c = io::read_scan(write_file(dir / "de.csv", "1,5;2,5;0,5\n-3;4,25;1e-1\n"));
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.positions[0], Eigen::Vector3d(1.5, 2.5, 0.5));
+  EXPECT_EQ(c.positions[1], Eigen::Vector3d(-3, 4.25, 0.1));
+  EXPECT_FALSE(c.has_colors());
+}
+
 TEST(XyzReader, SixColumnsAreNormalsWhenUnitLength) {
   TempDir dir;
   const PointCloud c = io::read_scan(write_file(dir / "n.xyz", "0 0 0 0 0 1\n1 0 0 0.6 0.8 0\n"));
