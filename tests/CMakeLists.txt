@@ -14,7 +14,11 @@ function(c2c_test name)
     C2C_CLI="$<TARGET_FILE:cloud2cad>"
     C2C_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   c2c_warnings(${name})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  # Every test has a time limit: a hang fails, it never stalls the suite.
+  set(timeout_unit 300)
+  set(timeout_integration 900)
+  set(timeout_long 3600)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${timeout_${T_LABEL}} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 c2c_test(core_test
@@ -34,7 +38,7 @@ c2c_test(brep_test
   LIBS c2c::brep c2c::export c2c::neigh c2c::synth)
 target_include_directories(brep_test PRIVATE ${PROJECT_SOURCE_DIR}/src/brep)  # the guard of OCCT's calls
 c2c_test(cli_test
-  SOURCES cli/cli_test.cpp cli/report_cli_test.cpp cli/retrieve_cli_test.cpp
+  SOURCES cli/cli_test.cpp cli/report_cli_test.cpp cli/retrieve_cli_test.cpp cli/real_scans_cli_test.cpp
   LIBS c2c::brep c2c::io c2c::synth nlohmann_json::nlohmann_json
   LABEL integration)
 add_dependencies(cli_test cloud2cad)

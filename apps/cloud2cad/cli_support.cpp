@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -15,7 +16,7 @@
 namespace c2c::cli {
 
 void ScanInput::add_to(CLI::App& cmd) {
-  cmd.add_option("scan", path, "Scan file: PLY, PCD, XYZ/PTS/CSV/TXT, OFF, OBJ or STL")->required();
+  cmd.add_option("scan", path, "Scan file: PLY, PCD, XYZ/PTS/CSV/TXT, OFF, OBJ or STL (- for standard input)")->required();
   cmd.add_flag("--skip-bad-lines", skip_bad_lines,
                "In text scans, skip lines that do not parse (each is reported) instead of failing");
   cmd.add_option("--grid", grid,
@@ -79,6 +80,8 @@ void verbose(const Globals& g, const std::string& message) {
   if (g.verbose && !g.quiet) std::cerr << message << '\n';
 }
 
+namespace {
+
 void check_output(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,
                   bool force) {
   std::error_code ec;
@@ -90,6 +93,22 @@ void check_output(const std::filesystem::path& out, const std::vector<std::files
   const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(dir, ec))
     throw Error(ErrorCode::kIo, out.string() + ": folder " + dir.string() + " does not exist");
+}
+
+}  // namespace
+
+void check_outputs(const std::vector<std::filesystem::path>& outs, const std::vector<std::filesystem::path>& inputs,
+                   bool force) {
+  std::vector<std::filesystem::path> seen;
+  for (const auto& out : outs) {
+    if (out.empty()) continue;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(out));
+    if (std::find(seen.begin(), seen.end(), canonical) != seen.end())
+      throw Error(ErrorCode::kUsage, out.string() + ": named for two outputs");
+    seen.push_back(canonical);
+  }
+  for (const auto& out : outs)
+    if (!out.empty()) check_output(out, inputs, force);
 }
 
 std::optional<Eigen::Vector3d> scanner_position(const PointCloud& cloud) {

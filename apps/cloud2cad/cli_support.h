@@ -37,10 +37,11 @@ ProgressFn progress_bar(const Globals& g);
 void info(const Globals& g, const std::string& message);     // shown unless --quiet
 void verbose(const Globals& g, const std::string& message);  // shown with --verbose
 
-// Throws c2c::Error(kExists) when `out` exists and force is false, or when it is one of the
-// inputs (whatever force says).
-void check_output(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,
-                  bool force);
+// Throws c2c::Error(kExists) when one of `outs` (empty paths are not asked for) exists and force
+// is false, or is one of the inputs (whatever force says); kUsage when two of them name one file;
+// kIo when a folder is missing.
+void check_outputs(const std::vector<std::filesystem::path>& outs, const std::vector<std::filesystem::path>& inputs,
+                   bool force);
 
 // Where the scanner stood: the file's sensor origin, else the origin for a range grid (the
 // convention the readers follow), else unknown.

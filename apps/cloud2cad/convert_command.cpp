@@ -154,8 +154,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
 
 void run_convert(const Globals& g, const ConvertArgs& a) {
   cad_format_from_extension(a.output);  // reject a bad extension before any work
-  for (const auto& out : {a.output, a.labels, a.report, a.segments_ply, a.html})
-    if (!out.empty()) check_output(out, {a.input.path}, a.force);
+  check_outputs({a.output, a.labels, a.report, a.segments_ply, a.html}, {a.input.path}, a.force);
   Stopwatch clock;
   PointCloud cloud = a.input.read(g);
   const double read_s = clock.lap();

@@ -20,7 +20,7 @@ void run_index(const Globals& g, const IndexArgs& a) {
     index = retrieve::load_index(a.output);  // refuses a file that is not an index: it is not ours to replace
     verbose(g, a.output.string() + ": " + std::to_string(index.models.size()) + " models indexed before");
   } else {
-    check_output(a.output, {a.dir}, false);
+    check_outputs({a.output}, {a.dir}, false);
   }
   Stopwatch clock;
   const retrieve::IndexUpdate u = retrieve::update_index(index, a.dir, progress_bar(g));

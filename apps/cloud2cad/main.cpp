@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message (or the help); its own exit codes (105-109) become the usage code.
+    return app.exit(e) == 0 ? 0 : exit_code(c2c::ErrorCode::kUsage);
   } catch (const c2c::Error& e) {
     std::cerr << "cloud2cad: error: " << e.what() << '\n';
     return exit_code(e.code());

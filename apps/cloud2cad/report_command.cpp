@@ -36,7 +36,7 @@ void run_report(const Globals& g, const ReportArgs& args) {
     throw Error(ErrorCode::kUsage, a.report.string() + ": records no scan file; name it with --scan");
   if (a.labels.empty())
     throw Error(ErrorCode::kUsage, a.report.string() + ": records no labels file; name it with --labels");
-  check_output(a.html, {a.report, a.scan.path, a.labels, a.model}, a.force);
+  check_outputs({a.html}, {a.report, a.scan.path, a.labels, a.model}, a.force);
 
   const PointCloud cloud = a.scan.read(g);
   const std::vector<int> labels = read_int_column(a.labels, 0);

@@ -73,7 +73,7 @@ void run_synth(const Globals& g, const SynthArgs& a) {
   const auto gt_txt = beside(a.output, ".gt.txt"), gt_json = beside(a.output, ".gt.json");
   std::vector<std::filesystem::path> inputs;
   if (std::filesystem::exists(a.model)) inputs.push_back(a.model);
-  for (const auto& out : {a.output, gt_txt, gt_json}) check_output(out, inputs, a.force);
+  check_outputs({a.output, gt_txt, gt_json}, inputs, a.force);
   if (a.points == 0) throw Error(ErrorCode::kUsage, "--points must be positive");
   if (a.noise < 0 || a.outliers < 0 || a.outliers >= 1)
     throw Error(ErrorCode::kUsage, "--noise must be >= 0 and --outliers in [0, 1)");
@@ -157,7 +157,9 @@ void add_synth_command(CLI::App& app, const Globals& g) {
       return;
     }
     std::filesystem::create_directories(*dir);
-    for (const auto& m : synth::model_library()) check_output(*dir / (m.name + ".step"), {}, *force);
+    std::vector<std::filesystem::path> outs;
+    for (const auto& m : synth::model_library()) outs.push_back(*dir / (m.name + ".step"));
+    check_outputs(outs, {}, *force);
     const auto written = synth::write_model_library(*dir);
     info(g, "wrote " + std::to_string(written.size()) + " models into " + dir->string());
   });

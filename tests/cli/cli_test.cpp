@@ -84,11 +84,41 @@ TEST(Cli, ErrorsHaveExitCodesAndLeaveNoOutput) {
 
   r = run("convert " + cloud.string() + " -o " + (dir / "o.dwg").string() + " --faceted", dir);
   EXPECT_EQ(r.code, 2) << r.err;
-  r = run("info", dir);
-  EXPECT_NE(r.code, 0);
+  // Every usage error is 2, as the README promises (CLI11's own codes are 105-109).
+  for (const std::string& args : {std::string("info"), "info --no-such-flag " + cloud.string(),
+                                  "--threads -1 info " + cloud.string(), std::string("no-such-command")}) {
+    r = run(args, dir);
+    EXPECT_EQ(r.code, 2) << args << ": " << r.err;
+  }
+  r = run("--help", dir);
+  EXPECT_EQ(r.code, 0) << r.err;
   // Nothing but the inputs is left in the folder.
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     EXPECT_TRUE(e.path().extension() == ".xyz") << e.path();
+}
+
+TEST(Cli, TwoOutputsNamingOneFileAreRefusedBeforeAnyWork) {
+  test::TempDir dir;
+  const auto in = test::write_file(dir / "cube.off", cube_off());
+  const auto step = dir / "a.step";
+  const CliRun r = run("convert " + in.string() + " -o " + step.string() + " --report " + step.string(), dir);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("named for two outputs"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(step));
+}
+
+TEST(Cli, ReadsAScanFromStandardInput) {
+  test::TempDir dir;
+  std::string xyz;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 4; ++j) xyz += std::to_string(i) + " " + std::to_string(j) + " 0\n";
+  const auto f = test::write_file(dir / "p.xyz", xyz);
+  const CliRun r = run("info --json - < " + f.string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["points"], 20);
+  const CliRun empty = run("info - < /dev/null", dir);
+  EXPECT_EQ(empty.code, 4) << empty.err;
+  EXPECT_NE(empty.err.find("standard input is empty"), std::string::npos) << empty.err;
 }
 
 TEST(Cli, NeverOverwritesWithoutForceNorAnInput) {

@@ -1,0 +1,68 @@
+// Every scan in ../shared/data (real sensors, and the CAD meshes and samples from elsewhere) and the
+// bundled example converts end to end as a user would run it: exit 0, a STEP file that reads back,
+// and a report whose solid is what the STEP holds.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "c2c/brep/shape.h"
+#include "cli/cli_run.h"
+#include "test_util.h"
+
+namespace c2c {
+namespace {
+
+std::vector<std::filesystem::path> scans() {
+  std::vector<std::filesystem::path> out{std::filesystem::path(C2C_SOURCE_DIR) / "examples/boxes_kinect.ply"};
+  const std::filesystem::path shared = test::shared_data();
+  if (!std::filesystem::exists(shared)) return out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(shared)) {
+    const std::string ext = e.path().extension().string();
+    if (e.is_regular_file() && (ext == ".pcd" || ext == ".ply" || ext == ".xyz" || ext == ".xyzc" || ext == ".stl"))
+      out.push_back(e.path());
+  }
+  std::sort(out.begin() + 1, out.end());
+  return out;
+}
+
+std::string test_name(const std::filesystem::path& p) {
+  std::string s = p.parent_path().filename().string() + "_" + p.stem().string() + "_" + p.extension().string().substr(1);
+  for (char& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return s;
+}
+
+class RealScanConverts : public ::testing::TestWithParam<std::filesystem::path> {};
+
+TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
+  const std::filesystem::path scan = GetParam();
+  test::TempDir dir;
+  const auto step = dir / "out.step", report = dir / "out.json", labels = dir / "out.labels";
+  // --skip-bad-lines: the gym ball's last line is cut off upstream (reported, then skipped).
+  const CliRun r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() +
+                           " --labels " + labels.string() + " --skip-bad-lines --quiet",
+                       dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rep = nlohmann::json::parse(std::ifstream(report));
+  EXPECT_FALSE(rep["faces"].empty());
+  const ShapeSummary s = read_cad(step).summary();
+  EXPECT_GT(s.faces, 0);
+  if (rep["solid"]["closed"].get<bool>() && rep["solid"]["valid"].get<bool>()) {
+    EXPECT_EQ(s.solids, 1) << "the report says one closed valid solid";
+    EXPECT_TRUE(s.valid);
+    EXPECT_NEAR(s.volume, rep["solid"]["volume"].get<double>(), 1e-6 * std::abs(s.volume) + 1e-12);
+  }
+  // One label per point read (missing returns have none).
+  const CliRun info = run("info --json --skip-bad-lines --quiet " + scan.string(), dir);
+  ASSERT_EQ(info.code, 0) << info.err;
+  std::ifstream in(labels);
+  std::size_t lines = 0;
+  for (std::string line; std::getline(in, line);) lines += !line.empty();
+  EXPECT_EQ(lines, nlohmann::json::parse(info.out)["points"].get<std::size_t>());
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedData, RealScanConverts, ::testing::ValuesIn(scans()),
+                         [](const auto& info) { return test_name(info.param); });
+
+}  // namespace
+}  // namespace c2c
