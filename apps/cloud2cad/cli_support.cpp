@@ -102,7 +102,9 @@ void check_outputs(const std::vector<std::filesystem::path>& outs, const std::ve
   std::vector<std::filesystem::path> seen;
   for (const auto& out : outs) {
     if (out.empty()) continue;
-    const std::filesystem::path canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(out));
+    std::error_code ec;
+    std::filesystem::path canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(out), ec);
+    if (ec) canonical = std::filesystem::absolute(out).lexically_normal();  // a folder we may not read
     if (std::find(seen.begin(), seen.end(), canonical) != seen.end())
       throw Error(ErrorCode::kUsage, out.string() + ": named for two outputs");
     seen.push_back(canonical);

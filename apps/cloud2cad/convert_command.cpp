@@ -122,7 +122,10 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
     io::write_ply(a.segments_ply, s);
   }
   report::ConversionReport rep = conversion_report(r);
-  auto absolute = [](const std::filesystem::path& p) { return p.empty() ? std::string() : std::filesystem::absolute(p).string(); };
+  // Absolute paths, so that the report finds its files from anywhere ("-", standard input, stays).
+  auto absolute = [](const std::filesystem::path& p) {
+    return p.empty() || p == "-" ? p.string() : std::filesystem::absolute(p).string();
+  };
   rep.files = {absolute(a.input.path), absolute(a.output), absolute(a.labels), a.unit};
   if (!a.report.empty() || !a.html.empty()) {
     const ShapeMesh mesh = tessellate(r.model);

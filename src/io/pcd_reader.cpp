@@ -40,7 +40,8 @@ struct Header {
 };
 
 constexpr std::int64_t kMaxFieldCount = 1 << 16;
-constexpr std::uint64_t kMaxSide = std::uint64_t(1) << 31;
+constexpr std::uint64_t kMaxSide = (std::uint64_t(1) << 31) - 1;
+constexpr std::size_t kMaxPointBytes = std::size_t(1) << 24;  // what one point's fields may take
 constexpr std::uint64_t kLzfMaxRatio = 88;  // LZF expands at most about 88 times (a 3-byte back reference copies 264)
 
 std::optional<Scalar> pcd_scalar(char type, std::size_t size) {
@@ -133,6 +134,7 @@ Header parse_header(const std::filesystem::path& path, std::string_view data) {
         f.scalar = *s;
         f.offset = h.point_step;
         h.point_step += f.size * f.count;
+        if (h.point_step > kMaxPointBytes) fail("the fields of one point take over 16 MiB");
         h.values_per_point += f.count;
         h.fields.push_back(std::move(f));
       }

@@ -147,7 +147,11 @@ class Body {
 
   std::uint64_t list_count(const Property& p) {
     const double c = value(p.count_type);
-    if (c < 0 || c != std::floor(c)) fail("negative list length");
+    if (c < 0) fail("negative list length");
+    // Every entry takes a byte at least: a longer list cannot be in what is left (ascii: of this
+    // line and the rest).
+    if (c > double(remaining() + (ascii_ ? rest_.size() : 0)))
+      fail("list length " + std::to_string(std::uint64_t(std::min(c, 1e19))) + " longer than the file");
     const auto n = static_cast<std::uint64_t>(c);
     // Even one byte per entry must fit in what is left.
     if (!ascii_ && n * detail::scalar_size(p.type) > data_.size() - pos_) truncated();

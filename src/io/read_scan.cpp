@@ -65,6 +65,7 @@ bool starts_numeric(std::string_view head) {
 }  // namespace
 
 ScanFormat detect_format(const std::filesystem::path& path, std::string_view head) {
+  if (head.starts_with("\xEF\xBB\xBF")) head.remove_prefix(3);  // a UTF-8 byte order mark
   // Unambiguous magic first.
   if (head.starts_with("ply\n") || head.starts_with("ply\r\n")) return ScanFormat::kPly;
   if (head.starts_with("# .PCD") || head.starts_with("VERSION") || head.starts_with("FIELDS"))

@@ -72,7 +72,8 @@ PointCloud parse_stl(const std::filesystem::path& path, std::string_view data,
     }
   } else {
     // Binary STL headers often start with "solid" too; an ascii STL has "facet" lines.
-    const bool ascii = data.starts_with("solid") && data.find("facet") != std::string_view::npos;
+    const bool ascii = data.starts_with("solid") && (data.find("facet") != std::string_view::npos ||
+                                                     data.find("endsolid") != std::string_view::npos);
     if (!ascii && data.size() >= 84) {
       const auto n = detail::load<std::uint32_t>(data.data() + 80, std::endian::native == std::endian::big);
       throw_format_error(path, 0, "binary STL of " + std::to_string(data.size()) + " bytes, but its " +

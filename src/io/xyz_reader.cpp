@@ -112,12 +112,23 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
   if (data.starts_with("\xEF\xBB\xBF")) data.remove_prefix(3);  // the UTF-8 byte order mark Excel writes
   // Columns split by ';' mean the commas are decimal commas (a spreadsheet's CSV in a locale that
   // writes 1,5); otherwise ',' and ';' both split columns.
-  // The first three lines that are not comments decide (the first may name the columns).
+  // The first three lines that are not comments decide (the first may name the columns): a line
+  // of at least three ';' columns, each a number once its comma is a point, one with a comma.
+  auto decimal_comma_line = [](std::string_view line) {
+    std::size_t columns = 0;
+    bool comma = false;
+    for (auto t = detail::next_token(line, ";"); !t.empty(); t = detail::next_token(line, ";")) {
+      if (!parse_decimal_comma(t)) return false;
+      comma |= t.find(',') != std::string_view::npos;
+      ++columns;
+    }
+    return comma && columns >= 3;
+  };
   bool decimal_commas = false;
   int looked = 0;
   for (detail::LineCursor probe(data); auto line = probe.next();) {
     if (is_comment(*line)) continue;
-    decimal_commas |= line->find(';') != std::string_view::npos && line->find(',') != std::string_view::npos;
+    decimal_commas |= decimal_comma_line(*line);
     if (++looked == 3) break;
   }
   detail::LineCursor lines(data);
@@ -163,20 +174,20 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
         continue;
       }
     }
-    if (first && names.empty() && bad.empty() && row.size() == 1) {
-      // A PTS point count: a whole number a file could hold.
-      if (!(row[0] >= 0 && row[0] <= 1e15 && row[0] == std::floor(row[0])))
-        throw_format_error(path, lines.line(), "the count line '" + std::string(toks[0]) +
-                                                   "' is not a point count (a whole number of points)");
-      count_line = static_cast<std::uint64_t>(row[0]);
-      continue;
-    }
     auto reject = [&](const std::string& problem) {
       if (!options.skip_bad_lines) throw_format_error(path, lines.line(), problem);
       ++report.skipped_lines;
       detail::add_warning(report, path.string() + ": line " + std::to_string(lines.line()) +
                                       ": skipped: " + problem);
     };
+    if (first && names.empty() && bad.empty() && row.size() == 1) {
+      // A PTS point count: a whole number a file could hold.
+      if (row[0] >= 0 && row[0] <= 1e15 && row[0] == std::floor(row[0]))
+        count_line = static_cast<std::uint64_t>(row[0]);
+      else
+        reject("the count line '" + std::string(toks[0]) + "' is not a point count (a whole number of points)");
+      continue;
+    }
     if (!bad.empty()) {
       reject(bad);
       continue;

@@ -101,7 +101,8 @@ TEST(Cli, TwoOutputsNamingOneFileAreRefusedBeforeAnyWork) {
   test::TempDir dir;
   const auto in = test::write_file(dir / "cube.off", cube_off());
   const auto step = dir / "a.step";
-  const CliRun r = run("convert " + in.string() + " -o " + step.string() + " --report " + step.string(), dir);
+  const auto same = dir.path() / "." / "a.step";  // the same file, spelt another way
+  const CliRun r = run("convert " + in.string() + " -o " + step.string() + " --report " + same.string(), dir);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("named for two outputs"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(step));

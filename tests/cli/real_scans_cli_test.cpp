@@ -16,7 +16,8 @@ std::vector<std::filesystem::path> scans() {
   std::vector<std::filesystem::path> out{std::filesystem::path(C2C_SOURCE_DIR) / "examples/boxes_kinect.ply"};
   const std::filesystem::path shared = test::shared_data();
   if (!std::filesystem::exists(shared)) return out;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(shared)) {
+  for (const auto& e : std::filesystem::recursive_directory_iterator(
+           shared, std::filesystem::directory_options::skip_permission_denied)) {
     const std::string ext = e.path().extension().string();
     if (e.is_regular_file() && (ext == ".pcd" || ext == ".ply" || ext == ".xyz" || ext == ".xyzc" || ext == ".stl"))
       out.push_back(e.path());
