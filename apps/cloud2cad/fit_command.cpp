@@ -56,10 +56,12 @@ void run_fit(const Globals& g, const FitArgs& a) {
     j["method"] = a.method;
     j["noise"] = stats.noise;
     nlohmann::json cands = nlohmann::json::array();
-    for (std::size_t i = 0; i < sel->candidates.size(); ++i)
+    for (std::size_t i = 0; i < sel->candidates.size(); ++i) {
       cands.push_back({{"type", kind_name(kind_of(sel->candidates[i].surface))},
                        {"rms", sel->candidates[i].rms},
                        {"score", sel->scores[i]}});
+      if (!sel->vetoes[i].empty()) cands.back()["veto"] = sel->vetoes[i];  // why it could not win
+    }
     j["candidates"] = cands;
     std::cout << j.dump(2) << '\n';
     return;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "c2c/fit/quadric.h"
 
@@ -44,6 +45,27 @@ std::vector<FitResult> algebraic_candidates(const FitInput& in, const SelectOpti
 }
 
 }  // namespace
+
+std::optional<std::string> degenerate_for(const Surface& s, double extent) {
+  constexpr double kRadiusOverExtent = 10;
+  constexpr double kDegree = std::numbers::pi / 180;
+  auto flat = [&](const char* kind, double radius) -> std::optional<std::string> {
+    if (radius <= kRadiusOverExtent * extent) return std::nullopt;
+    return std::string(kind) + " radius " + std::to_string(radius) + " over " +
+           std::to_string(int(kRadiusOverExtent)) + " times the points' extent " + std::to_string(extent);
+  };
+  if (const auto* p = std::get_if<Sphere>(&s)) return flat("sphere", p->radius);
+  if (const auto* c = std::get_if<Cylinder>(&s)) return flat("cylinder", c->radius);
+  if (const auto* c = std::get_if<Cone>(&s)) {
+    if (c->half_angle < 1 * kDegree) return "cone half-angle under 1 degree (a cylinder)";
+    if (c->half_angle > 80 * kDegree) return "cone half-angle over 80 degrees (a plane)";
+  }
+  if (const auto* t = std::get_if<Torus>(&s)) {
+    if (t->minor_radius > t->major_radius) return std::string("torus tube radius over its major radius (a spindle)");
+    return flat("torus tube", t->minor_radius);
+  }
+  return std::nullopt;
+}
 
 std::optional<Selection> select_surface(const FitInput& full, const SelectOptions& options) {
   // The subset the kinds are compared on.
@@ -119,18 +141,32 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
   // is taken as none, so a 6-mm band of a cylinder wall that a sphere follows within the noise
   // stays a cylinder.
   const double sigma = std::sqrt(sigma2);
-  auto resolvable = [&](std::size_t i) {
+  auto disguise = [&](std::size_t i) -> std::string {
     for (std::size_t j = 0; j < sel.candidates.size(); ++j) {
       if (curvature_rank(kind_of(sel.candidates[j].surface)) >= curvature_rank(kind_of(sel.candidates[i].surface))) continue;
       double dev = 0;
       for (const Eigen::Vector3d& p : in.points)
         dev = std::max(dev, std::abs(signed_distance(sel.candidates[j].surface, project(sel.candidates[i].surface, p))));
-      if (dev < sigma) return false;
+      if (dev < sigma)
+        return std::string("within the noise of the ") + kind_name(kind_of(sel.candidates[j].surface));
     }
-    return true;
+    return {};
   };
-  for (std::size_t i = 1; i < sel.candidates.size(); ++i)
-    if (sel.scores[i] < sel.scores[best] && resolvable(i)) best = i;  // strict: ties keep the lower order
+  const double extent = options.extent.value_or((hi - lo).norm());
+  for (std::size_t i = 0; i < sel.candidates.size(); ++i) {
+    std::optional<std::string> veto;
+    if (options.reject_degenerate) veto = degenerate_for(sel.candidates[i].surface, extent);
+    sel.vetoes.push_back(veto ? *veto : i > 0 ? disguise(i) : std::string());
+  }
+  // The first candidate allowed to win (the plane when it was fitted), then strictly lower
+  // scores: ties keep the lower order. When every candidate is vetoed the first stands.
+  for (std::size_t i = 0; i < sel.candidates.size(); ++i)
+    if (sel.vetoes[i].empty()) {
+      best = i;
+      break;
+    }
+  for (std::size_t i = best + 1; i < sel.candidates.size(); ++i)
+    if (sel.scores[i] < sel.scores[best] && sel.vetoes[i].empty()) best = i;
   sel.best = sel.candidates[best];
   if (in.points.size() != total) {
     if (options.method == FitMethod::kGeometric) {

@@ -318,16 +318,26 @@ class Segmenter {
   }
 
   // `seed`: a small patch, where only the simple kinds are told apart; growth re-selects later.
-  std::optional<Selection> selection(const std::vector<PointId>& ids, bool seed) const {
+  // `whole`: the region `ids` are the core of, whose extent judges degenerate kinds.
+  std::optional<Selection> selection(const std::vector<PointId>& ids, bool seed,
+                                     const std::vector<PointId>* whole = nullptr) const {
     const std::vector<Vec3> p = subset(ids, false), n = subset(ids, true);
     SelectOptions opt;
     opt.noise = noise_;
     opt.truncate_sigmas = 2.5;
-    if (seed) opt.kinds = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder};
+    if (seed) {
+      opt.kinds = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder};
+      opt.reject_degenerate = false;
+    }
+    if (whole && !whole->empty()) {
+      Vec3 lo = pts_[whole->front()], hi = lo;
+      for (PointId i : *whole) lo = lo.cwiseMin(pts_[i]), hi = hi.cwiseMax(pts_[i]);
+      opt.extent = (hi - lo).norm();
+    }
     return select_surface({p, n}, opt);
   }
-  std::optional<Surface> select(const std::vector<PointId>& ids) const {
-    const auto sel = selection(ids, false);
+  std::optional<Surface> select(const std::vector<PointId>& ids, const std::vector<PointId>* whole = nullptr) const {
+    const auto sel = selection(ids, false, whole);
     if (!sel) return std::nullopt;
     return sel->best.surface;
   }
@@ -463,7 +473,7 @@ class Segmenter {
       }
       frontier = std::move(grown);
       if (region.size() >= next_refit) {
-        std::optional<Surface> s2 = region.size() >= next_select ? select(core(region, core_rings_ - 1)) : refine(*surface, region);
+        std::optional<Surface> s2 = region.size() >= next_select ? select(core(region, core_rings_ - 1), &region) : refine(*surface, region);
         if (region.size() >= next_select) next_select *= 4;
         next_refit = region.size() * 3 / 2;
         if (s2) {
@@ -476,7 +486,7 @@ class Segmenter {
     }
     if (region.size() >= min_face_) {
       // The kind is decided on the core; the surface is then refined on the whole region.
-      if (auto s2 = select(core(region, core_rings_))) {
+      if (auto s2 = select(core(region, core_rings_), &region)) {
         if (auto s3 = refine(*s2, region)) s2 = s3;
         surface = s2;
         prune(region, *surface, id);
@@ -936,6 +946,17 @@ class Segmenter {
   // `unknown` faces, surface-less: the connected regions of unassigned points at least twice
   // the smallest face (the crumbs along edges stay unassigned).
   void mark_unknown_regions() {
+    // Unknown regions already there (carried from a coarse segmentation) take the free points
+    // they touch first.
+    std::vector<PointId> front;
+    for (std::size_t i = 0; i < pts_.size(); ++i)
+      if (label_[i] >= 0 && !faces_[label_[i]].surface) front.push_back(static_cast<PointId>(i));
+    for (std::size_t h = 0; h < front.size(); ++h)
+      for (PointId q : graph_.of(front[h]))
+        if (label_[q] == -1) {
+          label_[q] = label_[front[h]];
+          front.push_back(q);
+        }
     std::vector<PointId> region;
     for (std::size_t s = 0; s < pts_.size(); ++s) {
       if (label_[s] != -1) continue;

@@ -79,6 +79,62 @@ TEST(SelectSurface, ShortCylinderBandStaysACylinder) {
   }
 }
 
+// A 1-m table seen by a depth camera: 1.5-mm noise and a calibration warp bending it by 5 mm
+// at its corners (a bowl of radius 50 m). Against the random noise alone a sphere or cylinder
+// explains the warp far better, but no designer draws a 50-m sphere over a 1-m table: the plane
+// wins, and the report can say why the curved kinds could not. A real bend stays: a 0.3-m
+// cylinder seen over 60 degrees of its wall (extent 0.4 m) is a cylinder.
+TEST(SelectSurface, WarpedPlaneIsAPlaneAndARealBendStaysCurved) {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> n(0, 0.0015);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<Eigen::Vector3d> table;
+  for (int k = 0; k < 4000; ++k) {
+    const double x = u(rng), y = u(rng);
+    table.emplace_back(x, y, 0.01 * (x * x + y * y) + n(rng));
+  }
+  SelectOptions opt;
+  opt.noise = 0.0015;
+  const auto sel = select_surface({table, pca_normals(table)}, opt);
+  ASSERT_TRUE(sel);
+  EXPECT_EQ(kind_of(sel->best.surface), SurfaceKind::kPlane);
+  bool vetoed_sphere = false;
+  for (std::size_t i = 0; i < sel->candidates.size(); ++i)
+    if (kind_of(sel->candidates[i].surface) == SurfaceKind::kSphere)
+      vetoed_sphere = sel->vetoes[i].find("over 10 times the points' extent") != std::string::npos;
+  EXPECT_TRUE(vetoed_sphere);
+  opt.reject_degenerate = false;  // what the score alone would choose: curvature for the warp
+  const auto unvetoed = select_surface({table, pca_normals(table)}, opt);
+  ASSERT_TRUE(unvetoed);
+  EXPECT_NE(kind_of(unvetoed->best.surface), SurfaceKind::kPlane);
+
+  std::vector<Eigen::Vector3d> wall;
+  for (int k = 0; k < 4000; ++k) {
+    const double a = (u(rng) + 0.5) * 3.14159265358979 / 3, r = 0.3 + n(rng);
+    wall.emplace_back(r * std::cos(a), r * std::sin(a), u(rng) * 0.2);
+  }
+  SelectOptions wall_opt;
+  wall_opt.noise = 0.0015;
+  const auto bend = select_surface({wall, pca_normals(wall)}, wall_opt);
+  ASSERT_TRUE(bend);
+  ASSERT_EQ(kind_of(bend->best.surface), SurfaceKind::kCylinder);
+  EXPECT_NEAR(std::get<Cylinder>(bend->best.surface).radius, 0.3, 0.005);
+}
+
+TEST(SelectSurface, DegenerateSurfacesForTheirExtent) {
+  const double deg = 3.14159265358979 / 180;
+  EXPECT_TRUE(degenerate_for(Cylinder{{0, 0, 0}, {0, 0, 1}, 11}, 1.0));
+  EXPECT_FALSE(degenerate_for(Cylinder{{0, 0, 0}, {0, 0, 1}, 9}, 1.0));
+  EXPECT_TRUE(degenerate_for(Sphere{{0, 0, 0}, 11}, 1.0));
+  EXPECT_TRUE(degenerate_for(Cone{{0, 0, 0}, {0, 0, 1}, 0.5 * deg}, 1.0));
+  EXPECT_TRUE(degenerate_for(Cone{{0, 0, 0}, {0, 0, 1}, 85 * deg}, 1.0));
+  EXPECT_FALSE(degenerate_for(Cone{{0, 0, 0}, {0, 0, 1}, 45 * deg}, 1.0));
+  EXPECT_TRUE(degenerate_for(Torus{{0, 0, 0}, {0, 0, 1}, 1, 2}, 10.0));
+  EXPECT_FALSE(degenerate_for(Torus{{0, 0, 0}, {0, 0, 1}, 2, 1}, 10.0));
+  EXPECT_TRUE(degenerate_for(Torus{{0, 0, 0}, {0, 0, 1}, 200, 150}, 10.0));
+  EXPECT_FALSE(degenerate_for(Plane{{0, 0, 0}, {0, 0, 1}}, 1.0));
+}
+
 TEST(SelectSurface, AlgebraicMethodsChooseTooOnCleanData) {
   std::mt19937_64 rng(12);
   for (FitMethod m : {FitMethod::kSeedSvd, FitMethod::kSeedSvdSimple, FitMethod::kTaubin}) {
