@@ -56,7 +56,8 @@ c2c_module(report
 target_include_directories(c2c_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/report)
 
 c2c_module(segment
-  SOURCES segment/segmentation.cpp
+  SOURCES segment/segmentation.cpp segment/segmenter.cpp segment/growth.cpp segment/merges.cpp
+          segment/boundaries.cpp segment/tangent_cut.cpp segment/kinds.cpp segment/double_walls.cpp
   PUBLIC_DEPS c2c::fit c2c::neigh
   PRIVATE_DEPS TBB::tbb)
 

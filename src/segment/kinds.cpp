@@ -1,0 +1,98 @@
+// Kinds: bands the neighbours explain dissolved, each face's kind settled on all its points.
+#include "segmenter.h"
+
+namespace c2c::detail {
+
+void Segmenter::dissolve_explained_faces() {
+  std::vector<std::vector<PointId>> members = face_members();
+  std::vector<std::size_t> order(faces_.size());
+  for (std::size_t f = 0; f < order.size(); ++f) order[f] = f;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return members[a].size() < members[b].size(); });
+  for (std::size_t f : order) {
+    if (members[f].empty() || !faces_[f].surface) continue;
+    std::vector<int> adjacent;
+    for (PointId i : members[f])
+      for (PointId q : graph_.of(i)) {
+        const int l = label_[q];
+        if (l >= 0 && l != static_cast<int>(f) && faces_[l].surface &&
+            std::find(adjacent.begin(), adjacent.end(), l) == adjacent.end())
+          adjacent.push_back(l);
+      }
+    if (adjacent.empty()) continue;
+    if (own_colour(members[f]) &&
+        std::all_of(adjacent.begin(), adjacent.end(), [&](int l) { return colours_differ(members[f], members[l]); }))
+      continue;  // a patch of its own colour (not the blend along a colour edge)
+    std::vector<int> to(members[f].size(), -1);
+    std::size_t explained = 0;
+    double squares = 0;  // of the explained points' distances to the neighbours taking them
+    std::size_t agreeing = 0;  // explained points whose normals the neighbour accepts too
+    for (std::size_t k = 0; k < members[f].size(); ++k) {
+      double best = eps_;
+      for (int l : adjacent) {
+        const double d = std::abs(signed_distance(*faces_[l].surface, pts_[members[f][k]]));
+        if (d <= best) {
+          best = d;
+          to[k] = l;
+        }
+      }
+      if (to[k] >= 0) {
+        ++explained;
+        squares += best * best;
+        agreeing += accepts(*faces_[to[k]].surface, members[f][k]);
+      }
+    }
+    if (explained < most_of(members[f].size())) continue;
+    // ... about as well as its own surface does (or the noise), or with the normals too: under
+    // noise of a third of a 5-mm fillet's depth the planes beside it are within the tolerance
+    // everywhere, but miss its points clearly more than its own surface, and its normals by 25
+    // to 45 degrees (a piece of a cone seen at a grazing angle misses more, normals agreeing).
+    const double own = rms(*faces_[f].surface, members[f]);
+    if (std::sqrt(squares / double(explained)) > kClearlyWorse * std::max(own, noise_) &&
+        agreeing < most_of(members[f].size()))
+      continue;
+    for (std::size_t k = 0; k < members[f].size(); ++k) {
+      const PointId i = members[f][k];
+      label_[i] = to[k];
+      if (to[k] >= 0) members[to[k]].push_back(i);
+    }
+    members[f].clear();
+  }
+}
+
+void Segmenter::settle_kinds() {
+  std::vector<std::vector<PointId>> members = face_members();
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    if (members[f].size() < min_face_ || !faces_[f].surface) continue;
+    auto s = select(members[f]);
+    // A curved face that a plane explains about as well is a plane: a few of its neighbours'
+    // points along the edges of a 6 x 12 mm face bend the choice into a cylinder.
+    if (s && kind_of(*s) != SurfaceKind::kPlane) {
+      const std::vector<Vec3> p = subset(members[f], false);
+      const auto plane = fit_plane(p);
+      const double n = double(p.size());
+      double curved = 0;
+      for (const Vec3& x : p) curved += signed_distance(*s, x) * signed_distance(*s, x);
+      if (plane && plane->rms <= kClearlyWorse * std::max(std::sqrt(curved / n), noise_)) s = plane->surface;
+    }
+    if (!s || kind_of(*s) == kind_of(*faces_[f].surface)) continue;
+    if (auto r = refine(*s, members[f])) s = r;
+    std::size_t ok = 0;
+    for (PointId i : members[f]) ok += within(*s, i);
+    if (ok < most_of(members[f].size())) continue;
+    // A kind with more curvature must also explain the points clearly better than the old
+    // kind refitted on them (a fillet whose ends reach into its sphere corners is no cone).
+    if (curvature_rank(kind_of(*s)) > curvature_rank(kind_of(*faces_[f].surface))) {
+      const auto old = refine(*faces_[f].surface, members[f]);
+      if (old && rms(*old, members[f]) <= kClearlyWorse * std::max(rms(*s, members[f]), noise_)) {
+        faces_[f].surface = old;
+        continue;
+      }
+    }
+    faces_[f].surface = s;
+    for (PointId i : members[f])
+      if (!within(*s, i)) label_[i] = -1;
+  }
+  join_free_points();
+}
+
+}  // namespace c2c::detail

@@ -1,0 +1,107 @@
+// Merges: faces of one surface joined, fragments joined into the face that explains them.
+#include "segmenter.h"
+
+namespace c2c::detail {
+
+bool Segmenter::merge_if_explained(int a, int b, const Surface& start) {
+  SegmentFace& fa = faces_[a];
+  SegmentFace& fb = faces_[b];
+  if (colours_differ(fa.points, fb.points)) return false;
+  std::vector<PointId> both = fa.points;
+  both.insert(both.end(), fb.points.begin(), fb.points.end());
+  const auto s = refine(start, both);
+  if (!s) return false;
+  std::size_t ok = 0;
+  for (PointId i : both) ok += within(*s, i);
+  if (ok < both.size() * 95 / 100) return false;
+  // ... and explains them about as well as their own surfaces do (or the noise): a cone
+  // through a sphere corner and the ends of its three fillets accepts them all but misses by
+  // 1.2-1.6 times as much; fragments of one surface by under 1.05 times.
+  const double n = double(both.size());
+  const double pooled = std::sqrt((sum_squares(*fa.surface, fa.points) + sum_squares(*fb.surface, fb.points)) / n);
+  if (rms(*s, both) > kClearlyWorse * std::max(pooled, noise_)) return false;
+  fa.surface = s;
+  fa.points = std::move(both);
+  fb.points.clear();
+  for (PointId i : fa.points) label_[i] = a;
+  return true;
+}
+
+void Segmenter::merge_faces() {
+  sync_points();
+  bool merged = true;
+  while (merged) {
+    merged = false;
+    for (std::size_t a = 0; a < faces_.size() && !merged; ++a)
+      for (std::size_t b = a + 1; b < faces_.size() && !merged; ++b) {
+        SegmentFace& fa = faces_[a];
+        SegmentFace& fb = faces_[b];
+        if (fa.points.empty() || fb.points.empty() || !fa.surface || !fb.surface) continue;
+        // Faces of one kind; or a smaller face of a simpler kind that lies on the larger's
+        // surface (a strip of a cylinder too narrow to show its curvature, fitted as a plane).
+        int host = static_cast<int>(a), guest = static_cast<int>(b);
+        if (kind_of(*fa.surface) != kind_of(*fb.surface)) {
+          if (fb.points.size() > fa.points.size()) std::swap(host, guest);
+          if (curvature_rank(kind_of(*faces_[host].surface)) <= curvature_rank(kind_of(*faces_[guest].surface))) continue;
+        }
+        // Cheap test first: the guest's points near the host's surface.
+        std::size_t near = 0;
+        const std::vector<Vec3> sample = subset(faces_[guest].points, false);
+        for (const Vec3& p : sample) near += std::abs(signed_distance(*faces_[host].surface, p)) <= eps_;
+        if (near < sample.size() * 8 / 10) continue;
+        merged = merge_if_explained(host, guest, *faces_[host].surface);
+      }
+  }
+}
+
+std::map<std::pair<int, int>, std::pair<int, double>> Segmenter::boundary_smoothness() const {
+  std::map<std::pair<int, int>, std::pair<int, double>> cross;
+  for (std::size_t i = 0; i < pts_.size(); ++i) {
+    const int a = label_[i];
+    if (a < 0 || !faces_[a].surface) continue;
+    for (PointId q : graph_.of(i)) {
+      const int b = label_[q];
+      if (b <= a || !faces_[b].surface) continue;
+      auto& c = cross[{a, b}];
+      ++c.first;
+      c.second += std::abs(surface_normal(*faces_[a].surface, pts_[i]).dot(surface_normal(*faces_[b].surface, pts_[q])));
+    }
+  }
+  return cross;
+}
+
+void Segmenter::merge_fragments() {
+  sync_points();
+  const std::size_t small = std::max<std::size_t>(min_face_, pts_.size() / 50);
+  for (bool merged = true; merged;) {
+    merged = false;
+    const auto cross = boundary_smoothness();
+    std::vector<std::pair<std::size_t, std::pair<int, int>>> pairs;
+    for (const auto& [ab, c] : cross) {
+      const std::size_t na = faces_[ab.first].points.size(), nb = faces_[ab.second].points.size();
+      if (c.first < 5 || std::min(na, nb) > small || c.second / c.first < std::cos(20 * 3.14159265358979 / 180)) continue;
+      pairs.push_back({std::min(na, nb), ab});
+    }
+    std::sort(pairs.begin(), pairs.end());
+    for (const auto& [size, ab] : pairs) {
+      SegmentFace& fa = faces_[ab.first];
+      SegmentFace& fb = faces_[ab.second];
+      if (fa.points.empty() || fb.points.empty()) continue;
+      // A large face's kind is settled: a fragment joins it as that kind (a sliver of a
+      // tangent sphere turns no cylinder into a torus); fragments among themselves may be any.
+      const SegmentFace& larger = fa.points.size() >= fb.points.size() ? fa : fb;
+      std::optional<Surface> start = larger.surface;
+      if (larger.points.size() <= small) {
+        std::vector<PointId> both = fa.points;
+        both.insert(both.end(), fb.points.begin(), fb.points.end());
+        start = select(both);
+      }
+      if (start && merge_if_explained(ab.first, ab.second, *start)) {
+        merged = true;
+        break;
+      }
+    }
+  }
+}
+
+}  // namespace c2c::detail
