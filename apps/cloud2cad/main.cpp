@@ -2,6 +2,7 @@
 #include <tbb/global_control.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 #include <memory>
 
@@ -26,6 +27,9 @@ int exit_code(c2c::ErrorCode code) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past the file size limit (ulimit -f) a write fails with EFBIG and the output is refused
+  // (exit 7, nothing left under its name) instead of the process being killed.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"cloud2cad: turn range scans of manufactured objects into CAD solid models"};
   app.require_subcommand(1);
   app.fallthrough();  // global flags may follow the subcommand

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "c2c/core/error.h"
@@ -41,6 +42,14 @@ void AtomicFile::commit() {
   std::error_code ec;
   if (!std::filesystem::exists(temp_, ec))
     throw Error(ErrorCode::kIo, target_.string() + ": nothing was written");
+  // Writers that open the file by name (OCCT's) do not report a write the file size limit cut
+  // short (SIGXFSZ is ignored by the CLI, so write() fails with EFBIG instead of killing it): a
+  // file that reached the limit is taken as cut short.
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY &&
+      std::filesystem::file_size(temp_, ec) >= limit.rlim_cur)
+    throw Error(ErrorCode::kIo, target_.string() + ": write failed: the file size limit (" +
+                                    std::to_string(limit.rlim_cur) + " bytes) was reached");
   std::filesystem::rename(temp_, target_, ec);
   if (ec) throw Error(ErrorCode::kIo, target_.string() + ": cannot rename into place: " + ec.message());
   committed_ = true;

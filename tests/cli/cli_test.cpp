@@ -122,6 +122,49 @@ TEST(Cli, ReadsAScanFromStandardInput) {
   EXPECT_NE(empty.err.find("standard input is empty"), std::string::npos) << empty.err;
 }
 
+// A write cut short by the file size limit (as a full disk would) is an I/O failure: exit 7, no
+// file under the output's name, nothing left beside it, the input untouched. The STEP file of the
+// cube and its BREP file are over 2 kB; the limit is 2 kB.
+TEST(Cli, OutputCutShortByTheFileSizeLimitLeavesNothing) {
+  test::TempDir dir;
+  const auto in = test::write_file(dir / "cube.off", cube_off());
+  for (const char* ext : {".step", ".brep"}) {
+    const auto out = dir / (std::string("cube") + ext);
+    const std::string rc = shell_output("ulimit -f 2 && " + std::string(C2C_CLI) + " convert " + in.string() +
+                                        " --faceted --quiet -o " + out.string() + "; echo rc=$?");
+    EXPECT_NE(rc.find("rc=7"), std::string::npos) << ext << ": " << rc;
+    EXPECT_FALSE(std::filesystem::exists(out)) << ext;
+  }
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename(), "cube.off") << "left behind: " << e.path();
+  std::ifstream f(in);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), cube_off());
+}
+
+// The same scan and options give the same labels, byte for byte, and the same faces, whatever
+// the number of threads.
+TEST(Cli, SameResultWithOneThreadOrTwo) {
+  test::TempDir dir;
+  const auto scan = dir / "cb.ply";
+  ASSERT_EQ(run("synth counterbore -o " + scan.string() + " --points 20000 --noise 0.002 --seed 3", dir).code, 0);
+  std::string labels[2];
+  nlohmann::json faces[2];
+  for (int t = 1; t <= 2; ++t) {
+    const auto l = dir / ("t" + std::to_string(t) + ".labels"), rep = dir / ("t" + std::to_string(t) + ".json");
+    const CliRun r = run("--threads " + std::to_string(t) + " convert " + scan.string() + " -o " +
+                             (dir / ("t" + std::to_string(t) + ".step")).string() + " --labels " + l.string() +
+                             " --report " + rep.string() + " --quiet",
+                         dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    std::ifstream in(l);
+    labels[t - 1].assign(std::istreambuf_iterator<char>(in), {});
+    faces[t - 1] = nlohmann::json::parse(std::ifstream(rep))["faces"];
+  }
+  EXPECT_FALSE(labels[0].empty());
+  EXPECT_EQ(labels[0], labels[1]);
+  EXPECT_EQ(faces[0], faces[1]);
+}
+
 TEST(Cli, NeverOverwritesWithoutForceNorAnInput) {
   test::TempDir dir;
   const auto in = test::write_file(dir / "cube.off", cube_off());

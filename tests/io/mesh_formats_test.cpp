@@ -68,7 +68,13 @@ TEST(StlReader, BinaryEvenWhenHeaderSaysSolid) {
   EXPECT_EQ(c.size(), 4u);
   EXPECT_EQ(c.triangles, kQuad);
   // A binary STL whose count promises more facets than the body holds.
-  EXPECT_THROW(io::read_scan(write_file(dir / "t.stl", s.substr(0, s.size() - 10))), Error);
+  try {
+    io::read_scan(write_file(dir / "t.stl", s.substr(0, s.size() - 10)));
+    FAIL() << "a truncated binary STL was read";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kFormat);
+    EXPECT_NE(std::string(e.what()).find("2 facets need 184 (truncated file"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -79,12 +79,17 @@ TEST(PcdReader, BinaryCompressedLzf) {
                            test::bytes_of(std::uint32_t(soa.size())) + packed;
   const auto f = write_file(dir / "c.pcd", header("binary_compressed") + body);
   expect_cloud(io::read_scan(f));
-  // Corrupt LZF data is reported, not read as garbage.
+  // Corrupt LZF data is reported, not read as garbage: the first control byte made a back
+  // reference, to before the start of the output.
   std::string bad = header("binary_compressed") + body;
-  bad[bad.size() - 3] ^= 0x5a;
-  bad[bad.size() - 7] ^= 0x7f;
-  bad.resize(bad.size() - 2);
-  EXPECT_THROW(io::read_scan(write_file(dir / "bad.pcd", bad)), Error);
+  bad[header("binary_compressed").size() + 8] = '\xff';
+  try {
+    io::read_scan(write_file(dir / "bad.pcd", bad));
+    FAIL() << "corrupt LZF data was read";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kFormat);
+    EXPECT_NE(std::string(e.what()).find("LZF data is corrupt"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PcdReader, AnRgbFieldOfOtherThanFourBytesIsAnAttributeNotAColour) {
