@@ -1,4 +1,5 @@
 // PLY 1.0 reader (Turk's format as written by Stanford tools, MeshLab, CloudCompare, Open3D).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -60,6 +61,7 @@ Header parse_header(const std::filesystem::path& path, std::string_view data) {
     }
     if (key.empty() || key == "comment") continue;
     if (key == "format") {
+      if (have_format) fail("a second 'format' line");
       const std::string_view enc = detail::next_token(rest);
       if (enc == "ascii") h.encoding = Encoding::kAscii;
       else if (enc == "binary_little_endian") h.encoding = Encoding::kLittle;
@@ -184,8 +186,10 @@ class Body {
   }
 
   [[noreturn]] void fail(const std::string& what) const {
-    std::string where = "element " + element_->name + " " + std::to_string(index_);
-    throw_format_error(path_, ascii_ ? line_ : 0, where + ": " + what);
+    // Before the first element is read (a header that lacks what the body needs) there is no
+    // element to name: the message names it itself.
+    const std::string where = element_ ? "element " + element_->name + " " + std::to_string(index_) + ": " : "";
+    throw_format_error(path_, ascii_ && element_ ? line_ : 0, where + what);
   }
 
   std::size_t remaining() const { return data_.size() - std::min(pos_, data_.size()); }
@@ -252,7 +256,12 @@ void read_vertices(Body& body, const Element& e, PointCloud& cloud, bool allow_m
     Slot s = slot_of(p);
     if (s != kSkip && s != kAttr && present[s]) s = kAttr;  // a repeated name keeps its data
     slots.push_back(s);
-    if (s == kAttr) attr_names.push_back(p.name);
+    if (s == kAttr) {  // a name given twice keeps both values: the second as NAME_2, and so on
+      std::string name = p.name;
+      for (int k = 2; std::find(attr_names.begin(), attr_names.end(), name) != attr_names.end(); ++k)
+        name = p.name + "_" + std::to_string(k);
+      attr_names.push_back(name);
+    }
     if (s != kSkip) present[s] = true;
   }
   if (!present[kX] || !present[kY] || !present[kZ])
@@ -386,7 +395,7 @@ PointCloud parse_ply(const std::filesystem::path& path, std::string_view data,
       read_faces(body, e, cloud, vertex->count, report);
     } else if (e.name == "range_grid") {
       read_range_grid(body, e, h, cloud, vertex->count, path, report);
-    } else {
+    } else if (!e.props.empty() || h.encoding == Encoding::kAscii) {  // binary: an element of no properties takes no bytes
       for (std::uint64_t i = 0; i < e.count; ++i) {
         body.start(e, i);
         for (const Property& p : e.props) body.skip(p);

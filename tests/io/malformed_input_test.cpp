@@ -83,6 +83,9 @@ std::vector<Case> cases() {
        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
        "0 0 0\n1 0 0\n0 1 0\n3 0 1 nan\n",
        ErrorCode::kFormat, {"line 13", "element face 0", "'nan'", "not an integer"}},
+      {"PlyVertexWithoutCoordinates", "noxyz.ply",  // found by fuzz_ply: the error named no element yet
+       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float a\nend_header\n1\n",
+       ErrorCode::kFormat, {"vertex element has no x, y and z properties"}},
       {"PlyRangeGridIndexNan", "gn.ply",
        "ply\nformat ascii 1.0\nobj_info num_cols 2\nobj_info num_rows 1\nelement vertex 2\n"
        "property float x\nproperty float y\nproperty float z\nelement range_grid 2\n"

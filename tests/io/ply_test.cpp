@@ -142,5 +142,22 @@ TEST(PlyWriter, FailedWriteLeavesNoFile) {
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
+// Found by fuzz_ply: a property named twice (or three times) gave one attribute two values a
+// vertex, an inconsistent cloud.
+TEST(PlyReader, APropertyNamedTwiceKeepsBothValues) {
+  TempDir dir;
+  const PointCloud c = io::read_scan(write_file(
+      dir / "twice.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+                         "property float z\nproperty float a\nproperty float a\nproperty float nx\nproperty float nx\n"
+                         "property float nx\nend_header\n0 0 0 1 2 7 8 9\n1 1 1 3 4 10 11 12\n"));
+  c.check_consistent();
+  EXPECT_EQ(c.attributes.at("a"), (std::vector<double>{1, 3}));
+  EXPECT_EQ(c.attributes.at("a_2"), (std::vector<double>{2, 4}));
+  // The first nx is the normal's slot (dropped without ny and nz, as before); the repeats stay.
+  EXPECT_FALSE(c.has_normals());
+  EXPECT_EQ(c.attributes.at("nx"), (std::vector<double>{8, 11}));
+  EXPECT_EQ(c.attributes.at("nx_2"), (std::vector<double>{9, 12}));
+}
+
 }  // namespace
 }  // namespace c2c
