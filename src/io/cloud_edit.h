@@ -1,6 +1,9 @@
 // Internal to io: operations on a freshly read cloud shared by the readers.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <vector>
 
@@ -22,6 +25,13 @@ void apply_grid(PointCloud& cloud, GridSize size, const std::filesystem::path& p
                 ReadReport& report);
 
 void add_warning(ReadReport& report, std::string text);
+
+// A colour channel as a byte: `v` in 0..255 (or in 0..1 when `unit`), rounded and clamped; a
+// non-finite value is 0.
+inline std::uint8_t colour_byte(double v, bool unit = false) {
+  const double s = unit ? v * 255.0 : v;
+  return s >= 0 ? static_cast<std::uint8_t>(std::min(std::round(s), 255.0)) : 0;  // NaN fails s >= 0
+}
 
 }  // namespace c2c::io::detail
 

@@ -45,10 +45,8 @@ PointCloud parse_obj(const std::filesystem::path& path, std::string_view data,
       cloud.positions.push_back(p);
       if (got == 6) {
         any_color = true;
-        auto byte = [](double c) {
-          return static_cast<std::uint8_t>(std::clamp(std::round(c * 255), 0.0, 255.0));
-        };
-        colors.push_back(Rgb{byte(v[3]), byte(v[4]), byte(v[5])});
+        colors.push_back(Rgb{detail::colour_byte(v[3], true), detail::colour_byte(v[4], true),
+                             detail::colour_byte(v[5], true)});
       } else {
         colors.push_back(Rgb{});
       }

@@ -71,10 +71,8 @@ PointCloud parse_off(const std::filesystem::path& path, std::string_view data,
       const bool unit = v[k] <= 1 && v[k + 1] <= 1 && v[k + 2] <= 1 &&
                         (v[k] != std::floor(v[k]) || v[k + 1] != std::floor(v[k + 1]) ||
                          v[k + 2] != std::floor(v[k + 2]));
-      auto byte = [unit](double c) {
-        return static_cast<std::uint8_t>(std::clamp(std::round(unit ? c * 255 : c), 0.0, 255.0));
-      };
-      cloud.colors.push_back(Rgb{byte(v[k]), byte(v[k + 1]), byte(v[k + 2])});
+      cloud.colors.push_back(Rgb{detail::colour_byte(v[k], unit), detail::colour_byte(v[k + 1], unit),
+                                 detail::colour_byte(v[k + 2], unit)});
     }
   }
   std::vector<PointId> poly;

@@ -243,11 +243,6 @@ Slot slot_of(const Property& p) {
   return kAttr;
 }
 
-std::uint8_t to_byte(double v, bool is_float) {
-  const double s = is_float ? v * 255.0 : v;
-  return static_cast<std::uint8_t>(std::clamp(std::round(s), 0.0, 255.0));
-}
-
 void read_vertices(Body& body, const Element& e, PointCloud& cloud, bool allow_missing) {
   std::vector<Slot> slots;
   std::array<bool, kSkip> present{};
@@ -303,8 +298,8 @@ void read_vertices(Body& body, const Element& e, PointCloud& cloud, bool allow_m
     if (normals) cloud.normals.emplace_back(vals[kNx], vals[kNy], vals[kNz]);
     if (present[kIntensity]) cloud.intensities.push_back(static_cast<float>(vals[kIntensity]));
     if (colors)
-      cloud.colors.push_back(Rgb{to_byte(vals[kR], float_rgb[0]), to_byte(vals[kG], float_rgb[1]),
-                                 to_byte(vals[kB], float_rgb[2])});
+      cloud.colors.push_back(Rgb{detail::colour_byte(vals[kR], float_rgb[0]), detail::colour_byte(vals[kG], float_rgb[1]),
+                                 detail::colour_byte(vals[kB], float_rgb[2])});
   }
 }
 

@@ -250,7 +250,6 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
     const double* r = &values[i * ncols];
     for (std::size_t c = 0; c < ncols; ++c) {
       const double v = r[c];
-      auto byte = [v] { return static_cast<std::uint8_t>(std::clamp(std::round(v), 0.0, 255.0)); };
       switch (cols[c]) {
         case Column::kX: cloud.positions[i].x() = v; break;
         case Column::kY: cloud.positions[i].y() = v; break;
@@ -258,9 +257,9 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
         case Column::kNx: if (normals) cloud.normals[i].x() = v; break;
         case Column::kNy: if (normals) cloud.normals[i].y() = v; break;
         case Column::kNz: if (normals) cloud.normals[i].z() = v; break;
-        case Column::kR: if (colors) cloud.colors[i][0] = byte(); break;
-        case Column::kG: if (colors) cloud.colors[i][1] = byte(); break;
-        case Column::kB: if (colors) cloud.colors[i][2] = byte(); break;
+        case Column::kR: if (colors) cloud.colors[i][0] = detail::colour_byte(v); break;
+        case Column::kG: if (colors) cloud.colors[i][1] = detail::colour_byte(v); break;
+        case Column::kB: if (colors) cloud.colors[i][2] = detail::colour_byte(v); break;
         case Column::kIntensity: cloud.intensities[i] = static_cast<float>(v); break;
         case Column::kAttr: (*attr_of[c])[i] = v; break;
       }

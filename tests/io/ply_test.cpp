@@ -159,5 +159,16 @@ TEST(PlyReader, APropertyNamedTwiceKeepsBothValues) {
   EXPECT_EQ(c.attributes.at("nx_2"), (std::vector<double>{9, 12}));
 }
 
+// Found by fuzz_ply: a nan colour was cast to a byte (undefined); it reads as 0.
+TEST(PlyReader, ANanColourIsZero) {
+  TempDir dir;
+  const PointCloud c = io::read_scan(write_file(
+      dir / "nan.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                       "property float z\nproperty float red\nproperty float green\nproperty float blue\n"
+                       "end_header\n0 0 0 nan 1 0.5\n"));
+  ASSERT_TRUE(c.has_colors());
+  EXPECT_EQ(c.colors[0], (Rgb{0, 255, 128}));
+}
+
 }  // namespace
 }  // namespace c2c
