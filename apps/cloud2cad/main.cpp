@@ -68,5 +68,10 @@ int main(int argc, char** argv) {
     std::cerr << "cloud2cad: internal error: " << e.what() << '\n';
     return 70;
   }
+  std::cout.flush();  // a redirected standard output that could not be written is an I/O failure
+  if (!std::cout) {
+    std::cerr << "cloud2cad: error: writing standard output failed\n";
+    return exit_code(c2c::ErrorCode::kIo);
+  }
   return 0;
 }

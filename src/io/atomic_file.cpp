@@ -33,6 +33,7 @@ std::ofstream& AtomicFile::stream() {
 }
 
 void AtomicFile::commit() {
+  const bool by_name = !out_.is_open();  // written by another writer through temp_path()
   if (out_.is_open()) {
     out_.flush();
     const bool ok = static_cast<bool>(out_);
@@ -45,9 +46,10 @@ void AtomicFile::commit() {
   // Writers that open the file by name (OCCT's) do not report a write the file size limit cut
   // short (SIGXFSZ is ignored by the CLI, so write() fails with EFBIG instead of killing it): a
   // file that reached the limit is taken as cut short.
+  // (Our own stream reports EFBIG as a failed write above.)
   rlimit limit{};
-  if (::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY &&
-      std::filesystem::file_size(temp_, ec) >= limit.rlim_cur)
+  if (by_name && ::getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY &&
+      std::filesystem::file_size(temp_, ec) >= limit.rlim_cur && !ec)
     throw Error(ErrorCode::kIo, target_.string() + ": write failed: the file size limit (" +
                                     std::to_string(limit.rlim_cur) + " bytes) was reached");
   std::filesystem::rename(temp_, target_, ec);

@@ -26,8 +26,8 @@ void apply_grid(PointCloud& cloud, GridSize size, const std::filesystem::path& p
 
 void add_warning(ReadReport& report, std::string text);
 
-// A colour channel as a byte: `v` in 0..255 (or in 0..1 when `unit`), rounded and clamped; a
-// non-finite value is 0.
+// A colour channel as a byte: `v` in 0..255 (or in 0..1 when `unit`), rounded and clamped; NaN
+// is 0.
 inline std::uint8_t colour_byte(double v, bool unit = false) {
   const double s = unit ? v * 255.0 : v;
   return s >= 0 ? static_cast<std::uint8_t>(std::min(std::round(s), 255.0)) : 0;  // NaN fails s >= 0

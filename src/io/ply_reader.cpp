@@ -338,6 +338,9 @@ void read_range_grid(Body& body, const Element& e, const Header& h, PointCloud& 
   if (!h.num_cols || !h.num_rows ||
       std::uint64_t(*h.num_cols) * std::uint64_t(*h.num_rows) != e.count)
     body.fail("range_grid count does not match obj_info num_cols x num_rows");
+  if (cloud.size() != vertex_count) body.fail("range_grid element before the vertex element");
+  if (std::none_of(e.props.begin(), e.props.end(), [](const Property& p) { return p.is_list; }))
+    body.fail("range_grid element has no vertex_indices list");
   std::vector<std::int32_t> pixel(vertex_count, -1);
   for (std::uint64_t i = 0; i < e.count; ++i) {
     body.start(e, i);
@@ -390,7 +393,7 @@ PointCloud parse_ply(const std::filesystem::path& path, std::string_view data,
       read_faces(body, e, cloud, vertex->count, report);
     } else if (e.name == "range_grid") {
       read_range_grid(body, e, h, cloud, vertex->count, path, report);
-    } else if (!e.props.empty() || h.encoding == Encoding::kAscii) {  // binary: an element of no properties takes no bytes
+    } else if (!e.props.empty()) {  // an element of no properties takes no bytes (nor lines)
       for (std::uint64_t i = 0; i < e.count; ++i) {
         body.start(e, i);
         for (const Property& p : e.props) body.skip(p);

@@ -2,7 +2,7 @@
 // no surface explains kept as unknown regions.
 #include "segmenter.h"
 
-namespace c2c::detail {
+namespace c2c::segment_detail {
 
 void Segmenter::reassign_boundaries() {
   std::vector<char> queued(pts_.size(), 0);
@@ -106,4 +106,4 @@ void Segmenter::mark_unknown_regions() {
     if (l == -2) l = -1;
 }
 
-}  // namespace c2c::detail
+}  // namespace c2c::segment_detail

@@ -1,7 +1,7 @@
 // Double walls: a face whose residuals fall into two clusters split into its two surfaces.
 #include "segmenter.h"
 
-namespace c2c::detail {
+namespace c2c::segment_detail {
 
 Clusters two_means(const std::vector<double>& d) {
   Clusters c;
@@ -65,4 +65,4 @@ void Segmenter::split_double_walls() {
   }
 }
 
-}  // namespace c2c::detail
+}  // namespace c2c::segment_detail

@@ -2,7 +2,7 @@
 // misfits freed and grown again.
 #include "segmenter.h"
 
-namespace c2c::detail {
+namespace c2c::segment_detail {
 
 void Segmenter::grow_faces(std::vector<char>& tried, const ProgressFn& progress) {
   std::size_t assigned = 0, visited = 0;
@@ -153,4 +153,4 @@ std::optional<SegmentFace> Segmenter::grow_from(PointId seed, std::vector<char>&
   return face;
 }
 
-}  // namespace c2c::detail
+}  // namespace c2c::segment_detail

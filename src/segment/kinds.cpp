@@ -1,7 +1,7 @@
 // Kinds: bands the neighbours explain dissolved, each face's kind settled on all its points.
 #include "segmenter.h"
 
-namespace c2c::detail {
+namespace c2c::segment_detail {
 
 void Segmenter::dissolve_explained_faces() {
   std::vector<std::vector<PointId>> members = face_members();
@@ -95,4 +95,4 @@ void Segmenter::settle_kinds() {
   join_free_points();
 }
 
-}  // namespace c2c::detail
+}  // namespace c2c::segment_detail

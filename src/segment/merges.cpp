@@ -1,7 +1,7 @@
 // Merges: faces of one surface joined, fragments joined into the face that explains them.
 #include "segmenter.h"
 
-namespace c2c::detail {
+namespace c2c::segment_detail {
 
 bool Segmenter::merge_if_explained(int a, int b, const Surface& start) {
   SegmentFace& fa = faces_[a];
@@ -104,4 +104,4 @@ void Segmenter::merge_fragments() {
   }
 }
 
-}  // namespace c2c::detail
+}  // namespace c2c::segment_detail

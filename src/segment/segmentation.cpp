@@ -1,12 +1,14 @@
 // Segmentation by surface fitting: the whole scan, or a subsample of a large one whose labels are
 // carried to every point (the stages are in the segmenter's files).
+#include "c2c/segment/segmentation.h"
+
 #include "segmenter.h"
 
 namespace c2c {
 
-using detail::Segmenter;
-using detail::Tolerances;
-using detail::derive_tolerances;
+using segment_detail::Segmenter;
+using segment_detail::Tolerances;
+using segment_detail::derive_tolerances;
 
 Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
                                 const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,

@@ -2,7 +2,7 @@
 // selection and refits on a face's points, and the result.
 #include "segmenter.h"
 
-namespace c2c::detail {
+namespace c2c::segment_detail {
 
 Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighbours, const ScanStats& stats,
                              const SegmentOptions& options) {
@@ -190,4 +190,4 @@ Segmentation Segmenter::finish() {
   return out;
 }
 
-}  // namespace c2c::detail
+}  // namespace c2c::segment_detail

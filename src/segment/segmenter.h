@@ -19,7 +19,7 @@
 #include "c2c/neigh/normals.h"
 #include "c2c/segment/segmentation.h"
 
-namespace c2c::detail {
+namespace c2c::segment_detail {
 
 using Vec3 = Eigen::Vector3d;
 constexpr std::size_t kFitPoints = 2048;  // refits use at most this many (strided) points
@@ -92,6 +92,7 @@ class Segmenter {
     return within(s, i) && std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
   }
 
+  // The points of `ids`, in order, that have a neighbour q with outside(q): found in parallel.
   template <typename Outside>
   std::vector<PointId> bordering(const std::vector<PointId>& ids, const Outside& outside) const {
     std::vector<char> on(ids.size(), 0);
@@ -319,4 +320,4 @@ class Segmenter {
   const int core_rings_;
 };
 
-}  // namespace c2c::detail
+}  // namespace c2c::segment_detail

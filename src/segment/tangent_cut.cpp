@@ -1,7 +1,7 @@
 // The tangent cut: where two faces meet tangentially, each side read from the band's rim.
 #include "segmenter.h"
 
-namespace c2c::detail {
+namespace c2c::segment_detail {
 
 std::vector<char> Segmenter::cut_tangent_contacts() {
   std::vector<char> changed(faces_.size(), 0);
@@ -90,4 +90,4 @@ void Segmenter::settle_tangent_contacts() {
   }
 }
 
-}  // namespace c2c::detail
+}  // namespace c2c::segment_detail
