@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "c2c/brep/solid.h"
+#include "c2c/core/draws.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/pipeline/convert.h"
@@ -120,8 +121,9 @@ Pose random_pose(std::mt19937_64& rng, double scale) {
   std::normal_distribution<double> g(0, 1);
   std::uniform_real_distribution<double> u(-scale, scale);
   Pose T = Pose::Identity();
-  T.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-  T.translation() = V(u(rng), u(rng), u(rng));
+  const std::array<double, 4> q = c2c::draws<4>(g, rng);
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  T.translation() = c2c::draw_vector(u, rng);
   return T;
 }
 

@@ -1,11 +1,11 @@
 c2c_module(core
-  SOURCES core/error.cpp core/point_cloud.cpp core/base64.cpp
-  PUBLIC_DEPS Eigen3::Eigen)
+  SOURCES core/error.cpp core/point_cloud.cpp core/base64.cpp core/json_field.cpp
+  PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 c2c_module(io
   SOURCES io/file_buffer.cpp io/cloud_edit.cpp io/read_scan.cpp io/ply_reader.cpp
           io/pcd_reader.cpp io/xyz_reader.cpp io/off_reader.cpp io/obj_reader.cpp
-          io/stl_reader.cpp io/write_ply.cpp io/atomic_file.cpp
+          io/stl_reader.cpp io/write_ply.cpp io/atomic_file.cpp io/labels_file.cpp
   PUBLIC_DEPS c2c::core
   PRIVATE_DEPS liblzf::liblzf)
 
@@ -32,13 +32,13 @@ c2c_module(export
 
 c2c_module(fit
   SOURCES fit/surface.cpp fit/fit_result.cpp fit/geometric_fit.cpp fit/quadric.cpp
-          fit/fit_primitives.cpp fit/select_surface.cpp
+          fit/fit_primitives.cpp fit/select_surface.cpp fit/surface_json.cpp
   PUBLIC_DEPS c2c::core
   PRIVATE_DEPS TBB::tbb)
 
 c2c_module(synth
   SOURCES synth/sample_surface.cpp synth/model_library.cpp synth/sample_model.cpp
-          synth/virtual_scanner.cpp synth/model_truth.cpp
+          synth/virtual_scanner.cpp synth/model_truth.cpp synth/truth_files.cpp
   PUBLIC_DEPS c2c::fit c2c::brep
   PRIVATE_DEPS c2c::export c2c::io ${C2C_OCCT_LIBS})
 
@@ -50,7 +50,7 @@ c2c_module(eval
 
 include(${PROJECT_SOURCE_DIR}/cmake/report_viewer.cmake)
 c2c_module(report
-  SOURCES report/surface_json.cpp report/conversion_report.cpp report/scan_hints.cpp
+  SOURCES report/conversion_report.cpp report/scan_hints.cpp
           report/html_report.cpp ${C2C_REPORT_TEMPLATE_SOURCE}
   PUBLIC_DEPS c2c::fit c2c::brep nlohmann_json::nlohmann_json)
 target_include_directories(c2c_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/report)

@@ -29,7 +29,7 @@ c2c_test(core_test
   LIBS c2c::core)
 c2c_test(io_test
   SOURCES io/ply_test.cpp io/xyz_test.cpp io/pcd_test.cpp io/mesh_formats_test.cpp
-          io/read_scan_test.cpp io/malformed_input_test.cpp io/real_scans_test.cpp
+          io/read_scan_test.cpp io/malformed_input_test.cpp io/real_scans_test.cpp io/labels_file_test.cpp
   LIBS c2c::io c2c::neigh liblzf::liblzf)
 c2c_test(neigh_test
   SOURCES neigh/knn_test.cpp neigh/normals_test.cpp neigh/scan_stats_test.cpp
@@ -50,7 +50,7 @@ c2c_test(fit_test
   SOURCES fit/surface_test.cpp fit/geometric_fit_test.cpp fit/quadric_test.cpp fit/select_test.cpp
   LIBS c2c::fit c2c::neigh c2c::synth c2c::eval)
 c2c_test(synth_test
-  SOURCES synth/sample_model_test.cpp
+  SOURCES synth/sample_model_test.cpp synth/truth_files_test.cpp
   LIBS c2c::synth c2c::brep c2c::export)
 c2c_test(eval_test
   SOURCES eval/eval_test.cpp
@@ -65,7 +65,7 @@ c2c_test(pipeline_test
   SOURCES pipeline/convert_test.cpp
   LIBS c2c::pipeline c2c::synth c2c::eval)
 c2c_test(report_test
-  SOURCES report/scan_hints_test.cpp report/html_report_test.cpp
+  SOURCES report/scan_hints_test.cpp report/html_report_test.cpp report/conversion_report_test.cpp
   LIBS c2c::report)
 c2c_test(retrieve_test
   SOURCES retrieve/retrieve_test.cpp

@@ -12,6 +12,8 @@
 #include <unistd.h>
 #include <string>
 
+#include "c2c/core/draws.h"
+
 namespace c2c::test {
 
 class TempDir {
@@ -48,8 +50,7 @@ inline std::filesystem::path shared_data() { return C2C_SHARED_DATA; }
 // Uniform random point on the unit sphere.
 inline Eigen::Vector3d random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> g(0, 1);
-  Eigen::Vector3d v(g(rng), g(rng), g(rng));
-  return v.normalized();
+  return draw_vector(g, rng).normalized();
 }
 
 template <typename T>

@@ -119,41 +119,6 @@ std::optional<Eigen::Vector3d> scanner_position(const PointCloud& cloud) {
   return std::nullopt;
 }
 
-namespace {
-
-std::ifstream open_text(const std::filesystem::path& p) {
-  if (!std::filesystem::exists(p)) throw Error(ErrorCode::kFileNotFound, p.string() + ": no such file");
-  std::ifstream in(p);
-  if (!in) throw Error(ErrorCode::kIo, p.string() + ": cannot open");
-  return in;
-}
-
-}  // namespace
-
-std::vector<int> read_int_column(const std::filesystem::path& p, int column) {
-  std::ifstream in = open_text(p);
-  std::vector<int> out;
-  std::string line;
-  for (std::int64_t n = 1; std::getline(in, line); ++n) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    long v = 0;
-    for (int c = 0; c <= column; ++c)
-      if (!(ss >> v)) throw_format_error(p, n, "expected an integer in column " + std::to_string(column + 1));
-    out.push_back(static_cast<int>(v));
-  }
-  return out;
-}
-
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in = open_text(p);
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCode::kFormat, p.string() + ": not valid JSON: " + e.what());
-  }
-}
-
 void write_text(const std::filesystem::path& path, const std::string& text) {
   io::AtomicFile out(path);
   out.stream() << text;

@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <optional>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -46,11 +45,6 @@ void check_outputs(const std::vector<std::filesystem::path>& outs, const std::ve
 // Where the scanner stood: the file's sensor origin, else the origin for a range grid (the
 // convention the readers follow), else unknown.
 std::optional<Eigen::Vector3d> scanner_position(const PointCloud& cloud);
-
-// Text inputs beside the scan: the integer in `column` (0-based) of every non-empty, non-#
-// line (labels, ground truth), and a JSON document. Errors name the file and line.
-std::vector<int> read_int_column(const std::filesystem::path& p, int column);
-nlohmann::json read_json(const std::filesystem::path& p);
 
 // Writes `text` to `path` through a temporary file (no partial file on failure).
 void write_text(const std::filesystem::path& path, const std::string& text);

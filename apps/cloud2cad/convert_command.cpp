@@ -6,13 +6,14 @@
 #include <chrono>
 #include <iostream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "c2c/brep/faceted.h"
 #include "c2c/brep/tessellation.h"
 #include "c2c/core/error.h"
 #include "c2c/core/stopwatch.h"
 #include "c2c/export/write_shape.h"
-#include "c2c/io/atomic_file.h"
+#include "c2c/io/labels_file.h"
 #include "c2c/io/write_ply.h"
 #include "c2c/neigh/grid_mesh.h"
 #include "c2c/neigh/neighborhoods.h"
@@ -102,11 +103,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   write_shape(a.output, r.model, wopt, progress);
   r.timings.emplace_back("export", clock.lap());
   const Segmentation& seg = r.segmentation;
-  if (!a.labels.empty()) {
-    io::AtomicFile out(a.labels);
-    for (int l : seg.labels) out.stream() << l << '\n';
-    out.commit();
-  }
+  if (!a.labels.empty()) io::write_labels(a.labels, seg.labels);
   if (!a.segments_ply.empty()) {
     PointCloud s;
     s.positions = cloud.positions;

@@ -5,13 +5,16 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "c2c/core/error.h"
 #include "c2c/eval/segmentation_metrics.h"
 #include "c2c/eval/solid_metrics.h"
-#include "c2c/report/surface_json.h"
+#include "c2c/io/labels_file.h"
+#include "c2c/report/conversion_report.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
+#include "c2c/synth/truth_files.h"
 #include "commands.h"
 
 namespace c2c::cli {
@@ -30,15 +33,15 @@ void run_eval(const Globals& g, const EvalArgs& a) {
     if (s.ends_with(".gt.txt")) s = s.substr(0, s.size() - 7) + ".gt.json";
     truth_json = s;
   }
+  const synth::GroundTruth gt = synth::read_truth(a.truth, truth_json);
   eval::Labelled truth, pred;
-  truth.labels = read_int_column(a.truth, 1);  // "face group": the group column
-  const nlohmann::json tj = read_json(truth_json);
-  for (const auto& f : tj.at("faces")) truth.surfaces[f.at("group").get<int>()] = report::surface_from_json(f, truth_json.string());
-  const double diagonal = tj.at("diagonal").get<double>();
-  pred.labels = read_int_column(a.labels, 0);
+  truth.labels = gt.group;
+  for (const FaceInfo& f : gt.faces) truth.surfaces[f.group] = f.surface;
+  const double diagonal = gt.diagonal;
+  pred.labels = io::read_labels(a.labels);
   if (!a.report.empty()) {
-    const nlohmann::json rj = read_json(a.report);
-    for (const auto& f : rj.at("faces")) pred.surfaces[f.at("id").get<int>()] = report::surface_from_json(f, a.report.string());
+    const report::ConversionReport rep = report::read_report(a.report);
+    for (std::size_t f = 0; f < rep.faces.size(); ++f) pred.surfaces[static_cast<int>(f)] = rep.faces[f].surface;
   }
   const eval::SegmentationMetrics m = eval::evaluate_segmentation(truth, pred, diagonal);
   nlohmann::json out = {{"mean_iou", m.mean_iou},

@@ -3,15 +3,16 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "c2c/core/error.h"
 #include "c2c/fit/select_surface.h"
+#include "c2c/fit/surface_json.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/neigh/normals.h"
 #include "c2c/neigh/scan_stats.h"
 #include "commands.h"
-#include "c2c/report/surface_json.h"
 
 namespace c2c::cli {
 
@@ -52,7 +53,7 @@ void run_fit(const Globals& g, const FitArgs& a) {
                     (a.kind == "cone" ? "apex and half-angle" : "radius") + ")");
   const FitResult& best = sel->best;
   if (a.json) {
-    nlohmann::json j = report::face_json(best);
+    nlohmann::json j = face_json(best);
     j["method"] = a.method;
     j["noise"] = stats.noise;
     nlohmann::json cands = nlohmann::json::array();
@@ -69,7 +70,7 @@ void run_fit(const Globals& g, const FitArgs& a) {
   std::ostringstream os;
   os << std::setprecision(8);
   os << "type        " << kind_name(kind_of(best.surface)) << '\n';
-  const nlohmann::json params = report::surface_params_json(best.surface);
+  const nlohmann::json params = surface_params_json(best.surface);
   for (const auto& [name, v] : params.items()) os << std::left << std::setw(12) << name << " " << v.dump() << '\n';
   os << "points      " << best.residuals.size() << '\n'
      << "rms         " << best.rms << "  (scan noise " << stats.noise << ")\n"

@@ -3,8 +3,9 @@
 // scan (and the model, when it is still there); the paths default to those report.json records.
 #include "c2c/brep/tessellation.h"
 #include "c2c/core/error.h"
+#include "c2c/io/labels_file.h"
+#include "c2c/report/conversion_report.h"
 #include "c2c/report/html_report.h"
-#include "c2c/report/surface_json.h"
 #include "commands.h"
 
 namespace c2c::cli {
@@ -18,20 +19,12 @@ struct ReportArgs {
   std::size_t html_points = report::HtmlOptions{}.max_points;
 };
 
-std::filesystem::path recorded(const nlohmann::json& report, const char* key) {
-  const auto files = report.find("files");
-  if (files == report.end() || !files->is_object()) return {};
-  return files->value(key, std::string());
-}
-
 void run_report(const Globals& g, const ReportArgs& args) {
   ReportArgs a = args;
-  const nlohmann::json report = read_json(a.report);
-  if (!report.contains("faces") || !report["faces"].is_array())
-    throw Error(ErrorCode::kFormat, a.report.string() + ": not a cloud2cad report (no \"faces\" array)");
-  if (a.scan.path.empty()) a.scan.path = recorded(report, "scan");
-  if (a.labels.empty()) a.labels = recorded(report, "labels");
-  if (a.model.empty()) a.model = recorded(report, "model");
+  const report::ConversionReport rep = report::read_report(a.report);
+  if (a.scan.path.empty()) a.scan.path = rep.files.scan;
+  if (a.labels.empty()) a.labels = rep.files.labels;
+  if (a.model.empty()) a.model = rep.files.model;
   if (a.scan.path.empty())
     throw Error(ErrorCode::kUsage, a.report.string() + ": records no scan file; name it with --scan");
   if (a.labels.empty())
@@ -39,29 +32,25 @@ void run_report(const Globals& g, const ReportArgs& args) {
   check_outputs({a.html}, {a.report, a.scan.path, a.labels, a.model}, a.force);
 
   const PointCloud cloud = a.scan.read(g);
-  const std::vector<int> labels = read_int_column(a.labels, 0);
+  const std::vector<int> labels = io::read_labels(a.labels);
   if (labels.size() != cloud.size())
     throw Error(ErrorCode::kFormat, a.labels.string() + ": " + std::to_string(labels.size()) +
                                         " labels for the " + std::to_string(cloud.size()) + " points of " +
                                         a.scan.path.string());
 
   // Residuals: each point's signed distance to its face's surface as the report gives it.
-  std::vector<std::optional<Surface>> surfaces;
-  const auto& faces = report["faces"];
-  for (std::size_t f = 0; f < faces.size(); ++f)
-    surfaces.push_back(report::surface_from_json(faces[f], a.report.string() + ": faces[" + std::to_string(f) + "]"));
   std::vector<double> residuals(cloud.size(), 0);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const int f = labels[i];
-    if (f < -1 || f >= static_cast<int>(faces.size()))
+    if (f < -1 || f >= static_cast<int>(rep.faces.size()))
       throw Error(ErrorCode::kFormat, a.labels.string() + ": point " + std::to_string(i) + " has face " +
-                                          std::to_string(f) + ", the report has " + std::to_string(faces.size()));
-    if (f >= 0 && surfaces[f]) residuals[i] = signed_distance(*surfaces[f], cloud.positions[i]);
+                                          std::to_string(f) + ", the report has " + std::to_string(rep.faces.size()));
+    if (f >= 0 && rep.faces[f].surface) residuals[i] = signed_distance(*rep.faces[f].surface, cloud.positions[i]);
   }
 
-  const std::string unit = report.contains("files") ? report["files"].value("unit", "MM") : "MM";
+  const std::string& unit = rep.files.unit;
   ShapeMesh mesh;
-  std::vector<int> model_faces = report.value("model_faces", std::vector<int>{});
+  std::vector<int> model_faces = rep.model_faces;
   if (!a.model.empty() && std::filesystem::exists(a.model)) {
     mesh = tessellate(read_cad(a.model, unit));
     if (static_cast<int>(model_faces.size()) != mesh.faces) {
@@ -74,7 +63,7 @@ void run_report(const Globals& g, const ReportArgs& args) {
   }
   const report::HtmlScene scene{a.scan.path.filename().string(), unit, cloud.positions, labels, residuals,
                                 &mesh, model_faces, scanner_position(cloud)};
-  write_text(a.html, report::html_report(report, scene, {a.html_points}));
+  write_text(a.html, report::html_report(report::report_json(rep), scene, {a.html_points}));
   info(g, "wrote " + a.html.string());
 }
 

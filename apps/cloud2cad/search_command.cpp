@@ -4,11 +4,13 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <nlohmann/json.hpp>
 
 #include "c2c/core/error.h"
+#include "c2c/io/labels_file.h"
 #include "c2c/core/stopwatch.h"
 #include "c2c/pipeline/convert.h"
-#include "c2c/report/surface_json.h"
+#include "c2c/report/conversion_report.h"
 #include "c2c/retrieve/search.h"
 #include "commands.h"
 
@@ -38,24 +40,21 @@ retrieve::Query query_from_scan(const Globals& g, const PointCloud& cloud) {
 
 // The query from report.json: its faces, and the scan and labels it records.
 retrieve::Query query_from_report(const Globals& g, const std::filesystem::path& path) {
-  const nlohmann::json rep = read_json(path);
-  if (!rep.contains("faces") || !rep.contains("files"))
-    throw Error(ErrorCode::kFormat, path.string() + ": not a cloud2cad report with recorded files");
+  const report::ConversionReport rep = report::read_report(path);
   ScanInput in;
-  in.path = rep["files"].value("scan", "");
-  const std::filesystem::path labels_path = rep["files"].value("labels", "");
+  in.path = rep.files.scan;
+  const std::filesystem::path labels_path = rep.files.labels;
   if (in.path.empty() || labels_path.empty())
     throw Error(ErrorCode::kUsage, path.string() + ": records no scan or no labels file (convert with --labels)");
   const PointCloud cloud = in.read(g);
-  const std::vector<int> labels = read_int_column(labels_path, 0);
+  const std::vector<int> labels = io::read_labels(labels_path);
   if (labels.size() != cloud.size())
     throw Error(ErrorCode::kFormat, labels_path.string() + ": " + std::to_string(labels.size()) + " labels for " +
                                         std::to_string(cloud.size()) + " points");
   std::vector<std::optional<Surface>> surfaces;
-  for (std::size_t f = 0; f < rep["faces"].size(); ++f)
-    surfaces.push_back(report::surface_from_json(rep["faces"][f], path.string() + ": faces[" + std::to_string(f) + "]"));
-  return retrieve::make_query(cloud.positions, cloud.normals, labels, surfaces, rep.value("spacing", 0.0),
-                              rep.value("noise", 0.0), scanner_position(cloud));
+  for (const report::ReportFace& f : rep.faces) surfaces.push_back(f.surface);
+  return retrieve::make_query(cloud.positions, cloud.normals, labels, surfaces, rep.spacing, rep.noise,
+                              scanner_position(cloud));
 }
 
 nlohmann::json pose_json(const Eigen::Isometry3d& T) {

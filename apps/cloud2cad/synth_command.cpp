@@ -7,11 +7,10 @@
 
 #include "c2c/brep/shape.h"
 #include "c2c/core/error.h"
-#include "c2c/io/atomic_file.h"
 #include "c2c/io/write_ply.h"
-#include "c2c/report/surface_json.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
+#include "c2c/synth/truth_files.h"
 #include "c2c/synth/virtual_scanner.h"
 #include "commands.h"
 
@@ -92,29 +91,8 @@ void run_synth(const Globals& g, const SynthArgs& a) {
   }
   const synth::GroundTruth& gt = scan.truth;
 
-  nlohmann::json faces = nlohmann::json::array();
-  for (const FaceInfo& f : gt.faces) {
-    nlohmann::json j = {{"id", f.id}, {"group", f.group}, {"area", f.area}};
-    if (f.surface) {
-      j["type"] = kind_name(kind_of(*f.surface));
-      j["params"] = report::surface_params_json(*f.surface);
-    } else {
-      j["type"] = "bspline";
-    }
-    faces.push_back(j);
-  }
-  const nlohmann::json truth = {{"model", a.model},     {"points", scan.cloud.size()},
-                                {"noise", a.noise},     {"outliers", a.outliers},
-                                {"seed", a.seed},       {"diagonal", gt.diagonal},
-                                {"volume", gt.volume},  {"area", gt.area},
-                                {"faces", faces}};
   io::write_ply(a.output, scan.cloud);
-  io::AtomicFile labels(gt_txt);
-  for (std::size_t i = 0; i < gt.face.size(); ++i) labels.stream() << gt.face[i] << ' ' << gt.group[i] << '\n';
-  labels.commit();
-  io::AtomicFile json(gt_json);
-  json.stream() << truth.dump(2) << '\n';
-  json.commit();
+  synth::write_truth(gt, {a.model, a.noise, a.outliers, a.seed}, gt_txt, gt_json);
   info(g, "wrote " + a.output.string() + " (" + std::to_string(scan.cloud.size()) + " points, " +
               std::to_string(gt.faces.size()) + " faces) with " + gt_txt.filename().string() +
               " and " + gt_json.filename().string());

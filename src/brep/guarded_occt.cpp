@@ -118,6 +118,9 @@ std::optional<Images> run_guarded(const std::string& what, const Operation& op, 
   }
   if (pid == 0) {  // the child: run, write, leave without running the parent's exit handlers
     close(fds[0]);
+    // A crash ends the child by its signal whatever handlers the host process installed (a
+    // sanitizer's, an interpreter's), so that the parent can say what happened.
+    for (const int s : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) signal(s, SIG_DFL);
     int status = 0;
     try {
       const std::string text = images_to_text(op(shape, faces));

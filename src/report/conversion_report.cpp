@@ -1,6 +1,10 @@
 #include "c2c/report/conversion_report.h"
 
-#include "c2c/report/surface_json.h"
+#include <fstream>
+
+#include "c2c/core/error.h"
+#include "c2c/core/json_field.h"
+#include "c2c/fit/surface_json.h"
 
 namespace c2c::report {
 
@@ -61,6 +65,113 @@ nlohmann::json report_json(const ConversionReport& r) {
           {"rescan", rescan},
           {"files", files},
           {"model_faces", r.model_faces}};
+}
+
+namespace {
+
+// A face id of a report with `faces` faces; -1 (none, the scan boundary) where allowed.
+int face_id(const JsonField& f, std::size_t faces, bool none_allowed) {
+  return static_cast<int>(f.integer(none_allowed ? -1 : 0, static_cast<std::int64_t>(faces) - 1));
+}
+
+std::pair<int, int> face_pair(const JsonField& f, std::size_t faces) {
+  if (f.size() != 2) f.fail("is not [face, face]");
+  return {face_id(f.at(std::size_t{0}), faces, true), face_id(f.at(1), faces, true)};
+}
+
+std::size_t count(const JsonField& f) { return static_cast<std::size_t>(f.integer(0, kJsonCountMax)); }
+
+}  // namespace
+
+ConversionReport report_from_json(const nlohmann::json& doc, const std::string& where) {
+  const JsonField root(doc, where);
+  if (!doc.is_object() || !root.has("faces")) root.fail("is not a cloud2cad report (no \"faces\")");
+  ConversionReport r;
+  if (root.has("points")) r.points = count(root.at("points"));
+  if (root.has("spacing")) r.spacing = root.at("spacing").number(0);
+  if (root.has("noise")) r.noise = root.at("noise").number(0);
+  const JsonField faces = root.at("faces");
+  const std::size_t n = faces.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const JsonField f = faces.at(i);
+    if (f.has("id") && f.at("id").integer(0, kJsonCountMax) != static_cast<std::int64_t>(i))
+      f.at("id").fail("is not the face's place in the list (" + std::to_string(i) + ")");
+    ReportFace face;
+    face.surface = surface_from_json(f.json(), f.where());
+    if (f.has("points")) face.points = count(f.at("points"));
+    if (f.has("rms")) face.rms = f.at("rms").number(0);
+    if (f.has("max_error")) face.max_error = f.at("max_error").number(0);
+    if (f.has("area")) face.area = f.at("area").number(0);
+    if (f.has("inferred")) face.inferred = f.at("inferred").boolean();
+    r.faces.push_back(std::move(face));
+  }
+  if (root.has("relations")) {
+    const JsonField list = root.at("relations");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const JsonField x = list.at(i);
+      const auto [a, b] = face_pair(x.at("faces"), n);
+      r.relations.push_back({x.at("kind").text(), a, b, x.has("rms_change") ? x.at("rms_change").number() : 0.0});
+    }
+  }
+  if (root.has("edges")) {
+    const JsonField list = root.at("edges");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const JsonField e = list.at(i);
+      const auto [a, b] = face_pair(e.at("faces"), n);
+      r.edges.push_back({a, b, e.at("kind").text(), e.has("length") ? e.at("length").number(0) : 0.0});
+    }
+  }
+  if (root.has("solid")) {
+    const JsonField s = root.at("solid");
+    r.solid.closed = s.at("closed").boolean();
+    r.solid.valid = s.at("valid").boolean();
+    if (s.has("volume")) r.solid.volume = s.at("volume").number();
+    if (s.has("area")) r.solid.area = s.at("area").number(0);
+    if (s.has("centroid")) r.solid.centroid = s.at("centroid").vector();
+    if (s.has("principal_moments")) r.solid.principal_moments = s.at("principal_moments").vector();
+    if (s.has("repair")) r.solid.repair = s.at("repair").text();
+    if (s.has("note")) r.solid.note = s.at("note").text();
+  }
+  if (root.has("timings")) {
+    const JsonField t = root.at("timings");
+    t.expect_object();
+    for (const auto& item : t.json().items())
+      if (item.key() != "total") r.timings.emplace_back(item.key(), t.at(item.key()).number(0));
+  }
+  if (root.has("rescan")) {
+    const JsonField list = root.at("rescan");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const JsonField h = list.at(i);
+      r.rescan.push_back({h.at("kind").text(), face_id(h.at("face"), n, true), h.at("center").vector(),
+                          h.at("radius").number(0), count(h.at("points")),
+                          h.has("note") ? h.at("note").text() : std::string()});
+    }
+  }
+  if (root.has("files")) {
+    const JsonField files = root.at("files");
+    files.expect_object();
+    auto path = [&files](const char* key) { return files.has(key) ? files.at(key).text() : std::string(); };
+    r.files = {path("scan"), path("model"), path("labels"), files.has("unit") ? files.at("unit").text() : "MM"};
+  }
+  if (root.has("model_faces")) {
+    const JsonField list = root.at("model_faces");
+    for (std::size_t i = 0; i < list.size(); ++i) r.model_faces.push_back(face_id(list.at(i), n, true));
+  }
+  return r;
+}
+
+ConversionReport read_report(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCode::kIo, path.string() + ": cannot open");
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorCode::kFormat, path.string() + ": not valid JSON: " + e.what());
+  }
+  return report_from_json(doc, path.string());
 }
 
 }  // namespace c2c::report

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -12,8 +13,9 @@
 #include "c2c/brep/tessellation.h"
 #include "c2c/core/base64.h"
 #include "c2c/core/error.h"
+#include "c2c/core/json_field.h"
+#include "c2c/fit/surface_json.h"
 #include "c2c/io/atomic_file.h"
-#include "c2c/report/surface_json.h"
 
 namespace c2c::retrieve {
 
@@ -101,7 +103,7 @@ nlohmann::json model_json(const IndexedModel& m) {
   nlohmann::json features = nlohmann::json::array();
   for (const Feature& f : m.features) {
     features.push_back({{"type", kind_name(kind_of(f.surface))},
-                        {"params", report::surface_params_json(f.surface)},
+                        {"params", surface_params_json(f.surface)},
                         {"area", f.weight},
                         {"faces", f.faces}});
   }
@@ -123,48 +125,64 @@ nlohmann::json model_json(const IndexedModel& m) {
             {"relations", relations},
             {"axisymmetric", m.axisymmetric},
             {"spherical", m.spherical},
-            {"axis", {report::vector_json(m.axis_point), report::vector_json(m.axis_dir)}},
+            {"axis", {vector_json(m.axis_point), vector_json(m.axis_dir)}},
             {"samples", base64_of(samples)},
             {"sample_features", base64_of(m.sample_feature)}});
   return j;
 }
 
-Eigen::Vector3d vec(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
-
-IndexedModel model_from_json(const nlohmann::json& j, const std::string& where) {
+// One model of the index read back; everything search relies on is checked here (feature indices
+// of the relations and the sample, finite samples), so that a damaged index is a format error.
+IndexedModel model_from_json(const JsonField& j) {
   IndexedModel m;
-  m.path = j.at("path").get<std::string>();
-  m.file_size = j.at("size").get<std::uintmax_t>();
-  m.mtime = j.at("mtime").get<std::int64_t>();
-  if (j.contains("error")) {
-    m.error = j["error"].get<std::string>();
+  m.path = j.at("path").text();
+  m.file_size = static_cast<std::uintmax_t>(j.at("size").integer(0, std::numeric_limits<std::int64_t>::max()));
+  m.mtime = j.at("mtime").integer(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+  if (j.has("error")) {
+    m.error = j.at("error").text();
     return m;
   }
-  m.cad_faces = j.at("cad_faces").get<int>();
-  m.diagonal = j.at("diagonal").get<double>();
-  m.area = j.at("area").get<double>();
-  for (const auto& f : j.at("features")) {
-    const auto s = report::surface_from_json(f, where + " " + m.path);
-    if (!s) throw Error(ErrorCode::kFormat, where + ": " + m.path + ": a feature without a surface");
-    const double area = f.at("area").get<double>();
-    m.features.push_back({*s, area, f.at("faces").get<std::vector<int>>(), area});
+  m.cad_faces = static_cast<int>(j.at("cad_faces").integer(0, std::numeric_limits<int>::max()));
+  m.diagonal = j.at("diagonal").number(0);
+  m.area = j.at("area").number(0);
+  const JsonField features = j.at("features");
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    const JsonField f = features.at(i);
+    const auto s = surface_from_json(f.json(), f.where());
+    if (!s) f.fail("is a feature without a surface");
+    const double area = f.at("area").number(0);
+    const JsonField faces = f.at("faces");
+    std::vector<int> ids;
+    for (std::size_t k = 0; k < faces.size(); ++k) ids.push_back(static_cast<int>(faces.at(k).integer(0, m.cad_faces - 1)));
+    m.features.push_back({*s, area, std::move(ids), area});
   }
-  for (const auto& r : j.at("relations"))
-    m.relations.push_back({r.at(0).get<int>(), r.at(1).get<int>(), r.at(2).get<double>(), r.at(3).get<double>(),
-                           r.at(4).get<bool>()});
-  m.axisymmetric = j.at("axisymmetric").get<bool>();
-  m.spherical = j.at("spherical").get<bool>();
-  m.axis_point = vec(j.at("axis").at(0));
-  m.axis_dir = vec(j.at("axis").at(1));
-  const auto samples = values_of_base64<float>(j.at("samples").get<std::string>());
-  const auto features = values_of_base64<std::int32_t>(j.at("sample_features").get<std::string>());
-  if (!samples || !features || samples->size() != 6 * features->size())
-    throw Error(ErrorCode::kFormat, where + ": " + m.path + ": malformed surface sample");
-  for (std::size_t i = 0; i < features->size(); ++i) {
-    m.samples.emplace_back((*samples)[6 * i], (*samples)[6 * i + 1], (*samples)[6 * i + 2]);
-    m.sample_normals.emplace_back((*samples)[6 * i + 3], (*samples)[6 * i + 4], (*samples)[6 * i + 5]);
+  const int n = static_cast<int>(m.features.size());
+  const JsonField relations = j.at("relations");
+  for (std::size_t i = 0; i < relations.size(); ++i) {
+    const JsonField r = relations.at(i);
+    if (r.size() != 5) r.fail("is not [a, b, angle, distance, adjacent]");
+    const Relation x{static_cast<int>(r.at(std::size_t{0}).integer(0, n - 1)), static_cast<int>(r.at(1).integer(0, n - 1)),
+                     r.at(2).number(-1, 180), r.at(3).number(0), r.at(4).boolean()};
+    if (x.a == x.b) r.fail("relates a feature to itself");
+    m.relations.push_back(x);
   }
-  m.sample_feature = *features;
+  m.axisymmetric = j.at("axisymmetric").boolean();
+  m.spherical = j.at("spherical").boolean();
+  const JsonField axis = j.at("axis");
+  m.axis_point = axis.at(std::size_t{0}).vector();
+  m.axis_dir = axis.at(1).vector();
+  const auto samples = values_of_base64<float>(j.at("samples").text());
+  const auto sample_features = values_of_base64<std::int32_t>(j.at("sample_features").text());
+  if (!samples || !sample_features || samples->size() != 6 * sample_features->size())
+    j.fail("has a malformed surface sample");
+  for (std::size_t i = 0; i < sample_features->size(); ++i) {
+    const float* v = samples->data() + 6 * i;
+    m.samples.emplace_back(v[0], v[1], v[2]);
+    m.sample_normals.emplace_back(v[3], v[4], v[5]);
+    if (!m.samples.back().allFinite() || !m.sample_normals.back().allFinite()) j.fail("has a sample that is not finite");
+    if ((*sample_features)[i] < -1 || (*sample_features)[i] >= n) j.fail("has a sample on no feature of the model");
+  }
+  m.sample_feature = *sample_features;
   return m;
 }
 
@@ -292,30 +310,33 @@ void save_index(const ModelIndex& index, const std::filesystem::path& path) {
   out.commit();
 }
 
+ModelIndex index_from_json(const nlohmann::json& doc, const std::string& where) {
+  const JsonField root(doc, where);
+  if (!doc.is_object() || doc.value("format", "") != kFormat) root.fail("is not a cloud2cad model index");
+  const std::int64_t version = root.at("version").integer(0, std::numeric_limits<std::int64_t>::max());
+  if (version != ModelIndex::kVersion)
+    root.fail("index version " + std::to_string(version) + ", this cloud2cad reads version " +
+              std::to_string(ModelIndex::kVersion) + ": index the folder again into a new file");
+  ModelIndex index;
+  const JsonField o = root.at("options");
+  index.options = {static_cast<int>(o.at("samples").integer(0, std::numeric_limits<int>::max())),
+                   o.at("sliver_fraction").number(0, 1),
+                   static_cast<int>(o.at("max_features").integer(0, std::numeric_limits<int>::max()))};
+  const JsonField models = root.at("models");
+  for (std::size_t i = 0; i < models.size(); ++i) index.models.push_back(model_from_json(models.at(i)));
+  return index;
+}
+
 ModelIndex load_index(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path)) throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
   std::ifstream in(path);
-  nlohmann::json j;
+  nlohmann::json doc;
   try {
-    j = nlohmann::json::parse(in);
+    doc = nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
     throw Error(ErrorCode::kFormat, path.string() + ": not a model index (not JSON: " + e.what() + ")");
   }
-  if (!j.is_object() || j.value("format", "") != kFormat)
-    throw Error(ErrorCode::kFormat, path.string() + ": not a cloud2cad model index");
-  if (j.value("version", 0) != ModelIndex::kVersion)
-    throw Error(ErrorCode::kFormat, path.string() + ": index version " + std::to_string(j.value("version", 0)) +
-                                        ", this cloud2cad reads version " + std::to_string(ModelIndex::kVersion) +
-                                        ": index the folder again into a new file");
-  ModelIndex index;
-  try {
-    const auto& o = j.at("options");
-    index.options = {o.at("samples").get<int>(), o.at("sliver_fraction").get<double>(), o.at("max_features").get<int>()};
-    for (const auto& m : j.at("models")) index.models.push_back(model_from_json(m, path.string()));
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCode::kFormat, path.string() + ": malformed model index: " + e.what());
-  }
-  return index;
+  return index_from_json(doc, path.string());
 }
 
 }  // namespace c2c::retrieve

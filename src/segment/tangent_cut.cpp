@@ -7,7 +7,7 @@ std::vector<char> Segmenter::cut_tangent_contacts() {
   std::vector<char> changed(faces_.size(), 0);
   std::vector<char>& in = scratch_;  // all zero between calls; 1 in the band, 2 once reached
   for (const auto& [ab, c] : boundary_smoothness()) {
-    const auto [a, b] = ab;
+    const int a = ab.first, b = ab.second;  // (clang 14 cannot capture structured bindings)
     if (c.first < 10 || c.second / c.first < std::cos(30 * std::numbers::pi / 180)) continue;
     const Surface& sa = *faces_[a].surface;
     const Surface& sb = *faces_[b].surface;

@@ -401,7 +401,8 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
       });
     }
   // Tangency between touching faces.
-  for (auto [a, b] : opt.adjacent) {
+  for (const auto& pair : opt.adjacent) {
+    int a = pair.first, b = pair.second;  // not a structured binding: clang 14's lambdas cannot capture one
     if (a < 0 || b < 0 || a >= nf || b >= nf || a == b) continue;
     if (pb.f[a].kind > pb.f[b].kind) std::swap(a, b);  // a is the lower kind
     const SurfaceKind ka = pb.f[a].kind, kb = pb.f[b].kind;

@@ -20,6 +20,7 @@
 #include <Eigen/Geometry>
 
 #include "c2c/brep/occt_shape.h"
+#include "c2c/core/draws.h"
 #include "c2c/core/error.h"
 #include "model_truth.h"
 
@@ -99,7 +100,8 @@ ModelScan sample_model(const Shape& model, const ModelSampleOptions& options) {
 
     std::mt19937_64 rng(options.seed);
     std::uniform_real_distribution<double> u(0, 1);
-    std::normal_distribution<double> g(0, options.noise * gt.diagonal);
+    std::normal_distribution<double> g(0, 1);  // scaled where drawn: a sigma of 0 is no distribution
+    const double sigma = options.noise * gt.diagonal;
     const std::size_t n_out = static_cast<std::size_t>(std::llround(options.outliers * options.points));
     const std::size_t n_in = options.points - std::min(n_out, options.points);
     PointCloud& cloud = scan.cloud;
@@ -132,7 +134,7 @@ ModelScan sample_model(const Shape& model, const ModelSampleOptions& options) {
       const auto [q, n] = on_face(gt.faces[t.face], TopoDS::Face(faces(t.face + 1)), p, outward);
       if (!inside_face(t.face, q)) continue;
       ++s;
-      const Eigen::Vector3d noise(g(rng), g(rng), g(rng));
+      const Eigen::Vector3d noise = sigma * draw_vector(g, rng);
       cloud.positions.push_back(options.noise > 0 ? Eigen::Vector3d(q + noise) : q);
       cloud.normals.push_back(n);
       gt.face.push_back(t.face);
@@ -142,7 +144,7 @@ ModelScan sample_model(const Shape& model, const ModelSampleOptions& options) {
     box.Get(x0, y0, z0, x1, y1, z1);
     const Eigen::Vector3d lo(x0, y0, z0), hi(x1, y1, z1), pad = 0.05 * (hi - lo);
     for (std::size_t s = 0; s < n_out; ++s) {
-      const Eigen::Vector3d r(u(rng), u(rng), u(rng));
+      const Eigen::Vector3d r = draw_vector(u, rng);
       cloud.positions.push_back((lo - pad).array() + r.array() * (hi - lo + 2 * pad).array());
       cloud.normals.push_back(Eigen::Vector3d::UnitZ());
       gt.face.push_back(-1);

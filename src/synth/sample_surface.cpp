@@ -4,17 +4,20 @@
 #include <cmath>
 #include <numbers>
 
+#include "c2c/core/draws.h"
+
 namespace c2c::synth {
 
 Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
   std::normal_distribution<double> g(0, 1);
-  return Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
+  const std::array<double, 4> q = draws<4>(g, rng);
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
 }
 
 Surface random_surface(SurfaceKind kind, double scale, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);
   const Eigen::Matrix3d rot = random_rotation(rng);
-  const Eigen::Vector3d t = scale * Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 4;
+  const Eigen::Vector3d t = scale * (draw_vector(u, rng) - Eigen::Vector3d::Constant(0.5)) * 4;
   const Eigen::Vector3d axis = rot.col(2);
   switch (kind) {
     case SurfaceKind::kPlane: return Plane{t, axis};
@@ -47,11 +50,12 @@ Sample sample_surface(const Surface& s, double coverage, int n, double sigma, st
           if constexpr (std::is_same_v<T, Plane>) {
             frame(x.normal, e1, e2);
             const double side = 2 * scale;
-            p = x.point + side * coverage * ((u(rng) - 0.5) * e1 + (u(rng) - 0.5) * e2);
+            const std::array<double, 2> c = draws<2>(u, rng);
+            p = x.point + side * coverage * ((c[0] - 0.5) * e1 + (c[1] - 0.5) * e2);
             out.size = side;
           } else if constexpr (std::is_same_v<T, Sphere>) {
             Eigen::Vector3d d;
-            do d = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+            do d = draw_vector(g, rng).normalized();
             while ((1 - d.z()) / 2 > coverage);
             const Eigen::Matrix3d r = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
                                                                          Eigen::Vector3d(1, 2, 3).normalized())

@@ -48,7 +48,7 @@ ModelScan scan_model(const Shape& model, const std::vector<ScanView>& views,
     IntCurvesFace_ShapeIntersector caster;
     caster.Load(shape, 1e-9 * gt.diagonal);
     std::mt19937_64 rng(options.seed);
-    std::normal_distribution<double> noise(0, options.range_noise * gt.diagonal);
+    std::normal_distribution<double> noise(0, 1);  // scaled where drawn: a sigma of 0 is no distribution
     const double cos_limit = std::cos(options.max_incidence_deg * std::numbers::pi / 180);
     PointCloud& cloud = scan.cloud;
     if (views.size() == 1) cloud.grid = GridShape{options.width, options.height, {}};
@@ -81,7 +81,7 @@ ModelScan scan_model(const Shape& model, const std::vector<ScanView>& views,
             if (n.dot(dir) > 0) n = -n;  // first hits see the outside
           }
           if (-n.dot(dir) < cos_limit) continue;  // grazing: no return
-          if (options.range_noise > 0) hit += noise(rng) * dir;
+          if (options.range_noise > 0) hit += options.range_noise * gt.diagonal * noise(rng) * dir;
           cloud.positions.push_back(hit);
           cloud.normals.push_back(n);
           if (cloud.grid) cloud.grid->pixel.push_back(row * options.width + col);

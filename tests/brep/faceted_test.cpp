@@ -94,7 +94,7 @@ TEST(WriteShape, StlAndUnknownExtension) {
   test::TempDir dir;
   const FacetedResult r = build_faceted(cube());
   write_shape(dir / "cube.stl", r.shape);
-  EXPECT_GT(std::filesystem::file_size(dir / "cube.stl"), 84u + 12u * 50u - 1);
+  EXPECT_EQ(std::filesystem::file_size(dir / "cube.stl"), 84u + 12u * 50u);  // binary: header, count, 12 facets
   EXPECT_THROW(write_shape(dir / "cube.dwg", r.shape), Error);
   EXPECT_FALSE(std::filesystem::exists(dir / "cube.dwg"));
 }

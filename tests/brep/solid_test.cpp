@@ -54,6 +54,10 @@ TEST_P(ExactSolid, ClosedValidWithTheModelsVolume) {
   EXPECT_TRUE(r.repair.empty()) << r.repair;
   EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
   EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
+  ASSERT_FALSE(r.faces.empty());
+  if (in.faces.size() > 1) {
+    ASSERT_FALSE(r.edges.empty()) << "faces meet along edges";
+  }
   for (const SolidResultFace& f : r.faces) {
     EXPECT_GE(f.source, 0);
     // Every face has points, but CAD slivers (the cone pocket's 1-micron tip disk) too few.

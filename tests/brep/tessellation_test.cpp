@@ -47,6 +47,9 @@ TEST(Tessellation, CoversTheModelWithOutwardTriangles) {
       agree += n.dot(m.normals[t[0]] + m.normals[t[1]] + m.normals[t[2]]) > 0;
     }
     EXPECT_GT(agree, 0.98 * m.triangles.size());
+    if (summary.faces > 1) {
+      EXPECT_FALSE(m.edges.empty()) << "faces meet along edges";
+    }
     for (const MeshEdge& e : m.edges) {
       EXPECT_GE(e.points.size(), 2u);
       EXPECT_GE(e.face_b, 0) << "a closed solid has no free edge";

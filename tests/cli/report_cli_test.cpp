@@ -43,7 +43,13 @@ TEST(ReportCli, HtmlReportWorksInARealBrowser) {
   const nlohmann::json first = open_in_browser(html, rep["faces"].size(), "report.png");
   ASSERT_FALSE(first.is_null());
   EXPECT_EQ(first["rows"], rep["faces"].size());
-  EXPECT_GE(first["clicked"].get<int>(), 0);
+  // The face clicked on screen is the one the panel describes, as report.json has it.
+  const int clicked = first["clicked"].get<int>();
+  ASSERT_LT(clicked, static_cast<int>(rep["faces"].size()));
+  EXPECT_NE(first["panel"].get<std::string>().find("Face " + std::to_string(clicked) + ": " +
+                                                    rep["faces"][clicked]["type"].get<std::string>()),
+            std::string::npos)
+      << first["panel"];
   EXPECT_GT(first["faceColours"].get<int>(), 8);
   EXPECT_LT(first["edgesOnlyColours"].get<int>(), first["faceColours"].get<int>());
 

@@ -38,8 +38,8 @@ TEST(RetrieveCli, IndexesAFolderAndFindsTheScannedPart) {
   // symmetry about its axis (z), which the result says it cannot tell apart.
   const auto& T = best["pose"];
   ASSERT_EQ(T.size(), 4u);
-  EXPECT_NEAR(T[2][2].get<double>(), 1, 1e-3);
-  EXPECT_NEAR(T[2][3].get<double>(), 0, 0.05);
+  EXPECT_NEAR(T[2][2].get<double>(), 1, 1e-3);  // the axis within 2.6 degrees (1 - cos)
+  EXPECT_NEAR(T[2][3].get<double>(), 0, 0.05);  // floor: a few times the scan's noise
   EXPECT_TRUE(best["ambiguous"].get<bool>());
   EXPECT_FALSE(best["ambiguity"].get<std::string>().empty());
   EXPECT_FALSE(best["faces"].empty());
@@ -53,6 +53,7 @@ TEST(RetrieveCli, IndexesAFolderAndFindsTheScannedPart) {
   r = run("search " + report.string() + " --library " + index.string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("1. ", 0), 0u) << r.out;
+  ASSERT_NE(r.out.find('\n'), std::string::npos) << r.out;
   EXPECT_LT(r.out.find("flange.step"), r.out.find('\n')) << r.out;  // first in the list
 }
 

@@ -82,6 +82,8 @@ TEST(SegmentationMetrics, RandomPredictionScoresLow) {
   for (int i = 0; i < 10000; ++i) pred.labels.push_back(label(rng));
   for (int g = 0; g < 8; ++g) pred.surfaces[g] = Sphere{Eigen::Vector3d::Zero(), 1.0};
   const auto m = eval::evaluate_segmentation(truth, pred, 10.0);
+  // Random labels over 8 equal groups: each matched pair shares 1/64 of the points and unites
+  // 2/8 - 1/64 of them, an IoU of 1/15 (0.067).
   EXPECT_LT(m.mean_iou, 0.1);
   EXPECT_EQ(m.type_accuracy, 0.0);
   EXPECT_EQ(m.confusion[0][1], m.matched);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+#include "c2c/core/draws.h"
 #include "c2c/fit/fit_primitives.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
@@ -132,7 +133,7 @@ TEST(GeometricFit, RobustLossIgnoresOutliers) {
   const Surface truth = Sphere{Eigen::Vector3d(1, 2, 3), 2.0};
   synth::Sample s = synth::sample_surface(truth, 0.5, 2000, 0.002, rng);
   std::uniform_real_distribution<double> u(-4, 4);
-  for (int i = 0; i < 200; ++i) s.points[i] = Eigen::Vector3d(1 + u(rng), 2 + u(rng), 3 + u(rng));
+  for (int i = 0; i < 200; ++i) s.points[i] = Eigen::Vector3d(1, 2, 3) + draw_vector(u, rng);
   const auto plain = fit_sphere({s.points, {}});
   const auto robust = fit_sphere({s.points, {}}, {.huber_scale = 0.006});
   ASSERT_TRUE(plain && robust);
@@ -157,6 +158,8 @@ TEST(GeometricFit, StandardErrorsMatchTheScatterOfRepeatedFits) {
   for (double x : radii) mean += x / radii.size();
   for (double x : radii) var += (x - mean) * (x - mean) / (radii.size() - 1);
   for (double x : reported) rep += x / reported.size();
+  // A standard deviation from n trials scatters by 1/sqrt(2(n-1)) of itself: 35% is about three
+  // times that for the trials here.
   EXPECT_NEAR(rep, std::sqrt(var), 0.35 * std::sqrt(var));
 }
 

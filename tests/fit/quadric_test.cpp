@@ -41,15 +41,20 @@ TEST(Quadric, NoiseFreeQuadricsAreRecoveredByEveryMethod) {
 }
 
 TEST(Quadric, UnreasonableReadingsAreRejected) {
-  // An ellipsoid with very different axes is no sphere, cylinder or cone of positive radius in
-  // the wrong sign: a hyperboloid of two sheets has no real reading at all.
-  Quadric q{Eigen::Vector3d(-1, -1, 1).asDiagonal(), Eigen::Vector3d::Zero(), 1.0};
-  // -x^2 - y^2 + z^2 + 1 = 0: two sheets; sphere radius^2 = -1 / (-1/3) ... rejected by signs.
   const std::vector<Eigen::Vector3d> pts = {{0, 0, 1.5}, {1, 0, 1.5}, {0, 1, 1.6}};
-  for (const Surface& s : quadric_surfaces(q, pts)) {
-    EXPECT_NE(kind_of(s), SurfaceKind::kSphere);
-    EXPECT_NE(kind_of(s), SurfaceKind::kCylinder);
-  }
+  // The control, so that an empty answer cannot pass: x^2 + y^2 - 1 = 0 reads as the unit cylinder
+  // about z and, with one zero eigenvalue, as no sphere.
+  const Quadric cylinder{Eigen::Vector3d(1, 1, 0).asDiagonal(), Eigen::Vector3d::Zero(), -1.0};
+  const auto c = reading_of(cylinder, SurfaceKind::kCylinder, pts);
+  ASSERT_TRUE(c);
+  EXPECT_NEAR(std::get<Cylinder>(*c).radius, 1.0, 1e-12);
+  EXPECT_NEAR(std::abs(std::get<Cylinder>(*c).axis_dir.z()), 1.0, 1e-12);
+  EXPECT_FALSE(reading_of(cylinder, SurfaceKind::kSphere, pts));
+  // -x^2 - y^2 + z^2 + 1 = 0, a hyperboloid of two sheets, is no sphere (eigenvalues of both signs)
+  // and no cylinder of real radius.
+  const Quadric sheets{Eigen::Vector3d(-1, -1, 1).asDiagonal(), Eigen::Vector3d::Zero(), 1.0};
+  EXPECT_FALSE(reading_of(sheets, SurfaceKind::kSphere, pts));
+  EXPECT_FALSE(reading_of(sheets, SurfaceKind::kCylinder, pts));
 }
 
 TEST(Quadric, SampsonDistanceOfASphere) {

@@ -75,6 +75,7 @@ TEST(SelectSurface, ShortCylinderBandStaysACylinder) {
     const auto sel = select_surface({pts, pca_normals(pts)}, opt);
     ASSERT_TRUE(sel);
     ASSERT_EQ(kind_of(sel->best.surface), SurfaceKind::kCylinder) << "trial " << trial;
+    // sigma 0.3 over the trial's points: the radius scatters by sigma / sqrt(n), well under 0.05.
     EXPECT_NEAR(std::get<Cylinder>(sel->best.surface).radius, 8, 0.05);
   }
 }

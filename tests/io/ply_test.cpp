@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "c2c/core/draws.h"
 #include "c2c/core/error.h"
 #include "c2c/io/read_scan.h"
 #include "c2c/io/write_ply.h"
@@ -16,7 +17,7 @@ PointCloud sample_cloud() {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-5, 5);
   for (int i = 0; i < 50; ++i) {
-    c.positions.emplace_back(u(rng), u(rng), u(rng));
+    c.positions.push_back(draw_vector(u, rng));
     c.normals.push_back(test::random_unit(rng));
     c.colors.push_back(Rgb{static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(2 * i), 200});
     c.intensities.push_back(static_cast<float>(i) * 0.5f);

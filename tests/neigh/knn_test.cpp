@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "c2c/core/draws.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "test_util.h"
@@ -13,7 +14,7 @@ std::vector<Eigen::Vector3d> random_points(int n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Eigen::Vector3d> p(n);
-  for (auto& x : p) x = Eigen::Vector3d(u(rng), u(rng), 0.1 * u(rng));
+  for (auto& x : p) x = draw_vector(u, rng).cwiseProduct(Eigen::Vector3d(1, 1, 0.1));
   return p;
 }
 
@@ -55,7 +56,7 @@ std::vector<Eigen::Vector3d> mixed_points() {
   auto pts = random_points(6000, 7);
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(-1e-3, 1e-3);
-  for (int i = 0; i < 9000; ++i) pts.push_back(Eigen::Vector3d(0.5 + u(rng), 0.5 + u(rng), u(rng)));
+  for (int i = 0; i < 9000; ++i) pts.push_back(Eigen::Vector3d(0.5, 0.5, 0) + draw_vector(u, rng));
   for (int i = 0; i < 50; ++i) pts.push_back(pts[static_cast<std::size_t>(i) * 97]);
   for (int i = 0; i < 5; ++i) pts.push_back(Eigen::Vector3d(3.0 + i, -2.0, 1.5 * i));
   return pts;
@@ -122,8 +123,11 @@ TEST(KnnGraph, CoincidentPointsStillExcludeSelf) {
   pts.push_back({1, 0, 0});
   const KnnIndex index(pts);
   const Neighborhoods g = knn_graph(pts, index, {.k = 3});
-  for (std::size_t i = 0; i < g.size(); ++i)
+  ASSERT_EQ(g.size(), pts.size());
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    ASSERT_EQ(g.of(i).size(), 3u);
     for (PointId j : g.of(i)) EXPECT_NE(j, static_cast<PointId>(i));
+  }
 }
 
 TEST(MeshGraph, EdgesOfTriangles) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "c2c/core/draws.h"
 #include "c2c/core/error.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/normals.h"
@@ -42,8 +43,14 @@ TEST(Normals, TwoSeparatePlanesEachConsistent) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < 2000; ++i) pts.emplace_back(u(rng), u(rng), 0.0);         // z = 0
-  for (int i = 0; i < 2000; ++i) pts.emplace_back(u(rng) + 5, 0.3, u(rng));     // y = 0.3
+  for (int i = 0; i < 2000; ++i) {  // z = 0
+    const auto [x, y] = draws<2>(u, rng);
+    pts.emplace_back(x, y, 0.0);
+  }
+  for (int i = 0; i < 2000; ++i) {  // y = 0.3
+    const auto [x, z] = draws<2>(u, rng);
+    pts.emplace_back(x + 5, 0.3, z);
+  }
   const KnnIndex index(pts);
   const Neighborhoods g = knn_graph(pts, index, {.k = 12});
   auto normals = estimate_normals(pts, g);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "c2c/core/draws.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/scan_stats.h"
 #include "test_util.h"
@@ -29,7 +30,10 @@ TEST_P(NoiseEstimate, NoisyPlane) {
     const Eigen::Vector3d n = test::random_unit(rng);
     const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
     std::vector<Eigen::Vector3d> pts(20000);
-    for (auto& p : pts) p = Eigen::Vector3d(10, 20, 30) + u(rng) * a + u(rng) * b + g(rng) * n;
+    for (auto& p : pts) {
+      const double h = g(rng), y = u(rng), x = u(rng);  // in the order gcc drew them (core/draws.h)
+      p = Eigen::Vector3d(10, 20, 30) + x * a + y * b + h * n;
+    }
     const ScanStats s = compute_scan_stats(pts, KnnIndex(pts));
     EXPECT_NEAR(s.noise, sigma, 0.2 * sigma) << "seed " << seed;
   }

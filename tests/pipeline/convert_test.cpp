@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "c2c/core/draws.h"
 #include "c2c/eval/solid_metrics.h"
 #include "c2c/pipeline/convert.h"
 #include "c2c/synth/model_library.h"
@@ -34,6 +35,7 @@ TEST(Convert, TurntableScanClosesWithTheUnseenBottomInferred) {
   const eval::SolidMetrics m = eval::compare_solids(model, r.model, 20000);
   EXPECT_LT(m.volume_error, 0.03);
   EXPECT_EQ(m.faces, m.model_faces);
+  ASSERT_FALSE(r.edges.empty());
   for (const SolidEdge& e : r.edges) EXPECT_NE(e.kind, EdgeKind::kApproximate);
   const report::ConversionReport rep = conversion_report(r);
   EXPECT_TRUE(rep.solid.closed);
@@ -67,7 +69,7 @@ TEST(Convert, RandomWalkIsNoPart) {
   std::mt19937 rng(5);
   std::normal_distribution<double> step(0, 1);
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  for (int i = 0; i < 20000; ++i) c.positions.push_back(p += Eigen::Vector3d(step(rng), step(rng), step(rng)));
+  for (int i = 0; i < 20000; ++i) c.positions.push_back(p += draw_vector(step, rng));
   ConvertOptions opt;
   opt.segment.time_limit_s = 10;
   const ConvertResult r = convert_scan(c, opt);

@@ -94,6 +94,8 @@ TEST(ScanHints, FindsPointsNoSurfaceExplains) {
   ASSERT_EQ(h.size(), 1u);
   EXPECT_EQ(h[0].kind, "unexplained");
   EXPECT_EQ(h[0].points, 300u);
+  // 300 points uniform in a cube of side 6: the centroid scatters by 6 / sqrt(12 * 300) = 0.1 per
+  // axis; 0.5 is five times that.
   EXPECT_NEAR((h[0].center - Eigen::Vector3d(50, 20, 10)).norm(), 0, 0.5);
 }
 

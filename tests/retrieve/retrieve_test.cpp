@@ -3,8 +3,12 @@
 // poses: the right model among same-shape parts of other sizes, and its pose.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <random>
 
+#include "c2c/core/draws.h"
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/neigh/knn_index.h"
@@ -118,6 +122,46 @@ TEST(RetrieveIndex, UpdatesIncrementallyFollowsLinksAndKeepsUnreadableFiles) {
   EXPECT_EQ(u.unchanged, 2);
 }
 
+TEST(RetrieveIndex, DamagedIndexIsAFormatErrorNamingTheField) {
+  ModelIndex index;
+  index.models.push_back(describe_model(synth::build_model("counterbore")));
+  index.models[0].path = "/lib/counterbore.step";
+  test::TempDir dir;
+  save_index(index, dir / "index.json");
+  const nlohmann::json good = nlohmann::json::parse(std::ifstream(dir / "index.json"));
+  ASSERT_GE(good["models"][0]["relations"].size(), 1u);
+  const int n = static_cast<int>(good["models"][0]["features"].size());
+  EXPECT_EQ(index_from_json(good, "i.json").models[0].features.size(), static_cast<std::size_t>(n));
+  struct Case {
+    std::function<void(nlohmann::json&)> damage;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      // Feature indices that search would follow out of the model's features.
+      {[n](nlohmann::json& j) { j["models"][0]["relations"][0][1] = n; }, "i.json.models[0].relations[0][1]"},
+      {[](nlohmann::json& j) { j["models"][0]["relations"][0][0] = -1; }, "i.json.models[0].relations[0][0]: -1"},
+      {[](nlohmann::json& j) { j["models"][0]["relations"][0][1] = j["models"][0]["relations"][0][0]; },
+       "relates a feature to itself"},
+      {[](nlohmann::json& j) { j["models"][0]["features"][0]["faces"][0] = 10000; }, "features[0].faces[0]: 10000"},
+      {[](nlohmann::json& j) { j["models"][0]["samples"] = "AAAA"; }, "i.json.models[0]: has a malformed surface sample"},
+      {[](nlohmann::json& j) { j["models"][0]["features"][0]["params"] = 1; }, "i.json.models[0].features[0]: bad face"},
+      {[](nlohmann::json& j) { j["models"][0]["size"] = -4; }, "i.json.models[0].size: -4"},
+      {[](nlohmann::json& j) { j["options"]["sliver_fraction"] = "x"; }, "i.json.options.sliver_fraction: is not a number"},
+      {[](nlohmann::json& j) { j["models"] = {1}; }, "i.json.models[0]: is not an object"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json doc = good;
+    c.damage(doc);
+    try {
+      index_from_json(doc, "i.json");
+      ADD_FAILURE() << c.message;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::kFormat);
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(RetrieveIndex, RefusesFilesThatAreNotIndexes) {
   test::TempDir dir;
   EXPECT_THROW(load_index(dir / "missing.json"), Error);
@@ -203,8 +247,9 @@ Eigen::Isometry3d some_pose(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> g(0, 1);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized().toRotationMatrix();
-  T.translation() = V(40 * g(rng), 40 * g(rng), 40 * g(rng));
+  const std::array<double, 4> q = draws<4>(g, rng);
+  T.linear() = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
+  T.translation() = 40 * draw_vector(g, rng);
   return T;
 }
 

@@ -1,9 +1,14 @@
+// Segmentation of synthetic scans against their ground truth. The IoU, coverage and type-accuracy
+// thresholds are regression floors a little under what the segmentation reaches on these inputs
+// (BENCHMARKS.md has the measured figures); the tolerances on points and parameters come from the
+// scan's noise, as each test says.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <map>
 #include <random>
 
+#include "c2c/core/draws.h"
 #include "c2c/eval/segmentation_metrics.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/normals.h"
@@ -51,7 +56,7 @@ TEST(Segmentation, CounterboreFacesKindsAndParameters) {
   EXPECT_LT(r.metrics.radius_error, 0.01);
   std::map<SurfaceKind, int> kinds;
   for (const auto& f : r.seg.faces)
-    if (f.points.size() > 300) ++kinds[kind_of(*f.surface)];
+    if (f.surface && f.points.size() > 300) ++kinds[kind_of(*f.surface)];
   EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
   EXPECT_EQ(kinds[SurfaceKind::kCylinder], 2);
 }
@@ -71,8 +76,8 @@ TEST(Segmentation, LargeScansSegmentOnASubsampleWithTheWholeScansQuality) {
   EXPECT_GE(r.metrics.coverage, 0.97);
   EXPECT_NEAR(r.metrics.segments_per_group, 1.0, 0.15);
   EXPECT_LT(r.metrics.radius_error, 0.01);
-  // Every labelled point lies within the tolerance of its face (3 sigma: the noise is 0.1% of
-  // the diagonal), and its residual is its distance.
+  // Every labelled point lies within the tolerance of its face (3.5 sigma, about 1 point in 2000
+  // beyond it: the noise is 0.1% of the diagonal), and its residual is its distance.
   const double tolerance = 3.5 * 0.001 * r.scan.truth.diagonal;
   for (std::size_t i = 0; i < r.seg.labels.size(); ++i) {
     const int l = r.seg.labels[i];
@@ -106,7 +111,7 @@ TEST(Segmentation, NarrowFacesOfAPlateKeepTheirKinds) {
   EXPECT_NEAR(r.metrics.segments_per_group, 1.0, 0.1);
   std::map<SurfaceKind, int> kinds;
   for (const auto& f : r.seg.faces)
-    if (f.points.size() > 500) ++kinds[kind_of(*f.surface)];
+    if (f.surface && f.points.size() > 500) ++kinds[kind_of(*f.surface)];
   EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
   EXPECT_GE(kinds[SurfaceKind::kCylinder], 4);  // the 15-mm end is two faces of one surface
   EXPECT_EQ(kinds[SurfaceKind::kSphere] + kinds[SurfaceKind::kTorus], 0);
@@ -124,6 +129,7 @@ TEST(Segmentation, EveryPointHasItsFaceAndResidual) {
       continue;
     }
     ++count[l];
+    ASSERT_TRUE(r.seg.faces[l].surface) << "face " << l << " has points but no surface";
     EXPECT_DOUBLE_EQ(r.seg.residuals[i], signed_distance(*r.seg.faces[l].surface, r.scan.cloud.positions[i]));
   }
   for (std::size_t f = 0; f < r.seg.faces.size(); ++f) {
@@ -132,7 +138,7 @@ TEST(Segmentation, EveryPointHasItsFaceAndResidual) {
   }
   // The cone of the chamfer is found as a cone.
   bool cone = false;
-  for (const auto& f : r.seg.faces) cone = cone || kind_of(*f.surface) == SurfaceKind::kCone;
+  for (const auto& f : r.seg.faces) cone = cone || (f.surface && kind_of(*f.surface) == SurfaceKind::kCone);
   EXPECT_TRUE(cone);
 }
 
@@ -197,6 +203,7 @@ TEST(Segmentation, ColourEdgesStopGrowthWhenAsked) {
   ASSERT_EQ(coloured.faces.size(), 2u);
   std::size_t right = 0, assigned = 0;
   for (const SegmentFace& f : coloured.faces) {
+    ASSERT_TRUE(f.surface);
     EXPECT_EQ(kind_of(*f.surface), SurfaceKind::kPlane);
     std::size_t left = 0;
     for (PointId i : f.points) left += cloud.positions[i].x() < 50;
@@ -213,7 +220,7 @@ TEST(Segmentation, RandomWalkHasNoSurfacesAndEndsInItsTimeLimit) {
   PointCloud c;
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (int i = 0; i < 20000; ++i) {
-    p += Eigen::Vector3d(g(rng), g(rng), g(rng));
+    p += draw_vector(g, rng);
     c.positions.push_back(p);
   }
   const KnnIndex index(c.positions);
@@ -245,7 +252,7 @@ TEST(Segmentation, CoarseRouteKeepsUnknownRegionsBesideFaces) {
     for (int j = 0; j < 120; ++j) c.positions.emplace_back(i, j, 0);  // a plane, spacing 1
   const std::size_t plane = c.positions.size();
   for (int k = 0; k < 8000; ++k)  // a cloud filling a box that stands on the plane
-    c.positions.emplace_back(50 + 20 * u(rng), 50 + 20 * u(rng), 0.5 + 20 * u(rng));
+    c.positions.push_back(Eigen::Vector3d(50, 50, 0.5) + 20 * draw_vector(u, rng));
   const KnnIndex index(c.positions);
   const ScanStats stats = compute_scan_stats(c.positions, index);
   const Neighborhoods graph = knn_graph(c.positions, index, {.k = 12, .symmetric = true});

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "c2c/core/draws.h"
 #include "c2c/snap/snap.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
@@ -24,7 +25,7 @@ struct Case {
 
 Vec3 tilt(const Vec3& d, std::mt19937& rng, double deg) {
   std::normal_distribution<double> n(0, 1);
-  const Vec3 axis = Vec3(n(rng), n(rng), n(rng)).normalized();
+  const Vec3 axis = draw_vector(n, rng).normalized();
   return Eigen::AngleAxisd(deg * 3.14159265358979 / 180, axis) * d;
 }
 
@@ -45,12 +46,13 @@ Case make_case(const std::string& model, double noise_frac, double deg, double s
     if (scan.truth.group[i] >= 0 && of_group.count(scan.truth.group[i]))
       c.points[of_group[scan.truth.group[i]]].push_back(scan.cloud.positions[i]);
   std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0, shift * c.noise);
+  std::normal_distribution<double> n(0, 1);  // scaled where drawn: shift may be 0
+  const double sd = shift * c.noise;
   for (const Surface& s : c.truth)
     c.perturbed.push_back(std::visit(
         [&](auto x) -> Surface {
           using T = std::decay_t<decltype(x)>;
-          const Vec3 move(n(rng), n(rng), n(rng));
+          const Vec3 move = sd * draw_vector(n, rng);
           if constexpr (std::is_same_v<T, Plane>) {
             x.normal = tilt(x.normal, rng, deg);
             x.point += move;
@@ -62,7 +64,7 @@ Case make_case(const std::string& model, double noise_frac, double deg, double s
           } else if constexpr (std::is_same_v<T, Cylinder>) {
             x.axis_dir = tilt(x.axis_dir, rng, deg);
             x.axis_point += move;
-            x.radius += n(rng);
+            x.radius += sd * n(rng);
           } else {
             x.axis_dir = tilt(x.axis_dir, rng, deg);
             x.center += move;
@@ -115,6 +117,7 @@ TEST(Snap, BlockBecomesExactlyRectangular) {
       EXPECT_TRUE(dot < 1e-9 || dot > 1 - 1e-12) << a << " " << b << " " << dot;
     }
   for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
+    // The input was moved by a normal of half the noise's sigma: snapping back costs no more in rms.
     EXPECT_LT(r.rms_after[i], std::sqrt(std::pow(r.rms_before[i], 2) + std::pow(0.5 * c.noise, 2)));
     // Closer to the truth than the perturbed input: the directions are the true ones.
     EXPECT_GT(std::abs(direction(r.surfaces[i]).dot(direction(c.truth[i]))), 1 - 1e-5);

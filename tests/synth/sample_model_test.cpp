@@ -119,6 +119,7 @@ TEST(SampleModel, NoiseOutliersAndDeterminism) {
       sum += d * d;
       ++n;
     }
+  // An rms over n normal samples scatters by 1/sqrt(2n) of itself (under 1% here): 5% is a floor.
   EXPECT_NEAR(std::sqrt(sum / n), 0.01 * a.truth.diagonal, 0.05 * 0.01 * a.truth.diagonal);
   // Shuffled: the labels are not in face order.
   const synth::ModelScan c = synth::sample_model(synth::build_model("block"), {.points = 1000, .seed = 1});
@@ -167,11 +168,14 @@ TEST(VirtualScanner, ViewsMergeAndRangeNoiseIsAlongTheRay) {
   const synth::ModelScan one = synth::scan_model(model, synth::turntable_views(1), {.width = 64, .height = 64});
   const synth::ModelScan three = synth::scan_model(model, synth::turntable_views(3), {.width = 64, .height = 64});
   EXPECT_FALSE(three.cloud.grid);  // merged views have no single grid
+  // A sphere looks the same from every turntable view: only pixel aliasing differs.
   EXPECT_NEAR(double(three.cloud.size()), 3.0 * one.cloud.size(), 0.01 * one.cloud.size());
   const synth::ModelScan noisy =
       synth::scan_model(model, synth::turntable_views(1), {.width = 64, .height = 64, .range_noise = 0.001});
   double sum = 0;
   for (const auto& p : noisy.cloud.positions) sum += std::abs(p.norm() - 25);
+  // Noise along the ray: E|N(0, sigma)| = 0.8 sigma, times the cosine between the ray and the
+  // sphere's normal (2/3 on average over a visible hemisphere): about 0.53 sigma of radial error.
   EXPECT_GT(sum / noisy.cloud.size(), 0.2 * 0.001 * noisy.truth.diagonal);
   EXPECT_LT(sum / noisy.cloud.size(), 1.0 * 0.001 * noisy.truth.diagonal);
 }

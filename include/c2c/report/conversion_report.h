@@ -3,6 +3,7 @@
 // and beyond it: rescan (where more scanning would help), files, model_faces.
 #pragma once
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -76,5 +77,13 @@ struct ConversionReport {
 };
 
 nlohmann::json report_json(const ConversionReport& r);
+
+// report.json read back (report_json's inverse, "total" of the timings left out): every field is
+// checked where it is read, face ids against the faces, so that a damaged or hand-edited report
+// gives c2c::Error(kFormat) naming `where` and the field, never a crash or a wrong page. Only
+// "faces" is required.
+ConversionReport report_from_json(const nlohmann::json& doc, const std::string& where);
+// The same from a file (kFileNotFound, kIo, kFormat naming the file).
+ConversionReport read_report(const std::filesystem::path& path);
 
 }  // namespace c2c::report

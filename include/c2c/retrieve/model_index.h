@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -67,7 +68,10 @@ struct IndexUpdate {
 IndexUpdate update_index(ModelIndex& index, const std::filesystem::path& dir, const ProgressFn& progress = {});
 
 void save_index(const ModelIndex& index, const std::filesystem::path& path);
-// Throws c2c::Error(kFormat) naming the file when it is not an index of this version.
+// Throws c2c::Error(kFormat) naming the file when it is not an index of this version, or naming
+// the file and the field when a value is malformed (feature indices, samples, surfaces: search
+// trusts what this returns).
 ModelIndex load_index(const std::filesystem::path& path);
+ModelIndex index_from_json(const nlohmann::json& doc, const std::string& where);
 
 }  // namespace c2c::retrieve

@@ -8,7 +8,7 @@
 
 #include "c2c/fit/fit_result.h"
 
-namespace c2c::report {
+namespace c2c {
 
 nlohmann::json vector_json(const Eigen::Vector3d& v);
 nlohmann::json surface_params_json(const Surface& s);
@@ -18,4 +18,4 @@ nlohmann::json face_json(const FitResult& r);
 // "unknown". Throws c2c::Error(kFormat) naming `where` when the params are malformed.
 std::optional<Surface> surface_from_json(const nlohmann::json& face, const std::string& where);
 
-}  // namespace c2c::report
+}  // namespace c2c

@@ -1,0 +1,124 @@
+// report.json read back: every field the writer puts in comes back, and a damaged report is a
+// format error that names the field.
+#include "c2c/report/conversion_report.h"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+
+#include "c2c/core/error.h"
+
+namespace c2c::report {
+namespace {
+
+ConversionReport example() {
+  ConversionReport r;
+  r.points = 1234;
+  r.spacing = 0.5;
+  r.noise = 0.01;
+  r.faces.push_back({Plane{{0, 0, 1}, {0, 0, 1}}, 600, 0.01, 0.05, 100.0, false});
+  r.faces.push_back({Cylinder{{0, 0, 0}, {0, 0, 1}, 5.0}, 500, 0.02, 0.07, 80.0, false});
+  r.faces.push_back({std::nullopt, 34, 0, 0, 0, false});
+  r.faces.push_back({Plane{{0, 0, -1}, {0, 0, -1}}, 0, 0, 0, 100.0, true});
+  r.relations.push_back({"perpendicular", 0, 1, 0.001});
+  r.edges.push_back({0, 1, "exact", 31.4});
+  r.edges.push_back({1, -1, "approximate", 3.0});
+  r.solid = {true, true, 785.4, 471.2, {0, 0, 5}, {1, 2, 3}, "ShapeFix_Shape: valid after repair",
+             ""};
+  r.timings = {{"normals", 0.25}, {"segmentation", 1.5}};
+  r.rescan.push_back({"inferred", 3, {0, 0, -1}, 5.0, 0, "no point saw it"});
+  r.files = {"/scans/a.ply", "/out/a.step", "/out/a.labels", "M"};
+  r.model_faces = {0, 1, 3, -1};
+  return r;
+}
+
+TEST(ConversionReport, ReadsBackWhatItWrote) {
+  const ConversionReport r = example();
+  const ConversionReport back = report_from_json(report_json(r), "r.json");
+  // Written again it is the same document: every field came back (timings' order aside, which JSON
+  // objects do not keep).
+  EXPECT_EQ(report_json(back), report_json(r));
+  ASSERT_EQ(back.faces.size(), 4u);
+  ASSERT_TRUE(back.faces[1].surface);
+  EXPECT_EQ(std::get<Cylinder>(*back.faces[1].surface).radius, 5.0);
+  EXPECT_FALSE(back.faces[2].surface);
+  EXPECT_TRUE(back.faces[3].inferred);
+  EXPECT_EQ(back.edges[1].b, -1);
+  EXPECT_EQ(back.files.unit, "M");
+  EXPECT_EQ(back.model_faces, r.model_faces);
+  EXPECT_EQ(back.timings.size(), 2u);  // "total" is the writer's sum, not a stage
+}
+
+std::string error_of(const nlohmann::json& doc) {
+  try {
+    report_from_json(doc, "r.json");
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kFormat) << e.what();
+    return e.what();
+  }
+  ADD_FAILURE() << "read without an error: " << doc.dump();
+  return {};
+}
+
+TEST(ConversionReport, DamageIsAFormatErrorNamingTheField) {
+  const nlohmann::json good = report_json(example());
+  struct Case {
+    std::function<void(nlohmann::json&)> damage;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](nlohmann::json& j) { j = nlohmann::json::array(); }, "r.json: is not a cloud2cad report"},
+      {[](nlohmann::json& j) { j.erase("faces"); }, "r.json: is not a cloud2cad report"},
+      {[](nlohmann::json& j) { j["faces"] = 3; }, "r.json.faces: is not an array"},
+      {[](nlohmann::json& j) { j["faces"][1]["params"]["radius"] = -5; },
+       "r.json.faces[1]: bad face: radius"},
+      {[](nlohmann::json& j) {
+         j["faces"][0]["params"]["normal"] = {0, 0, 0};
+       },
+       "normal is the zero vector"},
+      {[](nlohmann::json& j) { j["faces"][2]["id"] = 7; },
+       "r.json.faces[2].id: is not the face's place"},
+      {[](nlohmann::json& j) { j["faces"][0]["rms"] = "small"; },
+       "r.json.faces[0].rms: is not a number"},
+      {[](nlohmann::json& j) {
+         j["edges"][0]["faces"] = {0, 4};
+       },
+       "r.json.edges[0].faces[1]: 4 is not in [-1, 3]"},
+      {[](nlohmann::json& j) { j["edges"][0]["faces"] = {0}; },
+       "r.json.edges[0].faces: is not [face, face]"},
+      {[](nlohmann::json& j) {
+         j["relations"][0]["faces"] = {-2, 1};
+       },
+       "r.json.relations[0].faces[0]"},
+      {[](nlohmann::json& j) { j["model_faces"][2] = 9; },
+       "r.json.model_faces[2]: 9 is not in [-1, 3]"},
+      {[](nlohmann::json& j) { j["solid"].erase("valid"); }, "r.json.solid: has no \"valid\""},
+      {[](nlohmann::json& j) {
+         j["solid"]["centroid"] = {0, 1};
+       },
+       "r.json.solid.centroid: is not [x, y, z]"},
+      {[](nlohmann::json& j) { j["files"]["scan"] = 12; }, "r.json.files.scan: is not a string"},
+      {[](nlohmann::json& j) { j["points"] = -1; }, "r.json.points: -1 is not in"},
+      {[](nlohmann::json& j) { j["points"] = 18446744073709551615ull; },
+       "r.json.points: 18446744073709551615 is over"},
+      {[](nlohmann::json& j) { j["rescan"][0]["face"] = 4; }, "r.json.rescan[0].face"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json doc = good;
+    c.damage(doc);
+    const std::string message = error_of(doc);
+    EXPECT_NE(message.find(c.message), std::string::npos) << message;
+  }
+}
+
+TEST(ConversionReport, OnlyTheFacesAreRequired) {
+  const ConversionReport r =
+      report_from_json(nlohmann::json::parse(R"({"faces": [{"type": "unknown"}]})"), "r.json");
+  ASSERT_EQ(r.faces.size(), 1u);
+  EXPECT_FALSE(r.faces[0].surface);
+  EXPECT_EQ(r.files.unit, "MM");
+  EXPECT_THROW(read_report("/no/such/report.json"), Error);
+}
+
+}  // namespace
+}  // namespace c2c::report
