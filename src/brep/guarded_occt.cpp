@@ -102,8 +102,8 @@ Images fix(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces) {
 
 }  // namespace
 
-std::optional<Images> run_guarded(const std::string& what, const Operation& op, const TopoDS_Shape& shape,
-                                  const std::vector<TopoDS_Shape>& faces, double seconds, std::string& why) {
+std::optional<std::string> run_in_child(const std::string& what, const std::function<std::string()>& fn,
+                                        double seconds, std::string& why) {
   int fds[2];
   if (pipe(fds) != 0) {
     why = "no pipe for " + what;
@@ -122,18 +122,25 @@ std::optional<Images> run_guarded(const std::string& what, const Operation& op, 
     // sanitizer's, an interpreter's), so that the parent can say what happened.
     for (const int s : {SIGSEGV, SIGBUS, SIGILL, SIGFPE, SIGABRT}) signal(s, SIG_DFL);
     int status = 0;
+    std::string text;
     try {
-      const std::string text = images_to_text(op(shape, faces));
-      for (std::size_t done = 0; done < text.size();) {
-        const ssize_t n = write(fds[1], text.data() + done, text.size() - done);
-        if (n <= 0) {
-          status = 2;
-          break;
-        }
-        done += static_cast<std::size_t>(n);
-      }
+      text = fn();
+    } catch (const Standard_Failure& f) {
+      status = 1;
+      text = f.GetMessageString();
+    } catch (const std::exception& e) {
+      status = 1;
+      text = e.what();
     } catch (...) {
       status = 1;
+    }
+    for (std::size_t done = 0; done < text.size();) {  // the result, or what the failure said
+      const ssize_t n = write(fds[1], text.data() + done, text.size() - done);
+      if (n <= 0) {
+        status = 2;
+        break;
+      }
+      done += static_cast<std::size_t>(n);
     }
     close(fds[1]);
     _exit(status);
@@ -179,9 +186,17 @@ std::optional<Images> run_guarded(const std::string& what, const Operation& op, 
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     why = what + " failed";
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 1 && !text.empty()) why += ": " + text;
     return std::nullopt;
   }
-  return images_from_text(text, faces.size(), what, why);
+  return text;
+}
+
+std::optional<Images> run_guarded(const std::string& what, const Operation& op, const TopoDS_Shape& shape,
+                                  const std::vector<TopoDS_Shape>& faces, double seconds, std::string& why) {
+  const auto text = run_in_child(what, [&] { return images_to_text(op(shape, faces)); }, seconds, why);
+  if (!text) return std::nullopt;
+  return images_from_text(*text, faces.size(), what, why);
 }
 
 std::optional<Images> unify_same_domain(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,

@@ -21,6 +21,11 @@ struct Images {
 
 using Operation = std::function<Images(const TopoDS_Shape&, const std::vector<TopoDS_Shape>&)>;
 
+// fn() run in a forked child: the text it returns, or nullopt, with `why` naming `what` (and
+// saying what a c2c::Error or Standard_Failure said), when it threw, crashed or ran past `seconds`.
+std::optional<std::string> run_in_child(const std::string& what, const std::function<std::string()>& fn,
+                                        double seconds, std::string& why);
+
 // op(shape, faces) run in a forked child; nullopt, with `why` naming `what`, when it threw,
 // crashed or ran past `seconds`.
 std::optional<Images> run_guarded(const std::string& what, const Operation& op, const TopoDS_Shape& shape,

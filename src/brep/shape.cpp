@@ -22,6 +22,7 @@
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
+#include "guarded_occt.h"
 
 namespace c2c {
 
@@ -96,43 +97,57 @@ Shape scaled_shape(const Shape& shape, double factor) {
   }
 }
 
+namespace {
+
+// Long enough for a large assembly; a reader caught in a loop by a hostile file is stopped there.
+constexpr double kReadTimeLimitSeconds = 300;
+
+// OpenCASCADE's readers, unguarded: c2c::Error or Standard_Failure on what they refuse.
+TopoDS_Shape read_cad_here(const std::filesystem::path& path, const std::string& ext, const std::string& unit) {
+  silence_occt_messages();
+  TopoDS_Shape shape;
+  if (ext == ".step" || ext == ".stp") {
+    STEPControl_Reader reader;  // registers the xstep parameters
+    Interface_Static::SetCVal("xstep.cascade.unit", unit.c_str());
+    if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone) throw Error(ErrorCode::kFormat, "not a readable STEP file");
+    reader.TransferRoots();
+    shape = reader.OneShape();
+  } else if (ext == ".iges" || ext == ".igs") {
+    IGESControl_Reader reader;
+    Interface_Static::SetCVal("xstep.cascade.unit", unit.c_str());
+    if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone) throw Error(ErrorCode::kFormat, "not a readable IGES file");
+    reader.TransferRoots();
+    shape = reader.OneShape();
+  } else {
+    BRep_Builder builder;
+    if (!BRepTools::Read(shape, path.string().c_str(), builder)) throw Error(ErrorCode::kFormat, "not a readable BREP file");
+  }
+  if (shape.IsNull()) throw Error(ErrorCode::kFormat, "the file holds no shape");
+  return shape;
+}
+
+}  // namespace
+
 Shape read_cad(const std::filesystem::path& path, const std::string& unit) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  silence_occt_messages();
-  TopoDS_Shape shape;
-  try {
-    if (ext == ".step" || ext == ".stp") {
-      STEPControl_Reader reader;  // registers the xstep parameters
-      Interface_Static::SetCVal("xstep.cascade.unit", unit.c_str());
-      if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone)
-        throw Error(ErrorCode::kFormat, path.string() + ": not a readable STEP file");
-      reader.TransferRoots();
-      shape = reader.OneShape();
-    } else if (ext == ".iges" || ext == ".igs") {
-      IGESControl_Reader reader;
-      Interface_Static::SetCVal("xstep.cascade.unit", unit.c_str());
-      if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone)
-        throw Error(ErrorCode::kFormat, path.string() + ": not a readable IGES file");
-      reader.TransferRoots();
-      shape = reader.OneShape();
-    } else if (ext == ".brep") {
-      BRep_Builder builder;
-      if (!BRepTools::Read(shape, path.string().c_str(), builder))
-        throw Error(ErrorCode::kFormat, path.string() + ": not a readable BREP file");
-    } else {
-      throw Error(ErrorCode::kFormat, path.string() + ": unknown CAD format (expected .step, "
-                                                      ".stp, .iges, .igs or .brep)");
-    }
-  } catch (const Standard_Failure& f) {
-    throw Error(ErrorCode::kFormat, path.string() + ": OpenCASCADE failed to read it: " +
-                                        f.GetMessageString());
-  }
-  if (shape.IsNull()) throw Error(ErrorCode::kFormat, path.string() + ": the file holds no shape");
-  return make_shape(shape);
+  if (ext != ".step" && ext != ".stp" && ext != ".iges" && ext != ".igs" && ext != ".brep")
+    throw Error(ErrorCode::kFormat, path.string() + ": unknown CAD format (expected .step, "
+                                                    ".stp, .iges, .igs or .brep)");
+  // The readers are not hardened against hostile input: they read the file first in a child
+  // process, so that one that crashes or hangs them is a format error here, not the end of `index`
+  // over a whole library; then here, where the same reading of the same bytes gives the shape.
+  std::string why;
+  const auto probe = [&] {
+    read_cad_here(path, ext, unit);
+    return std::string();
+  };
+  if (!occt::run_in_child("OpenCASCADE's reader", probe, kReadTimeLimitSeconds, why))
+    throw Error(ErrorCode::kFormat, path.string() + ": " + why);
+  return make_shape(read_cad_here(path, ext, unit));
 }
 
 }  // namespace c2c

@@ -15,6 +15,7 @@
 #include <Interface_Static.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <Quantity_Color.hxx>
+#include <STEPCAFControl_Controller.hxx>
 #include <STEPCAFControl_Writer.hxx>
 #include <TDataStd_Name.hxx>
 #include <TDocStd_Document.hxx>
@@ -105,13 +106,18 @@ void write_shape(const std::filesystem::path& path, const Shape& shape,
           TDataStd_Name::Set(l, name.c_str());
           colours->SetColor(l, colour, XCAFDoc_ColorSurf);
         }
-        STEPCAFControl_Writer writer;  // registers the stepcaf parameters
+        // The parameters first, then the writer: its model takes the units when it is made (set
+        // after it, they reached only the next file written in this process). The coordinates
+        // are in `unit` already: the session's unit is the file's, so the writer scales nothing.
+        STEPCAFControl_Controller::Init();  // registers the parameters
         Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1);  // face names too
-        writer.SetColorMode(Standard_True);
-        writer.SetNameMode(Standard_True);
         Interface_Static::SetCVal("write.step.schema", "AP214IS");
+        Interface_Static::SetCVal("xstep.cascade.unit", options.unit.c_str());
         Interface_Static::SetCVal("write.step.unit", options.unit.c_str());
         Interface_Static::SetCVal("write.step.product.name", "cloud2cad");
+        STEPCAFControl_Writer writer;
+        writer.SetColorMode(Standard_True);
+        writer.SetNameMode(Standard_True);
         Handle(ProgressBridge) bridge = new ProgressBridge(progress);
         ok = writer.Transfer(doc, STEPControl_AsIs, nullptr, bridge->Start()) &&
              writer.Write(tmp.c_str()) == IFSelect_RetDone;

@@ -685,7 +685,7 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
   std::size_t chosen = 0;
   for (std::size_t k = 1; k < tied; ++k)
     if (found[k].match.surfaces > found[chosen].match.surfaces && evidence(found[chosen], found[k]) > 3) chosen = k;
-  std::rotate(found.begin(), found.begin() + chosen, found.begin() + chosen + 1);
+  if (!found.empty()) std::rotate(found.begin(), found.begin() + chosen, found.begin() + chosen + 1);
   for (std::size_t k = 1; k < tied; ++k)
     if (std::abs(evidence(found[0], found[k])) <= 3) {
       Match& best = found[0].match;

@@ -86,7 +86,7 @@ TEST(GuardedOcct, ThrowIsReported) {
   };
   std::string why;
   EXPECT_FALSE(run_guarded("the repair", fail, box.shape, box.faces, 30, why));
-  EXPECT_EQ(why, "the repair failed");
+  EXPECT_EQ(why, "the repair failed: no");  // what the failure said comes back
 }
 
 TEST(GuardedOcct, ShapeFixKeepsAValidSolidAndItsFaces) {

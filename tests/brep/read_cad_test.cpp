@@ -22,6 +22,14 @@ TEST(ReadCad, ConvertsToTheUnitAsked) {
     EXPECT_NEAR(read_cad(path, "M").summary().volume, volume, 1e-6 * volume);
     EXPECT_NEAR(read_cad(path).summary().volume, 1e9 * volume, 1e3 * volume);
   }
+  // Files in millimetres written after those: no unit of an earlier file in this process carries
+  // over (OCCT's writer keeps its parameters between files).
+  for (const char* ext : {".step", ".iges"}) {
+    SCOPED_TRACE(ext);
+    const auto path = dir / (std::string("block_in_mm") + ext);
+    write_shape(path, block);
+    EXPECT_NEAR(read_cad(path).summary().volume, volume, 1e-6 * volume);
+  }
 }
 
 }  // namespace

@@ -146,18 +146,21 @@ TEST(Cli, OutputCutShortByTheFileSizeLimitLeavesNothing) {
 
 // `kill -9` while an output is being written: nothing is left under its final name (the writer
 // fills a temporary file beside it and renames it when complete), the outputs finished before it
-// are whole, and the scan is untouched. The conversion is killed the moment the Nth temporary file
-// appears (the STEP first, then the labels). It runs at the lowest priority so that the watcher sees
-// a short-lived temporary file even on a busy machine, and is tried again (three times at most)
-// when it still finished first.
+// are whole, and the scan is untouched. The conversion (at the lowest priority, so that the
+// watcher keeps up) is killed the moment the Nth temporary file appears (the STEP first, then the
+// labels); a run is conclusive when that file is still a temporary one once the process is gone,
+// and is tried again (five times at most) when the rename came first.
 TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
   test::TempDir dir;
   const auto scan = dir / "cb.ply";
   ASSERT_EQ(run("synth counterbore -o " + scan.string() + " --points 60000 --noise 0.002 --seed 3 --quiet", dir).code, 0);
   const auto scan_bytes = std::filesystem::file_size(scan);
+  const auto temporary = [](const std::filesystem::path& p) {
+    return p.filename().string().find(".c2c-tmp-") != std::string::npos;
+  };
   for (int nth = 1; nth <= 2; ++nth) {
-    bool killed = false;
-    for (int attempt = 0; attempt < 3 && !killed; ++attempt) {
+    bool conclusive = false;
+    for (int attempt = 0; attempt < 5 && !conclusive; ++attempt) {
       test::TempDir out;
       const auto step = out / "cb.step", labels = out / "cb.labels", report = out / "cb.json";
       const pid_t pid = fork();
@@ -168,22 +171,26 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
               "--report", report.c_str(), "--quiet", static_cast<char*>(nullptr));
         _exit(127);
       }
-      std::set<std::filesystem::path> temps;
+      std::set<std::filesystem::path> seen;
+      std::filesystem::path target;  // the Nth temporary file
       int status = 0;
       for (;;) {
         for (const auto& e : std::filesystem::directory_iterator(out.path()))
-          if (e.path().filename().string().find(".c2c-tmp-") != std::string::npos) temps.insert(e.path());
-        if (static_cast<int>(temps.size()) >= nth) {
-          killed = kill(pid, SIGKILL) == 0;
+          if (temporary(e.path()) && seen.insert(e.path()).second && static_cast<int>(seen.size()) == nth)
+            target = e.path();
+        if (!target.empty()) {
+          kill(pid, SIGKILL);
           waitpid(pid, &status, 0);
           break;
         }
         if (waitpid(pid, &status, WNOHANG) == pid) break;  // finished before the Nth temporary file showed
       }
-      if (!killed) {
+      if (target.empty()) {
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
         continue;
       }
+      if (!std::filesystem::exists(target)) continue;  // renamed before the kill
+      conclusive = true;
       EXPECT_EQ(std::filesystem::exists(step), nth > 1) << nth;  // the STEP is whole once renamed
       if (nth > 1) {
         EXPECT_GT(read_cad(step).summary().faces, 0);
@@ -191,7 +198,7 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
       EXPECT_FALSE(std::filesystem::exists(labels));
       EXPECT_FALSE(std::filesystem::exists(report));
     }
-    EXPECT_TRUE(killed) << "the conversion ended three times before its temporary file " << nth << " was seen";
+    EXPECT_TRUE(conclusive) << "temporary file " << nth << " was never caught before its rename in five runs";
   }
   EXPECT_EQ(std::filesystem::file_size(scan), scan_bytes);
 }
@@ -402,9 +409,11 @@ TEST(Cli, ConvertWhoseRepairFailsSaysSoAndWritesWhatItHas) {
   const ShapeSummary s = read_cad(step).summary();
   EXPECT_GT(s.faces, 0);
   EXPECT_EQ(s.valid, solid["valid"].get<bool>()) << solid.dump();
-  if (solid["closed"].get<bool>()) {
+  if (solid["closed"].get<bool>()) {  // (whether it closes depends on where the time budgets cut the solid stage)
     EXPECT_EQ(s.solids, 1);
-    EXPECT_NEAR(s.volume, solid["volume"].get<double>(), 1e-6 * std::abs(s.volume));
+    // BRepGProp's default Gauss integration over the curved faces of the reread solid agrees with
+    // the one over the solid in memory to about 1e-5, not to the digits of the file.
+    EXPECT_NEAR(s.volume, solid["volume"].get<double>(), 1e-4 * std::abs(s.volume));
   }
 }
 

@@ -44,7 +44,9 @@ class Shape {
 Shape scaled_shape(const Shape& shape, double factor);
 
 // Reads a STEP, IGES or BREP model (by extension), with STEP/IGES coordinates converted to
-// `unit` (MM, M, INCH, ...; a BREP file has none). Throws c2c::Error naming the file on failure.
+// `unit` (MM, M, INCH, ...; a BREP file has none). Throws c2c::Error naming the file on failure:
+// kFileNotFound, or kFormat for a file the reader refuses, crashes on or reads for more than five
+// minutes (the reader runs in a child process).
 Shape read_cad(const std::filesystem::path& path, const std::string& unit = "MM");
 
 }  // namespace c2c
