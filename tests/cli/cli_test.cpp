@@ -1,6 +1,8 @@
 // End-to-end tests of the cloud2cad command line: outputs, exit codes, and no partial files.
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/inotify.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -147,7 +149,7 @@ TEST(Cli, OutputCutShortByTheFileSizeLimitLeavesNothing) {
 // `kill -9` while an output is being written: nothing is left under its final name (the writer
 // fills a temporary file beside it and renames it when complete), the outputs finished before it
 // are whole, and the scan is untouched. The conversion (at the lowest priority, so that the
-// watcher keeps up) is killed the moment the Nth temporary file appears (the STEP first, then the
+// watcher keeps up) is killed the moment inotify says the Nth temporary file appeared (the STEP first, then the
 // labels); a run is conclusive when that file is still a temporary one once the process is gone,
 // and is tried again (five times at most) when the rename came first.
 TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
@@ -155,14 +157,15 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
   const auto scan = dir / "cb.ply";
   ASSERT_EQ(run("synth counterbore -o " + scan.string() + " --points 60000 --noise 0.002 --seed 3 --quiet", dir).code, 0);
   const auto scan_bytes = std::filesystem::file_size(scan);
-  const auto temporary = [](const std::filesystem::path& p) {
-    return p.filename().string().find(".c2c-tmp-") != std::string::npos;
-  };
+  const auto temporary = [](const std::string& name) { return name.find(".c2c-tmp-") != std::string::npos; };
   for (int nth = 1; nth <= 2; ++nth) {
     bool conclusive = false;
     for (int attempt = 0; attempt < 5 && !conclusive; ++attempt) {
       test::TempDir out;
       const auto step = out / "cb.step", labels = out / "cb.labels", report = out / "cb.json";
+      const int watch = inotify_init1(IN_CLOEXEC);  // file creations in `out`, none missed
+      ASSERT_GE(watch, 0);
+      ASSERT_GE(inotify_add_watch(watch, out.path().c_str(), IN_CREATE), 0);
       const pid_t pid = fork();
       ASSERT_GE(pid, 0);
       if (pid == 0) {
@@ -171,13 +174,22 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
               "--report", report.c_str(), "--quiet", static_cast<char*>(nullptr));
         _exit(127);
       }
-      std::set<std::filesystem::path> seen;
+      std::set<std::string> seen;
       std::filesystem::path target;  // the Nth temporary file
       int status = 0;
       for (;;) {
-        for (const auto& e : std::filesystem::directory_iterator(out.path()))
-          if (temporary(e.path()) && seen.insert(e.path()).second && static_cast<int>(seen.size()) == nth)
-            target = e.path();
+        pollfd p{watch, POLLIN, 0};
+        if (poll(&p, 1, 50) > 0) {
+          alignas(inotify_event) char buf[4096];
+          const ssize_t n = read(watch, buf, sizeof buf);
+          for (ssize_t at = 0; at < n;) {
+            const auto* e = reinterpret_cast<const inotify_event*>(buf + at);
+            const std::string name = e->len ? e->name : "";
+            if (target.empty() && temporary(name) && seen.insert(name).second && static_cast<int>(seen.size()) == nth)
+              target = out / name;
+            at += static_cast<ssize_t>(sizeof(inotify_event) + e->len);
+          }
+        }
         if (!target.empty()) {
           kill(pid, SIGKILL);
           waitpid(pid, &status, 0);
@@ -185,6 +197,7 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
         }
         if (waitpid(pid, &status, WNOHANG) == pid) break;  // finished before the Nth temporary file showed
       }
+      close(watch);
       if (target.empty()) {
         EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
         continue;
