@@ -9,14 +9,17 @@
 # files in directory order, shuffles them and sorts them by size, so two corpus files of one size
 # would make their order depend on the directory (keep their sizes apart).
 
-# c2c_fuzz(NAME SOURCE RUNS DEFINITIONS LIBS): RUNS inputs in CI (each target's share of a few
-# minutes: OpenCASCADE's readers take milliseconds an input, the scan readers microseconds).
+# c2c_fuzz(NAME SOURCE RUNS DEFINITIONS LIBS): RUNS inputs in CI, each target's share of a few
+# minutes: the scan readers run about 20,000 inputs a second, the JSON loaders 2,000 to 17,000, the
+# CAD readers 2 (STEP) and 9 (IGES), for read_cad forks a sanitized process for each file.
+add_custom_target(fuzz_targets)  # every target below (the fuzz build preset)
 function(c2c_fuzz name source runs)
   cmake_parse_arguments(F "" "" "DEFINITIONS;LIBS" ${ARGN})
   add_executable(fuzz_${name} ${source})
   target_compile_definitions(fuzz_${name} PRIVATE ${F_DEFINITIONS})
   target_link_libraries(fuzz_${name} PRIVATE ${F_LIBS})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzz_targets fuzz_${name})
   foreach(run "fuzz;-seed=1;-runs=${runs};600" "fuzz-long;-seed=0;-max_total_time=600;900")
     list(GET run 0 label)
     list(GET run 1 seed)
@@ -43,5 +46,5 @@ endforeach()
 c2c_fuzz(report json_fuzz.cpp 200000 DEFINITIONS C2C_FUZZ_JSON=1 LIBS c2c::report)
 c2c_fuzz(truth json_fuzz.cpp 200000 DEFINITIONS C2C_FUZZ_JSON=2 LIBS c2c::synth)
 c2c_fuzz(index json_fuzz.cpp 50000 DEFINITIONS C2C_FUZZ_JSON=3 LIBS c2c::retrieve)
-c2c_fuzz(step cad_fuzz.cpp 5000 DEFINITIONS C2C_FUZZ_EXT=".step" LIBS c2c::brep)
-c2c_fuzz(iges cad_fuzz.cpp 5000 DEFINITIONS C2C_FUZZ_EXT=".iges" LIBS c2c::brep)
+c2c_fuzz(step cad_fuzz.cpp 300 DEFINITIONS C2C_FUZZ_EXT=".step" LIBS c2c::brep)
+c2c_fuzz(iges cad_fuzz.cpp 1000 DEFINITIONS C2C_FUZZ_EXT=".iges" LIBS c2c::brep)

@@ -1,5 +1,8 @@
 include(GoogleTest)
 
+# `unit_tests` builds every test of the unit label (what the debug preset builds and runs).
+add_custom_target(unit_tests)
+
 # c2c_test(NAME SOURCES ... LIBS ... [LABEL unit|integration|long])
 function(c2c_test name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
@@ -22,6 +25,9 @@ function(c2c_test name)
     message(FATAL_ERROR "c2c_test(${name}): unknown LABEL ${T_LABEL} (unit, integration or long)")
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${timeout_${T_LABEL}} DISCOVERY_TIMEOUT 60)
+  if(T_LABEL STREQUAL "unit")
+    add_dependencies(unit_tests ${name})
+  endif()
 endfunction()
 
 c2c_test(core_test

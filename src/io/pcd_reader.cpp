@@ -3,6 +3,7 @@
 
 #include <bit>
 #include <cstring>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -269,6 +270,11 @@ PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
     const Field& f = h.fields[field];
     if (layout.base != nullptr) return detail::load<std::uint32_t>(layout.at(f, i, 0), swap);
     const double v = ascii_values[i * h.values_per_point + first_value[field]];
+    const bool fits = f.type == 'F' ? std::abs(v) <= std::numeric_limits<float>::max()
+                                    : v >= 0 && v <= std::numeric_limits<std::uint32_t>::max() && v == std::floor(v);
+    if (!fits)  // (a cast of a value the type cannot hold is undefined)
+      throw_format_error(path, 0, "point " + std::to_string(i) + ": packed colour " + std::to_string(v) +
+                                      " is not a 4-byte " + (f.type == 'F' ? "float" : "unsigned integer"));
     if (f.type == 'F') return std::bit_cast<std::uint32_t>(static_cast<float>(v));
     return static_cast<std::uint32_t>(v);
   };

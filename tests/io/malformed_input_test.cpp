@@ -100,6 +100,10 @@ std::vector<Case> cases() {
        "HEIGHT 1\nPOINTS 357913941\nDATA binary_compressed\n" + test::bytes_of(std::uint32_t{4}) +
            test::bytes_of(std::uint32_t{357913941u * 12u}) + "abcd",
        ErrorCode::kFormat, {"4 compressed bytes cannot hold 4294967292"}},
+      {"PcdAsciiPackedColourOutOfRange", "rgb.pcd",  // found by fuzz_pcd: an undefined cast
+       "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+       "POINTS 2\nDATA ascii\n0 0 1 255\n1 0 1 4.2108e+86\n",
+       ErrorCode::kFormat, {"point 1: packed colour", "not a 4-byte unsigned integer"}},
       {"PtsCountLineHuge", "huge.pts", "1e300\n1 2 3\n", ErrorCode::kFormat,
        {"line 1", "'1e300' is not a point count"}},
       {"PtsCountLineInfinite", "inf.pts", "inf\n1 2 3\n", ErrorCode::kFormat, {"line 1", "'inf' is not a point count"}},
