@@ -1,10 +1,23 @@
 #include "c2c/core/json_field.h"
 
 #include <cmath>
+#include <fstream>
 
 #include "c2c/core/error.h"
 
 namespace c2c {
+
+nlohmann::json read_json_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCode::kIo, path.string() + ": cannot open");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorCode::kFormat, path.string() + ": not valid JSON: " + e.what());
+  }
+}
 
 void JsonField::fail(const std::string& why) const {
   throw Error(ErrorCode::kFormat, where_ + ": " + why);

@@ -1,6 +1,5 @@
 #include "c2c/report/conversion_report.h"
 
-#include <fstream>
 
 #include "c2c/core/error.h"
 #include "c2c/core/json_field.h"
@@ -161,17 +160,7 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
 }
 
 ConversionReport read_report(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
-  std::ifstream in(path);
-  if (!in) throw Error(ErrorCode::kIo, path.string() + ": cannot open");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCode::kFormat, path.string() + ": not valid JSON: " + e.what());
-  }
-  return report_from_json(doc, path.string());
+  return report_from_json(read_json_file(path), path.string());
 }
 
 }  // namespace c2c::report

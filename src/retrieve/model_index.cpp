@@ -327,16 +327,6 @@ ModelIndex index_from_json(const nlohmann::json& doc, const std::string& where) 
   return index;
 }
 
-ModelIndex load_index(const std::filesystem::path& path) {
-  if (!std::filesystem::exists(path)) throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
-  std::ifstream in(path);
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCode::kFormat, path.string() + ": not a model index (not JSON: " + e.what() + ")");
-  }
-  return index_from_json(doc, path.string());
-}
+ModelIndex load_index(const std::filesystem::path& path) { return index_from_json(read_json_file(path), path.string()); }
 
 }  // namespace c2c::retrieve

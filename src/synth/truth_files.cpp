@@ -1,6 +1,5 @@
 #include "c2c/synth/truth_files.h"
 
-#include <fstream>
 #include <set>
 
 #include "c2c/core/error.h"
@@ -57,18 +56,7 @@ GroundTruth truth_from_json(const nlohmann::json& doc, const std::string& where)
 }
 
 GroundTruth read_truth(const std::filesystem::path& txt, const std::filesystem::path& json) {
-  std::error_code ec;
-  if (!std::filesystem::exists(json, ec))
-    throw Error(ErrorCode::kFileNotFound, json.string() + ": no such file");
-  std::ifstream in(json);
-  if (!in) throw Error(ErrorCode::kIo, json.string() + ": cannot open");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCode::kFormat, json.string() + ": not valid JSON: " + e.what());
-  }
-  GroundTruth t = truth_from_json(doc, json.string());
+  GroundTruth t = truth_from_json(read_json_file(json), json.string());
   t.face = io::read_labels(txt, 0);
   t.group = io::read_labels(txt, 1);
   std::set<int> ids, groups;

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -38,6 +39,9 @@ class JsonField {
   const nlohmann::json& j_;
   std::string where_;
 };
+
+// A JSON file parsed: c2c::Error kFileNotFound, kIo, or kFormat naming the file when it is not JSON.
+nlohmann::json read_json_file(const std::filesystem::path& path);
 
 // Counts a double holds exactly: the largest count a reader accepts.
 inline constexpr std::int64_t kJsonCountMax = std::int64_t{1} << 53;
