@@ -1,6 +1,5 @@
 #include "c2c/report/conversion_report.h"
 
-
 #include "c2c/core/error.h"
 #include "c2c/core/json_field.h"
 #include "c2c/fit/surface_json.h"
