@@ -2,7 +2,6 @@
 // (labels + report faces against SCAN.gt.txt / SCAN.gt.json) and, given the original model and the
 // produced solid, solid metrics (validity, closure, face-count ratio, volume error, two-sided
 // surface distance). JSON with --json, else a one-line summary.
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <nlohmann/json.hpp>
