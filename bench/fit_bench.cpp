@@ -47,10 +47,12 @@ int main(int argc, char** argv) {
       {FitMethod::kTaubin, "Taubin"},
       {FitMethod::kGeometric, "type-specific + LM"}};
   const double noises[] = {0, 0.001, 0.005, 0.01, 0.02};
-  const std::pair<double, const char*> coverages[] = {{1.0, "full"}, {0.5, "half"}, {30.0 / 360, "30 deg"}};
-  std::cout << "| method | coverage | noise | correct kind (plane, sphere, cylinder, cone) | torus | "
-               "median radius error | median axis error (deg) | median time per selection |\n"
-               "|---|---|---|---|---|---|---|---|\n";
+  const std::pair<double, const char*> coverages[] = {
+      {1.0, "full"}, {0.5, "half"}, {30.0 / 360, "30 deg"}};
+  std::cout
+      << "| method | coverage | noise | correct kind (plane, sphere, cylinder, cone) | torus | "
+         "median radius error | median axis error (deg) | median time per selection |\n"
+         "|---|---|---|---|---|---|---|---|\n";
   for (const auto& [method, name] : methods) {
     for (const auto& [coverage, cov_name] : coverages) {
       for (double noise : noises) {
@@ -72,7 +74,9 @@ int main(int argc, char** argv) {
             opt.method = method;
             const auto t0 = std::chrono::steady_clock::now();
             const auto sel = select_surface({s.points, normals}, opt);
-            cell.micros.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+            cell.micros.push_back(
+                std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0)
+                    .count());
             const bool ok = sel && kind_of(sel->best.surface) == kind;
             if (kind == SurfaceKind::kTorus) {
               ++cell.torus_total;
@@ -88,8 +92,8 @@ int main(int argc, char** argv) {
             }
           }
         }
-        std::cout << std::setprecision(3) << "| " << name << " | " << cov_name << " | " << noise * 100
-                  << "% | " << 100.0 * cell.correct / cell.total << "% | "
+        std::cout << std::setprecision(3) << "| " << name << " | " << cov_name << " | "
+                  << noise * 100 << "% | " << 100.0 * cell.correct / cell.total << "% | "
                   << (method == FitMethod::kGeometric
                           ? std::to_string(100 * cell.torus_correct / cell.torus_total) + "%"
                           : std::string("n/a (no quadric)"))

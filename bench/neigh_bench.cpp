@@ -5,6 +5,7 @@
 //   neigh_bench --memory c2c|cgal FILE                   one full run; prints peak RSS per point
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -13,7 +14,6 @@
 #include <numbers>
 #include <optional>
 #include <random>
-#include <unistd.h>
 
 #include "c2c/io/read_scan.h"
 #include "c2c/io/write_ply.h"
@@ -47,9 +47,11 @@ void write_scan(const std::filesystem::path& path, std::size_t n) {
     do {  // area-uniform: accept by the local circumference
       a = u(rng);
       b = u(rng);
-    } while (std::uniform_real_distribution<double>(0, big + small)(rng) > big + small * std::cos(b));
+    } while (std::uniform_real_distribution<double>(0, big + small)(rng) >
+             big + small * std::cos(b));
     const double r = small + g(rng);
-    p = {(big + r * std::cos(b)) * std::cos(a), (big + r * std::cos(b)) * std::sin(a), r * std::sin(b)};
+    p = {(big + r * std::cos(b)) * std::cos(a), (big + r * std::cos(b)) * std::sin(a),
+         r * std::sin(b)};
   }
   c2c::io::write_ply(path, c);
 }
@@ -63,7 +65,9 @@ long peak_rss_bytes() {
 // With `trace`, prints the peak resident size after each stage (bytes per point).
 void c2c_pipeline_after_read(const c2c::PointCloud& cloud, bool trace = false) {
   auto mark = [&](const char* stage) {
-    if (trace) std::cerr << "  after " << stage << ": " << peak_rss_bytes() / double(cloud.size()) << " B/pt\n";
+    if (trace)
+      std::cerr << "  after " << stage << ": " << peak_rss_bytes() / double(cloud.size())
+                << " B/pt\n";
   };
   mark("read");
   const c2c::KnnIndex index(cloud.positions);
@@ -96,9 +100,15 @@ void BM_Stage_c2c(benchmark::State& state) {
   if (stage > 2) normals = c2c::estimate_normals(cloud.positions, g);
   for (auto _ : state) {
     switch (stage) {
-      case 0: benchmark::DoNotOptimize(c2c::KnnIndex(cloud.positions).size()); break;
-      case 1: benchmark::DoNotOptimize(c2c::knn_graph(cloud.positions, *index, {.k = kK}).ids.data()); break;
-      case 2: benchmark::DoNotOptimize(c2c::estimate_normals(cloud.positions, g).data()); break;
+      case 0:
+        benchmark::DoNotOptimize(c2c::KnnIndex(cloud.positions).size());
+        break;
+      case 1:
+        benchmark::DoNotOptimize(c2c::knn_graph(cloud.positions, *index, {.k = kK}).ids.data());
+        break;
+      case 2:
+        benchmark::DoNotOptimize(c2c::estimate_normals(cloud.positions, g).data());
+        break;
       case 3: {
         auto n = normals;
         c2c::orient_normals_mst(cloud.positions, g, n);
@@ -119,8 +129,9 @@ using PointNormal = std::pair<Kernel::Point_3, Kernel::Vector_3>;
 
 std::vector<PointNormal> cgal_read() {
   std::vector<PointNormal> pts;
-  if (!CGAL::IO::read_points(g_file.string(), std::back_inserter(pts),
-                             CGAL::parameters::point_map(CGAL::First_of_pair_property_map<PointNormal>())))
+  if (!CGAL::IO::read_points(
+          g_file.string(), std::back_inserter(pts),
+          CGAL::parameters::point_map(CGAL::First_of_pair_property_map<PointNormal>())))
     throw std::runtime_error("CGAL could not read " + g_file.string());
   return pts;
 }
@@ -173,8 +184,8 @@ int main(int argc, char** argv) {
       return 2;
     }
     const long peak = peak_rss_bytes();
-    std::cout << argv[2] << " peak_rss_bytes " << peak << " baseline_bytes " << before
-              << " points " << n << " bytes_per_point " << double(peak - before) / double(n) << "\n";
+    std::cout << argv[2] << " peak_rss_bytes " << peak << " baseline_bytes " << before << " points "
+              << n << " bytes_per_point " << double(peak - before) / double(n) << "\n";
     return 0;
   }
   std::size_t points = 1000000;
@@ -191,14 +202,24 @@ int main(int argc, char** argv) {
   g_file = dir / ("torus_" + std::to_string(points) + ".ply");
   if (!std::filesystem::exists(g_file)) write_scan(g_file, points);
   std::cerr << "scan: " << g_file << "\n";
-  benchmark::RegisterBenchmark("read_binary_ply/c2c", BM_Read_c2c)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("knn_normals_orient/c2c", BM_KnnNormalsOrient_c2c)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("read_binary_ply/c2c", BM_Read_c2c)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("knn_normals_orient/c2c", BM_KnnNormalsOrient_c2c)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
   benchmark::RegisterBenchmark("stage/c2c", BM_Stage_c2c)
-      ->ArgName("tree0_knn1_normals2_orient3")->DenseRange(0, 3)
-      ->Unit(benchmark::kMillisecond)->UseRealTime();
+      ->ArgName("tree0_knn1_normals2_orient3")
+      ->DenseRange(0, 3)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
 #ifdef C2C_BENCH_WITH_CGAL
-  benchmark::RegisterBenchmark("read_binary_ply/cgal", BM_Read_cgal)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("knn_normals_orient/cgal", BM_KnnNormalsOrient_cgal)->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("read_binary_ply/cgal", BM_Read_cgal)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("knn_normals_orient/cgal", BM_KnnNormalsOrient_cgal)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
 #endif
   int rargc = static_cast<int>(rest.size());
   benchmark::Initialize(&rargc, rest.data());

@@ -7,16 +7,17 @@
 //
 //   retrieve_bench [--scales 1,0.8,1.25] [--models a,b,...] [--views 3] [--baseline-queries N]
 //                  [--detail]
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
-#include <random>
 #include <map>
+#include <random>
 #include <sstream>
-#include <unistd.h>
 
 #include "c2c/brep/solid.h"
 #include "c2c/core/draws.h"
@@ -101,8 +102,8 @@ Symmetry symmetries(const c2c::retrieve::IndexedModel& m, const c2c::Shape& shap
 
 // Pose error up to the part's symmetries (for an axisymmetric part, rotation about its axis is
 // no error): degrees, and the distance the part's centre lands from the truth / diagonal.
-std::pair<double, double> pose_error(const Pose& est, const Pose& truth, const c2c::retrieve::IndexedModel& m,
-                                     const Symmetry& sym) {
+std::pair<double, double> pose_error(const Pose& est, const Pose& truth,
+                                     const c2c::retrieve::IndexedModel& m, const Symmetry& sym) {
   if (m.spherical) return {0.0, (est * m.axis_point - truth * m.axis_point).norm() / m.diagonal};
   double deg = 1e9;
   for (const Eigen::Matrix3d& Q : sym.rotations) {
@@ -111,7 +112,8 @@ std::pair<double, double> pose_error(const Pose& est, const Pose& truth, const c
       const double c = (est.linear() * m.axis_dir).dot(Rt * m.axis_dir);
       deg = std::min(deg, std::acos(std::clamp(c, -1.0, 1.0)) * kDeg);
     } else {
-      deg = std::min(deg, std::abs(Eigen::AngleAxisd(est.linear().transpose() * Rt).angle()) * kDeg);
+      deg =
+          std::min(deg, std::abs(Eigen::AngleAxisd(est.linear().transpose() * Rt).angle()) * kDeg);
     }
   }
   return {deg, (est * sym.centroid - truth * sym.centroid).norm() / m.diagonal};
@@ -141,7 +143,8 @@ struct Outcome {
 #ifdef C2C_BENCH_WITH_OPEN3D
 // FPFH + RANSAC global registration of a model's sample onto the scan, then point-to-plane ICP;
 // returns the pose (model -> scan) and the harmonic mean of the two overlaps.
-std::pair<Pose, double> fpfh_ransac(const c2c::retrieve::IndexedModel& m, const open3d::geometry::PointCloud& scan) {
+std::pair<Pose, double> fpfh_ransac(const c2c::retrieve::IndexedModel& m,
+                                    const open3d::geometry::PointCloud& scan) {
   using namespace open3d;
   const double voxel = std::sqrt(m.area / m.samples.size());
   auto source = std::make_shared<geometry::PointCloud>();
@@ -156,11 +159,14 @@ std::pair<Pose, double> fpfh_ransac(const c2c::retrieve::IndexedModel& m, const 
   const pipelines::registration::CorrespondenceCheckerBasedOnEdgeLength edge(0.9);
   const pipelines::registration::CorrespondenceCheckerBasedOnDistance dist(1.5 * voxel);
   auto r = pipelines::registration::RegistrationRANSACBasedOnFeatureMatching(
-      *source, *target, *fs, *ft, true, 1.5 * voxel, pipelines::registration::TransformationEstimationPointToPoint(false),
-      3, {edge, dist}, pipelines::registration::RANSACConvergenceCriteria(100000, 0.999));
-  r = pipelines::registration::RegistrationICP(*source, *target, 1.5 * voxel, r.transformation_,
-                                                pipelines::registration::TransformationEstimationPointToPlane());
-  const auto back = pipelines::registration::EvaluateRegistration(*target, *source, 1.5 * voxel, r.transformation_.inverse());
+      *source, *target, *fs, *ft, true, 1.5 * voxel,
+      pipelines::registration::TransformationEstimationPointToPoint(false), 3, {edge, dist},
+      pipelines::registration::RANSACConvergenceCriteria(100000, 0.999));
+  r = pipelines::registration::RegistrationICP(
+      *source, *target, 1.5 * voxel, r.transformation_,
+      pipelines::registration::TransformationEstimationPointToPlane());
+  const auto back = pipelines::registration::EvaluateRegistration(*target, *source, 1.5 * voxel,
+                                                                  r.transformation_.inverse());
   const double a = r.fitness_, b = back.fitness_;
   Pose T = Pose::Identity();
   T.matrix() = r.transformation_;
@@ -187,16 +193,21 @@ int main(int argc, char** argv) {
     if (a == "--scales") {
       scales.clear();
       for (const auto& x : list(next())) scales.push_back(std::stod(x));
-    } else if (a == "--models") names = list(next());
-    else if (a == "--views") views = std::stoi(next());
-    else if (a == "--baseline-queries") baseline_queries = std::stoi(next());
-    else if (a == "--detail") detail = true;
+    } else if (a == "--models")
+      names = list(next());
+    else if (a == "--views")
+      views = std::stoi(next());
+    else if (a == "--baseline-queries")
+      baseline_queries = std::stoi(next());
+    else if (a == "--detail")
+      detail = true;
   }
   if (names.empty())
     for (const auto& m : c2c::synth::model_library()) names.push_back(m.name);
 
   // The library: every part at every scale, as STEP files.
-  const auto dir = std::filesystem::temp_directory_path() / ("c2c-retrieve-bench-" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("c2c-retrieve-bench-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   struct Entry {
     std::string name;
@@ -223,16 +234,18 @@ int main(int argc, char** argv) {
   const double reindex_s = since(t0);
   std::map<std::string, const c2c::retrieve::IndexedModel*> by_path;
   for (const auto& m : index.models) by_path[m.path] = &m;
-  std::cout << "library: " << library.size() << " models (" << names.size() << " parts x " << scales.size()
-            << " scales); indexing " << std::fixed << std::setprecision(3) << index_s / library.size()
-            << " s per model; re-indexing unchanged: " << reindex_s << " s (" << incremental.unchanged << " unchanged)\n";
+  std::cout << "library: " << library.size() << " models (" << names.size() << " parts x "
+            << scales.size() << " scales); indexing " << std::fixed << std::setprecision(3)
+            << index_s / library.size() << " s per model; re-indexing unchanged: " << reindex_s
+            << " s (" << incremental.unchanged << " unchanged)\n";
 
   std::mt19937_64 rng(42);
   std::vector<Outcome> ours, theirs;
   std::vector<double> seg_s;
   int query_no = 0;
   for (const Entry& e : library) {
-    const c2c::retrieve::IndexedModel& truth_model = *by_path.at(std::filesystem::absolute(e.path).lexically_normal().string());
+    const c2c::retrieve::IndexedModel& truth_model =
+        *by_path.at(std::filesystem::absolute(e.path).lexically_normal().string());
     const Symmetry sym = symmetries(truth_model, e.shape);
     const auto all_views = c2c::synth::turntable_views(views);
     for (int v = 0; v < views; ++v, ++query_no) {
@@ -249,10 +262,11 @@ int main(int argc, char** argv) {
       std::vector<std::optional<c2c::Surface>> surfaces(r.segmentation.faces.size());
       std::size_t k = 0;
       for (std::size_t f = 0; f < surfaces.size(); ++f)
-        if (r.segmentation.faces[f].surface && k < r.snap.surfaces.size()) surfaces[f] = r.snap.surfaces[k++];
-      const c2c::retrieve::Query q =
-          c2c::retrieve::make_query(scan.cloud.positions, r.normals, r.segmentation.labels, surfaces, r.stats.spacing,
-                                    r.stats.noise, scan.cloud.sensor_origin);
+        if (r.segmentation.faces[f].surface && k < r.snap.surfaces.size())
+          surfaces[f] = r.snap.surfaces[k++];
+      const c2c::retrieve::Query q = c2c::retrieve::make_query(
+          scan.cloud.positions, r.normals, r.segmentation.labels, surfaces, r.stats.spacing,
+          r.stats.noise, scan.cloud.sensor_origin);
       seg_s.push_back(since(t0));
       t0 = std::chrono::steady_clock::now();
       const c2c::retrieve::SearchResult found = c2c::retrieve::search(index, q);
@@ -267,10 +281,15 @@ int main(int argc, char** argv) {
       ours.push_back(o);
       if (detail)
         std::cout << std::setw(22) << e.name << " @" << e.scale << " view " << v << ": "
-                  << (o.correct ? "ok " : "MISS ") << (found.results.empty() ? "-" : found.results.front().path.substr(dir.string().size() + 1))
-                  << " rot " << o.deg << " trans " << 100 * o.trans << "% " << (o.ambiguous ? "ambiguous " : "") << o.seconds << " s\n";
+                  << (o.correct ? "ok " : "MISS ")
+                  << (found.results.empty()
+                          ? "-"
+                          : found.results.front().path.substr(dir.string().size() + 1))
+                  << " rot " << o.deg << " trans " << 100 * o.trans << "% "
+                  << (o.ambiguous ? "ambiguous " : "") << o.seconds << " s\n";
 #ifdef C2C_BENCH_WITH_OPEN3D
-      if (v == 0 && e.scale == scales.front() && static_cast<int>(theirs.size()) < baseline_queries) {
+      if (v == 0 && e.scale == scales.front() &&
+          static_cast<int>(theirs.size()) < baseline_queries) {
         open3d::geometry::PointCloud pc;
         pc.points_ = scan.cloud.positions;
         pc.normals_ = scan.cloud.normals;
@@ -287,7 +306,10 @@ int main(int argc, char** argv) {
         b.correct = best_path == truth_model.path;
         if (b.correct) std::tie(b.deg, b.trans) = pose_error(best_pose, truth, truth_model, sym);
         theirs.push_back(b);
-        if (detail) std::cout << "    FPFH+RANSAC: " << (b.correct ? "ok " : "MISS ") << best_path.substr(dir.string().size() + 1) << " rot " << b.deg << " " << b.seconds << " s\n";
+        if (detail)
+          std::cout << "    FPFH+RANSAC: " << (b.correct ? "ok " : "MISS ")
+                    << best_path.substr(dir.string().size() + 1) << " rot " << b.deg << " "
+                    << b.seconds << " s\n";
       }
 #endif
     }
@@ -304,12 +326,14 @@ int main(int argc, char** argv) {
       trans.push_back(100 * o.trans);
       good_pose += o.deg < 1 && o.trans < 0.005;
     }
-    std::cout << who << ": " << out.size() << " queries, top-1 " << 100.0 * correct / std::max<std::size_t>(1, out.size())
-              << "%; of the correct, rotation error median " << median(deg) << " deg (p95 " << percentile(deg, 0.95)
-              << "), translation error median " << median(trans) << "% (p95 " << percentile(trans, 0.95) << "%), "
-              << 100.0 * good_pose / std::max(1, correct) << "% within 1 deg and 0.5%, " << ambiguous
-              << " flagged ambiguous; query time median " << median(secs) << " s (max " << percentile(secs, 1.0)
-              << " s)\n";
+    std::cout << who << ": " << out.size() << " queries, top-1 "
+              << 100.0 * correct / std::max<std::size_t>(1, out.size())
+              << "%; of the correct, rotation error median " << median(deg) << " deg (p95 "
+              << percentile(deg, 0.95) << "), translation error median " << median(trans)
+              << "% (p95 " << percentile(trans, 0.95) << "%), "
+              << 100.0 * good_pose / std::max(1, correct) << "% within 1 deg and 0.5%, "
+              << ambiguous << " flagged ambiguous; query time median " << median(secs) << " s (max "
+              << percentile(secs, 1.0) << " s)\n";
   };
   std::cout << "segmentation per query: median " << median(seg_s) << " s\n";
   summary("cloud2cad", ours);

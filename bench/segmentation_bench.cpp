@@ -3,7 +3,8 @@
 // tori), both given positions only so that each estimates its own normals as on a real scan.
 // Prints, per scan setting, mean IoU, type accuracy, coverage, segments per group and seconds.
 //
-//   segmentation_bench [--points N] [--models a,b,...] [--speed-points N] [--systems 012] [--no-speed]
+//   segmentation_bench [--points N] [--models a,b,...] [--speed-points N] [--systems 012]
+//   [--no-speed]
 //                      [--settings uniform:0.002,3view:0]
 //   (systems: 0 cloud2cad, 1 CGAL, 2 CGAL without the torus factory, 3 the bound of labelling each
 //   point with its nearest true face; settings: sampling and noise
@@ -40,7 +41,8 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Pwn = std::tuple<Kernel::Point_3, Kernel::Vector_3, std::size_t>;
 using PointMap = CGAL::Nth_of_tuple_property_map<0, Pwn>;
 using NormalMap = CGAL::Nth_of_tuple_property_map<1, Pwn>;
-using Traits = CGAL::Shape_detection::Efficient_RANSAC_traits<Kernel, std::vector<Pwn>, PointMap, NormalMap>;
+using Traits =
+    CGAL::Shape_detection::Efficient_RANSAC_traits<Kernel, std::vector<Pwn>, PointMap, NormalMap>;
 using Ransac = CGAL::Shape_detection::Efficient_RANSAC<Traits>;
 namespace sd = CGAL::Shape_detection;
 
@@ -53,12 +55,15 @@ std::optional<c2c::Surface> to_surface(const sd::Shape_base<Traits>* s) {
     return c2c::Plane{-p->d() * n, n};
   }
   if (auto* c = dynamic_cast<const sd::Cylinder<Traits>*>(s))
-    return c2c::Cylinder{vec(c->axis().point()), vec(c->axis().to_vector()).normalized(), c->radius()};
-  if (auto* c = dynamic_cast<const sd::Sphere<Traits>*>(s)) return c2c::Sphere{vec(c->center()), c->radius()};
+    return c2c::Cylinder{vec(c->axis().point()), vec(c->axis().to_vector()).normalized(),
+                         c->radius()};
+  if (auto* c = dynamic_cast<const sd::Sphere<Traits>*>(s))
+    return c2c::Sphere{vec(c->center()), c->radius()};
   if (auto* c = dynamic_cast<const sd::Cone<Traits>*>(s))
     return c2c::Cone{vec(c->apex()), vec(c->axis()).normalized(), c->angle()};
   if (auto* c = dynamic_cast<const sd::Torus<Traits>*>(s))
-    return c2c::Torus{vec(c->center()), vec(c->axis()).normalized(), c->major_radius(), c->minor_radius()};
+    return c2c::Torus{vec(c->center()), vec(c->axis()).normalized(), c->major_radius(),
+                      c->minor_radius()};
   return std::nullopt;
 }
 
@@ -112,7 +117,8 @@ Timed run_cgal(const std::vector<Eigen::Vector3d>& positions, double diagonal, b
   out.labels.labels.assign(positions.size(), -1);
   int id = 0;
   for (const auto& shape : ransac.shapes()) {
-    for (std::size_t k : shape->indices_of_assigned_points()) out.labels.labels[std::get<2>(pts[k])] = id;
+    for (std::size_t k : shape->indices_of_assigned_points())
+      out.labels.labels[std::get<2>(pts[k])] = id;
     out.labels.surfaces[id] = to_surface(shape.get());
     ++id;
   }
@@ -146,8 +152,10 @@ Timed run_c2c(const std::vector<Eigen::Vector3d>& positions) {
 // nearest point of a noise-free sample ten times as dense), with the true surfaces. Under
 // isotropic noise no segmentation can place points much better; where faces lie within a few
 // noise sigmas of each other (a 6-mm plate at 1% of a 150-mm diagonal) it shows what is left.
-c2c::eval::Labelled nearest_true_face(const c2c::Shape& model, const c2c::synth::ModelScan& scan, std::size_t seed) {
-  const auto dense = c2c::synth::sample_model(model, {.points = 10 * scan.cloud.size(), .noise = 0, .seed = seed});
+c2c::eval::Labelled nearest_true_face(const c2c::Shape& model, const c2c::synth::ModelScan& scan,
+                                      std::size_t seed) {
+  const auto dense =
+      c2c::synth::sample_model(model, {.points = 10 * scan.cloud.size(), .noise = 0, .seed = seed});
   const c2c::KnnIndex index(dense.cloud.positions);
   c2c::eval::Labelled out;
   out.labels.resize(scan.cloud.size());
@@ -172,7 +180,8 @@ c2c::eval::Labelled truth_of(const c2c::synth::GroundTruth& gt) {
 int main(int argc, char** argv) {
   std::size_t points = 100000, speed_points = 1000000;
   std::vector<std::string> models;
-  const char* names[] = {"cloud2cad", "CGAL Efficient RANSAC", "CGAL Efficient RANSAC without the torus factory",
+  const char* names[] = {"cloud2cad", "CGAL Efficient RANSAC",
+                         "CGAL Efficient RANSAC without the torus factory",
                          "bound: nearest true face"};
   std::vector<int> systems = {0, 1, 2, 3};
   std::vector<std::pair<bool, double>> settings;  // (scanner, noise)
@@ -210,7 +219,8 @@ int main(int argc, char** argv) {
   if (models.empty())
     for (const auto& m : c2c::synth::model_library()) models.push_back(m.name);
 
-  std::cout << "| scans | system | mean IoU | type accuracy | coverage | segments per group | seconds per scan | ratio of seconds |\n"
+  std::cout << "| scans | system | mean IoU | type accuracy | coverage | segments per group | "
+               "seconds per scan | ratio of seconds |\n"
                "|---|---|---|---|---|---|---|---|\n";
   for (const auto& [scanner, noise] : settings) {
     for (int system : systems) {
@@ -220,31 +230,40 @@ int main(int argc, char** argv) {
         const c2c::Shape model = c2c::synth::build_model(models[m]);
         // The scanner's resolution gives about `points` returns from three views.
         const int res = static_cast<int>(std::sqrt(double(points) / 3 / 0.4));
-        const auto scan = scanner ? c2c::synth::scan_model(model, c2c::synth::turntable_views(3),
-                                                           {.width = res, .height = res, .range_noise = noise, .seed = 1 + m})
-                                  : c2c::synth::sample_model(model, {.points = points, .noise = noise, .seed = 1 + m});
+        const auto scan =
+            scanner ? c2c::synth::scan_model(
+                          model, c2c::synth::turntable_views(3),
+                          {.width = res, .height = res, .range_noise = noise, .seed = 1 + m})
+                    : c2c::synth::sample_model(model,
+                                               {.points = points, .noise = noise, .seed = 1 + m});
         count += double(scan.cloud.size());
         Timed r;
-        if (system == 0) r = run_c2c(scan.cloud.positions);
-        else if (system == 3) r.labels = nearest_true_face(model, scan, 1000 + m);
-        else r = run_cgal(scan.cloud.positions, scan.truth.diagonal, tori);
+        if (system == 0)
+          r = run_c2c(scan.cloud.positions);
+        else if (system == 3)
+          r.labels = nearest_true_face(model, scan, 1000 + m);
+        else
+          r = run_cgal(scan.cloud.positions, scan.truth.diagonal, tori);
         // Normals, orientation and detection, for both (cloud2cad's patches are left out).
         const double stage_s = r.normals_s + r.orient_s + r.detect_s;
         secs += stage_s;
-        const auto e = c2c::eval::evaluate_segmentation(truth_of(scan.truth), r.labels, scan.truth.diagonal);
+        const auto e =
+            c2c::eval::evaluate_segmentation(truth_of(scan.truth), r.labels, scan.truth.diagonal);
         iou += e.mean_iou;
         type += e.type_accuracy;
         cov += e.coverage;
         seg += e.segments_per_group;
-        std::cerr << models[m] << (scanner ? " 3-view" : " uniform") << " noise " << noise << " " << names[system] << ": IoU " << e.mean_iou
-                  << " type " << e.type_accuracy << " coverage " << e.coverage << " seg/group "
-                  << e.segments_per_group << " " << stage_s << " s\n";
+        std::cerr << models[m] << (scanner ? " 3-view" : " uniform") << " noise " << noise << " "
+                  << names[system] << ": IoU " << e.mean_iou << " type " << e.type_accuracy
+                  << " coverage " << e.coverage << " seg/group " << e.segments_per_group << " "
+                  << stage_s << " s\n";
       }
       const double k = double(models.size());
       std::cout << std::setprecision(3) << "| " << models.size() << " models, "
                 << (scanner ? "3-view scanner" : "uniform") << ", noise " << noise * 100 << "%, "
-                << std::lround(count / double(models.size()) / 1000) << "k points | " << names[system] << " | " << iou / k << " | " << type / k
-                << " | " << cov / k << " | " << seg / k << " | " << secs / k << " | |\n";
+                << std::lround(count / double(models.size()) / 1000) << "k points | "
+                << names[system] << " | " << iou / k << " | " << type / k << " | " << cov / k
+                << " | " << seg / k << " | " << secs / k << " | |\n";
     }
   }
   if (!speed) return 0;
@@ -261,29 +280,37 @@ int main(int argc, char** argv) {
     ours_orient.push_back(c.orient_s);
     ours_detect.push_back(c.detect_s);
     ours_total.push_back(c.total());
-    ours_iou = c2c::eval::evaluate_segmentation(truth_of(big.truth), c.labels, big.truth.diagonal).mean_iou;
+    ours_iou = c2c::eval::evaluate_segmentation(truth_of(big.truth), c.labels, big.truth.diagonal)
+                   .mean_iou;
     const Timed g = run_cgal(big.cloud.positions, big.truth.diagonal, true);
     cgal_normals.push_back(g.normals_s);
     cgal_orient.push_back(g.orient_s);
     cgal_detect.push_back(g.detect_s);
     cgal_total.push_back(g.total());
-    cgal_iou = c2c::eval::evaluate_segmentation(truth_of(big.truth), g.labels, big.truth.diagonal).mean_iou;
-    cgal_on_ours.push_back(run_cgal(big.cloud.positions, big.truth.diagonal, true, &c.normals).detect_s);
+    cgal_iou = c2c::eval::evaluate_segmentation(truth_of(big.truth), g.labels, big.truth.diagonal)
+                   .mean_iou;
+    cgal_on_ours.push_back(
+        run_cgal(big.cloud.positions, big.truth.diagonal, true, &c.normals).detect_s);
   }
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
-  std::cout << std::setprecision(3) << "\n" << speed_points / 1000
-            << "k-point scan (flange, noise 0.2%), positions to labels, medians of 3 runs in turn:\n"
-            << "| system | normals | orientation | detection | total | mean IoU |\n|---|---|---|---|---|---|\n"
-            << "| cloud2cad | " << median(ours_normals) << " s (neighbourhoods and PCA) | " << median(ours_orient)
-            << " s | " << median(ours_detect) << " s | " << median(ours_total) << " s | " << ours_iou << " |\n"
-            << "| CGAL | " << median(cgal_normals) << " s (jet) | " << median(cgal_orient) << " s | "
-            << median(cgal_detect) << " s | " << median(cgal_total) << " s | " << cgal_iou << " |\n"
-            << "| CGAL Efficient RANSAC on cloud2cad's normals | | | " << median(cgal_on_ours) << " s | | |\n"
-            << "CGAL / cloud2cad: total " << median(cgal_total) / median(ours_total) << "x, detection "
-            << median(cgal_detect) / median(ours_detect) << "x (on the same normals "
-            << median(cgal_on_ours) / median(ours_detect) << "x)\n";
+  std::cout
+      << std::setprecision(3) << "\n"
+      << speed_points / 1000
+      << "k-point scan (flange, noise 0.2%), positions to labels, medians of 3 runs in turn:\n"
+      << "| system | normals | orientation | detection | total | mean IoU "
+         "|\n|---|---|---|---|---|---|\n"
+      << "| cloud2cad | " << median(ours_normals) << " s (neighbourhoods and PCA) | "
+      << median(ours_orient) << " s | " << median(ours_detect) << " s | " << median(ours_total)
+      << " s | " << ours_iou << " |\n"
+      << "| CGAL | " << median(cgal_normals) << " s (jet) | " << median(cgal_orient) << " s | "
+      << median(cgal_detect) << " s | " << median(cgal_total) << " s | " << cgal_iou << " |\n"
+      << "| CGAL Efficient RANSAC on cloud2cad's normals | | | " << median(cgal_on_ours)
+      << " s | | |\n"
+      << "CGAL / cloud2cad: total " << median(cgal_total) / median(ours_total) << "x, detection "
+      << median(cgal_detect) / median(ours_detect) << "x (on the same normals "
+      << median(cgal_on_ours) / median(ours_detect) << "x)\n";
   return 0;
 }

@@ -66,7 +66,8 @@ int main(int argc, char** argv) {
     for (const auto& m : c2c::synth::model_library()) models.push_back(m.name);
   if (settings.empty()) settings = all;
 
-  std::cout << "| scans | valid closed | meets the setting's criteria | median volume error | median p95 distance | "
+  std::cout << "| scans | valid closed | meets the setting's criteria | median volume error | "
+               "median p95 distance | "
                "median face ratio | approximate edges | inferred faces | median seconds |\n"
                "|---|---|---|---|---|---|---|---|---|\n";
   for (const Setting& st : settings) {
@@ -77,14 +78,20 @@ int main(int argc, char** argv) {
       const c2c::Shape model = c2c::synth::build_model(models[m]);
       // The model's place in the library seeds its scan: the same scan whatever --models lists.
       const auto& lib = c2c::synth::model_library();
-      const std::uint64_t seed = 1 + std::find_if(lib.begin(), lib.end(), [&](const auto& e) { return e.name == models[m]; }) - lib.begin();
+      const std::uint64_t seed =
+          1 +
+          std::find_if(lib.begin(), lib.end(), [&](const auto& e) { return e.name == models[m]; }) -
+          lib.begin();
       const int res = static_cast<int>(std::sqrt(double(points) / std::max(1, st.views) / 0.4));
       c2c::synth::ModelScan scan =
-          st.views == 0 ? c2c::synth::sample_model(model, {.points = points, .noise = st.noise, .seed = seed})
-                        : c2c::synth::scan_model(model,
-                                                 st.views == 1 ? std::vector<c2c::synth::ScanView>{c2c::synth::turntable_views(3)[0]}
-                                                               : c2c::synth::turntable_views(st.views),
-                                                 {.width = res, .height = res, .range_noise = st.noise, .seed = seed});
+          st.views == 0
+              ? c2c::synth::sample_model(model, {.points = points, .noise = st.noise, .seed = seed})
+              : c2c::synth::scan_model(
+                    model,
+                    st.views == 1
+                        ? std::vector<c2c::synth::ScanView>{c2c::synth::turntable_views(3)[0]}
+                        : c2c::synth::turntable_views(st.views),
+                    {.width = res, .height = res, .range_noise = st.noise, .seed = seed});
       c2c::PointCloud cloud;
       cloud.positions = std::move(scan.cloud.positions);  // positions only, as from a scanner
       cloud.grid = scan.cloud.grid;
@@ -103,7 +110,8 @@ int main(int argc, char** argv) {
       closed += solid;
       bool ok = false;
       if (st.views == 0 && st.noise < 0.005)
-        ok = solid && std::abs(sm.face_ratio - 1) <= 0.1 && sm.volume_error < 0.01 && sm.distance.p95 < 0.003 && n_approx == 0;
+        ok = solid && std::abs(sm.face_ratio - 1) <= 0.1 && sm.volume_error < 0.01 &&
+             sm.distance.p95 < 0.003 && n_approx == 0;
       else if (st.views == 0)
         ok = solid && sm.volume_error < 0.03;
       else if (st.views > 1)
@@ -116,27 +124,32 @@ int main(int argc, char** argv) {
         p95.push_back(sm.distance.p95);
         ratio.push_back(sm.face_ratio);
       }
-      std::cerr << models[m] << " " << st.label << ": " << (ok ? "PASS" : "fail") << (solid ? " closed" : " open")
-                << (sm.valid ? " valid" : " INVALID") << ", faces " << sm.faces << "/" << sm.model_faces
-                << ", volume error " << sm.volume_error << ", p95 " << sm.distance.p95 << ", approximate edges "
-                << n_approx << ", inferred " << n_inferred << ", relations " << r.snap.relations.size() << ", "
+      std::cerr << models[m] << " " << st.label << ": " << (ok ? "PASS" : "fail")
+                << (solid ? " closed" : " open") << (sm.valid ? " valid" : " INVALID") << ", faces "
+                << sm.faces << "/" << sm.model_faces << ", volume error " << sm.volume_error
+                << ", p95 " << sm.distance.p95 << ", approximate edges " << n_approx
+                << ", inferred " << n_inferred << ", relations " << r.snap.relations.size() << ", "
                 << secs.back() << " s" << (r.note.empty() ? "" : " (" + r.note + ")") << "\n";
       if (detail) {
         for (const auto& x : r.snap.relations)
           std::cerr << "  kept " << c2c::relation_name(x.kind) << " " << x.a << " " << x.b << "\n";
         for (const auto& x : r.snap.dropped)
-          std::cerr << "  dropped " << c2c::relation_name(x.kind) << " " << x.a << " " << x.b << "\n";
+          std::cerr << "  dropped " << c2c::relation_name(x.kind) << " " << x.a << " " << x.b
+                    << "\n";
         for (std::size_t i = 0; i < r.snap.surfaces.size(); ++i) {
           // The true face most of its points lie on.
           std::map<int, int> votes;
           for (c2c::PointId p : r.segmentation.faces[i].points) ++votes[scan.truth.face[p]];
-          const auto top = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) { return a.second < b.second; });
-          std::cerr << "  face " << i << " " << c2c::kind_name(c2c::kind_of(r.snap.surfaces[i])) << " points "
-                    << r.segmentation.faces[i].points.size() << " (true face " << top->first << ": " << top->second
-                    << ") area " << r.face_area[i] << " rms " << r.snap.rms_before[i] << " -> " << r.snap.rms_after[i] << "\n";
+          const auto top = std::max_element(votes.begin(), votes.end(),
+                                            [](auto& a, auto& b) { return a.second < b.second; });
+          std::cerr << "  face " << i << " " << c2c::kind_name(c2c::kind_of(r.snap.surfaces[i]))
+                    << " points " << r.segmentation.faces[i].points.size() << " (true face "
+                    << top->first << ": " << top->second << ") area " << r.face_area[i] << " rms "
+                    << r.snap.rms_before[i] << " -> " << r.snap.rms_after[i] << "\n";
         }
-        std::cerr << "  cells " << r.solid.cells << ", inside " << r.solid.inside_cells << ", explained "
-                  << r.solid.explained << ", inferred planes " << r.inferred_faces.size() << "; timings:";
+        std::cerr << "  cells " << r.solid.cells << ", inside " << r.solid.inside_cells
+                  << ", explained " << r.solid.explained << ", inferred planes "
+                  << r.inferred_faces.size() << "; timings:";
         for (const auto& [k, v] : r.timings) std::cerr << " " << k << " " << v;
         std::cerr << "\n";
       }
@@ -147,9 +160,10 @@ int main(int argc, char** argv) {
       return v[v.size() / 2];
     };
     std::cout << std::setprecision(3) << "| " << models.size() << " models, " << st.label << ", "
-              << std::lround(count / double(models.size()) / 1000) << "k points | " << closed << "/" << models.size()
-              << " | " << pass << "/" << models.size() << " | " << median(verr) << " | " << median(p95) << " | "
-              << median(ratio) << " | " << approx << " | " << inferred << " | " << median(secs) << " |\n";
+              << std::lround(count / double(models.size()) / 1000) << "k points | " << closed << "/"
+              << models.size() << " | " << pass << "/" << models.size() << " | " << median(verr)
+              << " | " << median(p95) << " | " << median(ratio) << " | " << approx << " | "
+              << inferred << " | " << median(secs) << " |\n";
   }
   return 0;
 }

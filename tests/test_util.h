@@ -3,13 +3,13 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <unistd.h>
 #include <string>
 
 #include "c2c/core/draws.h"
@@ -42,10 +42,9 @@ inline std::filesystem::path write_file(const std::filesystem::path& p, const st
 
 inline std::filesystem::path shared_data() { return C2C_SHARED_DATA; }
 
-#define C2C_REQUIRE_SHARED(rel)                                                          \
-  const std::filesystem::path shared_file = ::c2c::test::shared_data() / (rel);          \
-  if (!std::filesystem::exists(shared_file))                                             \
-    GTEST_SKIP() << "shared data absent: " << shared_file;
+#define C2C_REQUIRE_SHARED(rel)                                                 \
+  const std::filesystem::path shared_file = ::c2c::test::shared_data() / (rel); \
+  if (!std::filesystem::exists(shared_file)) GTEST_SKIP() << "shared data absent: " << shared_file;
 
 // Uniform random point on the unit sphere.
 inline Eigen::Vector3d random_unit(std::mt19937_64& rng) {

@@ -15,7 +15,9 @@
 namespace c2c::cli {
 
 void ScanInput::add_to(CLI::App& cmd) {
-  cmd.add_option("scan", path, "Scan file: PLY, PCD, XYZ/PTS/CSV/TXT, OFF, OBJ or STL (- for standard input)")->required();
+  cmd.add_option("scan", path,
+                 "Scan file: PLY, PCD, XYZ/PTS/CSV/TXT, OFF, OBJ or STL (- for standard input)")
+      ->required();
   cmd.add_flag("--skip-bad-lines", skip_bad_lines,
                "In text scans, skip lines that do not parse (each is reported) instead of failing");
   cmd.add_option("--grid", grid,
@@ -28,9 +30,10 @@ PointCloud ScanInput::read(const Globals& g) const {
   if (!grid.empty()) {
     int w = 0, h = 0;
     char comma = 0;
-    if (std::sscanf(grid.c_str(), "%d%c%d", &w, &comma, &h) != 3 || (comma != ',' && comma != 'x') ||
-        w <= 0 || h <= 0)
-      throw Error(ErrorCode::kUsage, "--grid expects W,H with positive integers, got '" + grid + "'");
+    if (std::sscanf(grid.c_str(), "%d%c%d", &w, &comma, &h) != 3 ||
+        (comma != ',' && comma != 'x') || w <= 0 || h <= 0)
+      throw Error(ErrorCode::kUsage,
+                  "--grid expects W,H with positive integers, got '" + grid + "'");
     options.grid = io::GridSize{w, h};
   }
   io::ReadReport report;
@@ -39,8 +42,10 @@ PointCloud ScanInput::read(const Globals& g) const {
   if (report.skipped_lines > report.warnings.size())
     info(g, "warning: " + std::to_string(report.skipped_lines) + " lines skipped in all");
   verbose(g, path.string() + ": " + report.format + ", " + std::to_string(cloud.size()) +
-                 " points" + (report.missing_returns ? ", " + std::to_string(report.missing_returns) +
-                                                           " missing returns" : ""));
+                 " points" +
+                 (report.missing_returns
+                      ? ", " + std::to_string(report.missing_returns) + " missing returns"
+                      : ""));
   return cloud;
 }
 
@@ -81,8 +86,8 @@ void verbose(const Globals& g, const std::string& message) {
 
 namespace {
 
-void check_output(const std::filesystem::path& out, const std::vector<std::filesystem::path>& inputs,
-                  bool force) {
+void check_output(const std::filesystem::path& out,
+                  const std::vector<std::filesystem::path>& inputs, bool force) {
   std::error_code ec;
   for (const auto& in : inputs)
     if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, in, ec))
@@ -96,14 +101,16 @@ void check_output(const std::filesystem::path& out, const std::vector<std::files
 
 }  // namespace
 
-void check_outputs(const std::vector<std::filesystem::path>& outs, const std::vector<std::filesystem::path>& inputs,
-                   bool force) {
+void check_outputs(const std::vector<std::filesystem::path>& outs,
+                   const std::vector<std::filesystem::path>& inputs, bool force) {
   std::vector<std::filesystem::path> seen;
   for (const auto& out : outs) {
     if (out.empty()) continue;
     std::error_code ec;
-    std::filesystem::path canonical = std::filesystem::weakly_canonical(std::filesystem::absolute(out), ec);
-    if (ec) canonical = std::filesystem::absolute(out).lexically_normal();  // a folder we may not read
+    std::filesystem::path canonical =
+        std::filesystem::weakly_canonical(std::filesystem::absolute(out), ec);
+    if (ec)
+      canonical = std::filesystem::absolute(out).lexically_normal();  // a folder we may not read
     if (std::find(seen.begin(), seen.end(), canonical) != seen.end())
       throw Error(ErrorCode::kUsage, out.string() + ": named for two outputs");
     seen.push_back(canonical);

@@ -39,8 +39,8 @@ void verbose(const Globals& g, const std::string& message);  // shown with --ver
 // Throws c2c::Error(kExists) when one of `outs` (empty paths are not asked for) exists and force
 // is false, or is one of the inputs (whatever force says); kUsage when two of them name one file;
 // kIo when a folder is missing.
-void check_outputs(const std::vector<std::filesystem::path>& outs, const std::vector<std::filesystem::path>& inputs,
-                   bool force);
+void check_outputs(const std::vector<std::filesystem::path>& outs,
+                   const std::vector<std::filesystem::path>& inputs, bool force);
 
 // Where the scanner stood: the file's sensor origin, else the origin for a range grid (the
 // convention the readers follow), else unknown.

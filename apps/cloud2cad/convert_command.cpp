@@ -5,8 +5,8 @@
 // range grid) as planar faces, a solid when the mesh is closed.
 #include <chrono>
 #include <iostream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "c2c/brep/faceted.h"
 #include "c2c/brep/tessellation.h"
@@ -41,12 +41,13 @@ struct ConvertArgs {
   std::string unit = "MM";
 };
 
-void run_faceted(const Globals& g, const ConvertArgs& a, PointCloud cloud, const ProgressFn& progress) {
+void run_faceted(const Globals& g, const ConvertArgs& a, PointCloud cloud,
+                 const ProgressFn& progress) {
   if (!cloud.is_mesh() && cloud.grid) {
     cloud.triangles = triangulate_grid(cloud, grid_graph(cloud));
     verbose(g, "triangulated the " + std::to_string(cloud.grid->width) + " x " +
-                   std::to_string(cloud.grid->height) + " grid: " +
-                   std::to_string(cloud.triangles.size()) + " triangles");
+                   std::to_string(cloud.grid->height) +
+                   " grid: " + std::to_string(cloud.triangles.size()) + " triangles");
   }
   const FacetedResult result = build_faceted(cloud, progress);
   WriteShapeOptions options;
@@ -54,9 +55,9 @@ void run_faceted(const Globals& g, const ConvertArgs& a, PointCloud cloud, const
   write_shape(a.output, result.shape, options, progress);
   info(g, "wrote " + a.output.string() + ": " + std::to_string(result.faces) + " faces, " +
               (result.solid ? "closed solid" : "open shell") +
-              (result.skipped_degenerate
-                   ? ", " + std::to_string(result.skipped_degenerate) + " degenerate triangles skipped"
-                   : ""));
+              (result.skipped_degenerate ? ", " + std::to_string(result.skipped_degenerate) +
+                                               " degenerate triangles skipped"
+                                         : ""));
 }
 
 // Colours that tell neighbouring faces apart in a viewer: golden-angle hues.
@@ -68,14 +69,39 @@ Rgb face_colour(int face) {
   const double v = 230, s = 0.75, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   double r = v, gg = t, b = p;
   switch (i % 6) {
-    case 0: r = v; gg = t; b = p; break;
-    case 1: r = q; gg = v; b = p; break;
-    case 2: r = p; gg = v; b = t; break;
-    case 3: r = p; gg = q; b = v; break;
-    case 4: r = t; gg = p; b = v; break;
-    default: r = v; gg = p; b = q; break;
+    case 0:
+      r = v;
+      gg = t;
+      b = p;
+      break;
+    case 1:
+      r = q;
+      gg = v;
+      b = p;
+      break;
+    case 2:
+      r = p;
+      gg = v;
+      b = t;
+      break;
+    case 3:
+      r = p;
+      gg = q;
+      b = v;
+      break;
+    case 4:
+      r = t;
+      gg = p;
+      b = v;
+      break;
+    default:
+      r = v;
+      gg = p;
+      b = q;
+      break;
   }
-  return Rgb{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(gg), static_cast<std::uint8_t>(b)};
+  return Rgb{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(gg),
+             static_cast<std::uint8_t>(b)};
 }
 
 void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cloud,
@@ -85,7 +111,8 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   opt.segment.coarse_points = a.coarse_points;
   opt.reestimate_normals = a.reestimate_normals;
   opt.segment.use_color = a.use_color;
-  if (a.use_color && !cloud.has_colors()) info(g, "note: the scan has no colours; --use-color changes nothing");
+  if (a.use_color && !cloud.has_colors())
+    info(g, "note: the scan has no colours; --use-color changes nothing");
   opt.snap = !a.no_snap;
   opt.solid = !a.no_solid;
   ConvertResult r = convert_scan(cloud, opt, progress);
@@ -95,10 +122,12 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   WriteShapeOptions wopt;
   wopt.unit = a.unit;
   for (int id : r.model_face_ids) {
-    const bool known = id >= 0 && id < static_cast<int>(rep0.faces.size()) && rep0.faces[id].surface;
-    wopt.face_names.push_back("F" + std::to_string(id) + " " +
-                              (known ? kind_name(kind_of(*rep0.faces[id].surface)) : std::string("unknown")) +
-                              (known && rep0.faces[id].inferred ? " (inferred)" : ""));
+    const bool known =
+        id >= 0 && id < static_cast<int>(rep0.faces.size()) && rep0.faces[id].surface;
+    wopt.face_names.push_back(
+        "F" + std::to_string(id) + " " +
+        (known ? kind_name(kind_of(*rep0.faces[id].surface)) : std::string("unknown")) +
+        (known && rep0.faces[id].inferred ? " (inferred)" : ""));
   }
   write_shape(a.output, r.model, wopt, progress);
   r.timings.emplace_back("export", clock.lap());
@@ -126,12 +155,19 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   rep.files = {absolute(a.input.path), absolute(a.output), absolute(a.labels), a.unit};
   if (!a.report.empty() || !a.html.empty()) {
     const ShapeMesh mesh = tessellate(r.model);
-    rep.rescan = report::scan_hints(cloud.positions, seg.labels, seg.residuals, rep, mesh, r.model_face_ids);
+    rep.rescan =
+        report::scan_hints(cloud.positions, seg.labels, seg.residuals, rep, mesh, r.model_face_ids);
     const nlohmann::json json = report::report_json(rep);
     if (!a.report.empty()) write_text(a.report, json.dump(2) + "\n");
     if (!a.html.empty()) {
-      const report::HtmlScene scene{a.input.path.filename().string(), a.unit, cloud.positions, seg.labels,
-                                    seg.residuals, &mesh, r.model_face_ids, scanner_position(cloud)};
+      const report::HtmlScene scene{a.input.path.filename().string(),
+                                    a.unit,
+                                    cloud.positions,
+                                    seg.labels,
+                                    seg.residuals,
+                                    &mesh,
+                                    r.model_face_ids,
+                                    scanner_position(cloud)};
       write_text(a.html, report::html_report(json, scene, {a.html_points}));
     }
   }
@@ -141,14 +177,19 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
     unknown += l >= 0 && !seg.faces[l].surface;
   }
   for (const SegmentFace& f : seg.faces) unknown_faces += !f.surface;
-  const auto percent = [&](std::size_t n) { return 100 * n / std::max<std::size_t>(1, cloud.size()); };
+  const auto percent = [&](std::size_t n) {
+    return 100 * n / std::max<std::size_t>(1, cloud.size());
+  };
   std::ostringstream msg;
   msg << "wrote " << a.output.string() << ": " << seg.faces.size() << " faces from " << cloud.size()
       << " points (" << percent(assigned) << "% assigned";
-  if (unknown_faces > 0) msg << ", " << percent(unknown) << "% in " << unknown_faces << " unknown regions";
+  if (unknown_faces > 0)
+    msg << ", " << percent(unknown) << "% in " << unknown_faces << " unknown regions";
   msg << "), " << r.snap.relations.size() << " relations snapped, ";
-  if (rep.solid.closed) msg << "closed solid, volume " << rep.solid.volume;
-  else msg << "open faces: " << r.note;
+  if (rep.solid.closed)
+    msg << "closed solid, volume " << rep.solid.volume;
+  else
+    msg << "open faces: " << r.note;
   info(g, msg.str());
 }
 
@@ -162,7 +203,8 @@ void run_convert(const Globals& g, const ConvertArgs& a) {
   if (a.faceted) {
     if (!a.labels.empty() || !a.report.empty() || !a.segments_ply.empty() || !a.html.empty())
       throw Error(ErrorCode::kUsage,
-                  "--labels, --report, --segments-ply and --html need the primitive pipeline (no --faceted)");
+                  "--labels, --report, --segments-ply and --html need the primitive pipeline (no "
+                  "--faceted)");
     run_faceted(g, a, std::move(cloud), progress);
   } else {
     run_primitives(g, a, cloud, progress, read_s);
@@ -177,23 +219,32 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   a->input.add_to(*cmd);
   cmd->add_option("-o,--output", a->output, "Output model: .step/.stp, .iges/.igs, .brep or .stl")
       ->required();
-  cmd->add_option("--labels", a->labels, "Write the face id of every point (-1: unassigned; unknown regions are faces too)");
+  cmd->add_option(
+      "--labels", a->labels,
+      "Write the face id of every point (-1: unassigned; unknown regions are faces too)");
   cmd->add_option("--report", a->report, "Write report.json (faces, parameters, errors, timings)");
-  cmd->add_option("--segments-ply", a->segments_ply, "Write the points with face id, residual and colour");
-  cmd->add_option("--html", a->html, "Write the HTML report: 3D view, face table, where to scan more");
-  cmd->add_option("--html-points", a->html_points, "Points the HTML report draws at most (an even subsample)")
+  cmd->add_option("--segments-ply", a->segments_ply,
+                  "Write the points with face id, residual and colour");
+  cmd->add_option("--html", a->html,
+                  "Write the HTML report: 3D view, face table, where to scan more");
+  cmd->add_option("--html-points", a->html_points,
+                  "Points the HTML report draws at most (an even subsample)")
       ->capture_default_str();
   cmd->add_flag("--faceted", a->faceted, "Keep the scan's triangles as planar faces");
-  cmd->add_flag("--no-snap", a->no_snap, "Keep the fitted surfaces as they are (no relation snapping)");
+  cmd->add_flag("--no-snap", a->no_snap,
+                "Keep the fitted surfaces as they are (no relation snapping)");
   cmd->add_flag("--no-solid", a->no_solid, "Write trimmed faces only (no closed solid)");
   cmd->add_flag("--reestimate-normals", a->reestimate_normals, "Ignore normals the scan carries");
   cmd->add_flag("--use-color", a->use_color,
-                "Let colour edges stop region growth and keep faces of different colour apart (scans with colours)");
-  cmd->add_option("--time-limit", a->time_limit,
-                  "Seconds for segmentation; snapping and the solid get what is left (0: no limit)");
-  cmd->add_option("--coarse-points", a->coarse_points,
-                  "Scans of over twice this many points are segmented on an even subsample of this many, "
-                  "the labels then settled on every point (0: segment every point)")
+                "Let colour edges stop region growth and keep faces of different colour apart "
+                "(scans with colours)");
+  cmd->add_option(
+      "--time-limit", a->time_limit,
+      "Seconds for segmentation; snapping and the solid get what is left (0: no limit)");
+  cmd->add_option(
+         "--coarse-points", a->coarse_points,
+         "Scans of over twice this many points are segmented on an even subsample of this many, "
+         "the labels then settled on every point (0: segment every point)")
       ->capture_default_str();
   cmd->add_flag("-f,--force", a->force, "Overwrite the output files if they exist");
   cmd->add_option("--unit", a->unit, "Length unit of the scan's coordinates (MM, M, INCH, ...)")

@@ -2,8 +2,8 @@
 // in FreeCAD's "fit cylinder"), printed as a face of the report schema.
 #include <iomanip>
 #include <iostream>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "c2c/core/error.h"
 #include "c2c/fit/select_surface.h"
@@ -36,21 +36,26 @@ void run_fit(const Globals& g, const FitArgs& a) {
 
   SelectOptions opt;
   opt.noise = stats.noise > 0 ? std::optional<double>(stats.noise) : std::nullopt;
-  if (a.robust) opt.geometric.huber_scale = 2.0 * std::max(stats.noise, 1e-12 * stats.bbox.diagonal());
-  if (a.method == "seed-svd") opt.method = FitMethod::kSeedSvd;
-  else if (a.method == "seed-svd-simple") opt.method = FitMethod::kSeedSvdSimple;
-  else if (a.method == "taubin") opt.method = FitMethod::kTaubin;
+  if (a.robust)
+    opt.geometric.huber_scale = 2.0 * std::max(stats.noise, 1e-12 * stats.bbox.diagonal());
+  if (a.method == "seed-svd")
+    opt.method = FitMethod::kSeedSvd;
+  else if (a.method == "seed-svd-simple")
+    opt.method = FitMethod::kSeedSvdSimple;
+  else if (a.method == "taubin")
+    opt.method = FitMethod::kTaubin;
   if (a.kind != "auto") {
     for (int i = 0; i < 5; ++i)
-      if (kind_name(static_cast<SurfaceKind>(i)) == a.kind) opt.kinds = {static_cast<SurfaceKind>(i)};
+      if (kind_name(static_cast<SurfaceKind>(i)) == a.kind)
+        opt.kinds = {static_cast<SurfaceKind>(i)};
   }
   const auto sel = select_surface({cloud.positions, normals}, opt);
   if (!sel)
-    throw Error(ErrorCode::kInput,
-                a.input.path.string() + ": the " + std::to_string(cloud.size()) +
-                    " points do not support " + (a.kind == "auto" ? "any surface" : "a " + a.kind) +
-                    " (no fit with a real, finite " +
-                    (a.kind == "cone" ? "apex and half-angle" : "radius") + ")");
+    throw Error(ErrorCode::kInput, a.input.path.string() + ": the " + std::to_string(cloud.size()) +
+                                       " points do not support " +
+                                       (a.kind == "auto" ? "any surface" : "a " + a.kind) +
+                                       " (no fit with a real, finite " +
+                                       (a.kind == "cone" ? "apex and half-angle" : "radius") + ")");
   const FitResult& best = sel->best;
   if (a.json) {
     nlohmann::json j = face_json(best);
@@ -71,7 +76,8 @@ void run_fit(const Globals& g, const FitArgs& a) {
   os << std::setprecision(8);
   os << "type        " << kind_name(kind_of(best.surface)) << '\n';
   const nlohmann::json params = surface_params_json(best.surface);
-  for (const auto& [name, v] : params.items()) os << std::left << std::setw(12) << name << " " << v.dump() << '\n';
+  for (const auto& [name, v] : params.items())
+    os << std::left << std::setw(12) << name << " " << v.dump() << '\n';
   os << "points      " << best.residuals.size() << '\n'
      << "rms         " << best.rms << "  (scan noise " << stats.noise << ")\n"
      << "max_error   " << best.max_error << '\n';
@@ -82,19 +88,23 @@ void run_fit(const Globals& g, const FitArgs& a) {
 }  // namespace
 
 void add_fit_command(CLI::App& app, const Globals& g) {
-  auto* cmd = app.add_subcommand("fit", "Fit one surface to all points of a scan and print its "
-                                        "CAD parameters");
+  auto* cmd = app.add_subcommand("fit",
+                                 "Fit one surface to all points of a scan and print its "
+                                 "CAD parameters");
   auto a = std::make_shared<FitArgs>();
   a->input.add_to(*cmd);
-  cmd->add_option("--kind", a->kind, "Surface kind, or auto to choose the simplest that explains the data")
+  cmd->add_option("--kind", a->kind,
+                  "Surface kind, or auto to choose the simplest that explains the data")
       ->check(CLI::IsMember({"auto", "plane", "sphere", "cylinder", "cone", "torus"}))
       ->default_val("auto");
-  cmd->add_option("--method", a->method,
-                  "geometric (type-specific + Levenberg-Marquardt), seed-svd (the seed's reduced-basis "
-                  "SVD, Pratt basis), seed-svd-simple, or taubin")
+  cmd->add_option(
+         "--method", a->method,
+         "geometric (type-specific + Levenberg-Marquardt), seed-svd (the seed's reduced-basis "
+         "SVD, Pratt basis), seed-svd-simple, or taubin")
       ->check(CLI::IsMember({"geometric", "seed-svd", "seed-svd-simple", "taubin"}))
       ->default_val("geometric");
-  cmd->add_flag("--robust", a->robust, "Huber loss at twice the scan noise (outliers in the region)");
+  cmd->add_flag("--robust", a->robust,
+                "Huber loss at twice the scan noise (outliers in the region)");
   cmd->add_flag("--json", a->json, "Print JSON (the report schema's face) instead of text");
   cmd->callback([&g, a] { run_fit(g, *a); });
 }

@@ -17,8 +17,10 @@ struct IndexArgs {
 void run_index(const Globals& g, const IndexArgs& a) {
   retrieve::ModelIndex index;
   if (std::filesystem::exists(a.output)) {
-    index = retrieve::load_index(a.output);  // refuses a file that is not an index: it is not ours to replace
-    verbose(g, a.output.string() + ": " + std::to_string(index.models.size()) + " models indexed before");
+    index = retrieve::load_index(
+        a.output);  // refuses a file that is not an index: it is not ours to replace
+    verbose(g, a.output.string() + ": " + std::to_string(index.models.size()) +
+                   " models indexed before");
   } else {
     check_outputs({a.output}, {a.dir}, false);
   }
@@ -27,10 +29,11 @@ void run_index(const Globals& g, const IndexArgs& a) {
   retrieve::save_index(index, a.output);
   const double s = clock.lap();
   const int read = u.added + u.updated;
-  info(g, "indexed " + std::to_string(index.models.size()) + " models into " + a.output.string() + ": " +
-              std::to_string(u.added) + " added, " + std::to_string(u.updated) + " updated, " +
-              std::to_string(u.unchanged) + " unchanged, " + std::to_string(u.removed) + " removed, " +
-              std::to_string(u.failed) + " unreadable; " + std::to_string(s) + " s" +
+  info(g, "indexed " + std::to_string(index.models.size()) + " models into " + a.output.string() +
+              ": " + std::to_string(u.added) + " added, " + std::to_string(u.updated) +
+              " updated, " + std::to_string(u.unchanged) + " unchanged, " +
+              std::to_string(u.removed) + " removed, " + std::to_string(u.failed) +
+              " unreadable; " + std::to_string(s) + " s" +
               (read ? " (" + std::to_string(s / read) + " s per model read)" : std::string()));
   for (const auto& m : index.models)
     if (!m.error.empty()) verbose(g, "  skipped " + m.path + ": " + m.error);
@@ -39,9 +42,11 @@ void run_index(const Globals& g, const IndexArgs& a) {
 }  // namespace
 
 void add_index_command(CLI::App& app, const Globals& g) {
-  auto* cmd = app.add_subcommand("index", "Index a folder of CAD models (STEP, IGES, BREP) for model search");
+  auto* cmd = app.add_subcommand(
+      "index", "Index a folder of CAD models (STEP, IGES, BREP) for model search");
   auto a = std::make_shared<IndexArgs>();
-  cmd->add_option("dir", a->dir, "Folder of models (searched recursively, symbolic links followed)")->required();
+  cmd->add_option("dir", a->dir, "Folder of models (searched recursively, symbolic links followed)")
+      ->required();
   cmd->add_option("-o,--output", a->output, "The index file (updated when it exists)")->required();
   cmd->callback([&g, a] { run_index(g, *a); });
 }

@@ -42,8 +42,7 @@ void run_info(const Globals& g, const ScanInput& input, bool json) {
   }
   std::ostringstream os;
   os << std::setprecision(6);
-  os << "file        " << input.path.string() << '\n'
-     << "points      " << cloud.size() << '\n';
+  os << "file        " << input.path.string() << '\n' << "points      " << cloud.size() << '\n';
   if (cloud.is_mesh()) os << "triangles   " << cloud.triangles.size() << '\n';
   if (cloud.grid) os << "grid        " << cloud.grid->width << " x " << cloud.grid->height << '\n';
   os << "attributes  ";
@@ -61,8 +60,9 @@ void run_info(const Globals& g, const ScanInput& input, bool json) {
 }  // namespace
 
 void add_info_command(CLI::App& app, const Globals& g) {
-  auto* cmd = app.add_subcommand("info", "Print what a scan holds: counts, attributes, bbox, "
-                                         "spacing and noise");
+  auto* cmd = app.add_subcommand("info",
+                                 "Print what a scan holds: counts, attributes, bbox, "
+                                 "spacing and noise");
   auto input = std::make_shared<ScanInput>();
   auto json = std::make_shared<bool>(false);
   input->add_to(*cmd);

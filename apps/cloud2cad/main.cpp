@@ -13,13 +13,20 @@ namespace {
 
 int exit_code(c2c::ErrorCode code) {
   switch (code) {
-    case c2c::ErrorCode::kUsage: return 2;
-    case c2c::ErrorCode::kFileNotFound: return 3;
-    case c2c::ErrorCode::kFormat: return 4;
-    case c2c::ErrorCode::kInput: return 5;
-    case c2c::ErrorCode::kExists: return 6;
-    case c2c::ErrorCode::kIo: return 7;
-    case c2c::ErrorCode::kInternal: return 70;
+    case c2c::ErrorCode::kUsage:
+      return 2;
+    case c2c::ErrorCode::kFileNotFound:
+      return 3;
+    case c2c::ErrorCode::kFormat:
+      return 4;
+    case c2c::ErrorCode::kInput:
+      return 5;
+    case c2c::ErrorCode::kExists:
+      return 6;
+    case c2c::ErrorCode::kIo:
+      return 7;
+    case c2c::ErrorCode::kInternal:
+      return 70;
   }
   return 1;
 }
@@ -42,8 +49,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<tbb::global_control> threads;
   app.parse_complete_callback([&] {
     if (g.threads > 0)
-      threads = std::make_unique<tbb::global_control>(
-          tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(g.threads));
+      threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                      static_cast<std::size_t>(g.threads));
   });
   c2c::cli::add_info_command(app, g);
   c2c::cli::add_convert_command(app, g);

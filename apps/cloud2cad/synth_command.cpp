@@ -47,7 +47,8 @@ std::vector<synth::ScanView> scan_views(const SynthArgs& a) {
   for (const std::string& v : a.views) {
     const bool position = !v.empty() && v[0] == '@';
     const Eigen::Vector3d p = parse_triple(position ? v.substr(1) : v, "--view");
-    if (!position && p.norm() == 0) throw Error(ErrorCode::kUsage, "--view direction must not be zero");
+    if (!position && p.norm() == 0)
+      throw Error(ErrorCode::kUsage, "--view direction must not be zero");
     views.push_back({p, position});
   }
   return views;
@@ -64,8 +65,9 @@ Shape load_model(const std::string& model) {
   if (std::filesystem::exists(model)) return read_cad(model);
   for (const auto& m : synth::model_library())
     if (m.name == model) return synth::build_model(model);
-  throw Error(ErrorCode::kFileNotFound,
-              model + ": no such file, and no part of that name in the library (cloud2cad models --list)");
+  throw Error(
+      ErrorCode::kFileNotFound,
+      model + ": no such file, and no part of that name in the library (cloud2cad models --list)");
 }
 
 void run_synth(const Globals& g, const SynthArgs& a) {
@@ -80,14 +82,18 @@ void run_synth(const Globals& g, const SynthArgs& a) {
   const std::vector<synth::ScanView> views = scan_views(a);
   synth::ModelScan scan;
   if (views.empty()) {
-    scan = synth::sample_model(shape, {.points = a.points, .noise = a.noise, .outliers = a.outliers, .seed = a.seed});
+    scan = synth::sample_model(
+        shape, {.points = a.points, .noise = a.noise, .outliers = a.outliers, .seed = a.seed});
   } else {
     const Eigen::Vector3d res = parse_triple(a.resolution + ",1", "--resolution");
     if (res.x() < 1 || res.y() < 1 || res.x() > 8192 || res.y() > 8192)
       throw Error(ErrorCode::kUsage, "--resolution must be W,H between 1 and 8192");
     scan = synth::scan_model(shape, views,
-                             {.width = int(res.x()), .height = int(res.y()), .range_noise = a.noise,
-                              .max_incidence_deg = a.max_incidence, .seed = a.seed});
+                             {.width = int(res.x()),
+                              .height = int(res.y()),
+                              .range_noise = a.noise,
+                              .max_incidence_deg = a.max_incidence,
+                              .seed = a.seed});
   }
   const synth::GroundTruth& gt = scan.truth;
 
@@ -101,23 +107,30 @@ void run_synth(const Globals& g, const SynthArgs& a) {
 }  // namespace
 
 void add_synth_command(CLI::App& app, const Globals& g) {
-  auto* cmd = app.add_subcommand("synth", "Make a synthetic scan of a CAD model, with ground truth");
+  auto* cmd =
+      app.add_subcommand("synth", "Make a synthetic scan of a CAD model, with ground truth");
   auto a = std::make_shared<SynthArgs>();
-  cmd->add_option("model", a->model, "STEP/IGES/BREP file, or a library part name (see: models --list)")
+  cmd->add_option("model", a->model,
+                  "STEP/IGES/BREP file, or a library part name (see: models --list)")
       ->required();
   cmd->add_option("-o,--output", a->output, "Scan to write (PLY)")->required();
-  cmd->add_option("--points", a->points, "Number of points, outliers included")->default_val(100000);
-  cmd->add_option("--noise", a->noise,
-                  "Gaussian noise sigma as a fraction of the bbox diagonal (along the ray with --view)")
+  cmd->add_option("--points", a->points, "Number of points, outliers included")
+      ->default_val(100000);
+  cmd->add_option(
+         "--noise", a->noise,
+         "Gaussian noise sigma as a fraction of the bbox diagonal (along the ray with --view)")
       ->default_val(0);
-  cmd->add_option("--view", a->views,
-                  "Virtual range scanner view: X,Y,Z direction from the centre, or @X,Y,Z position; "
-                  "repeat for several views (merged)");
+  cmd->add_option(
+      "--view", a->views,
+      "Virtual range scanner view: X,Y,Z direction from the centre, or @X,Y,Z position; "
+      "repeat for several views (merged)");
   cmd->add_option("--views", a->turntable, "N turntable views, 35 degrees above the horizon");
   cmd->add_option("--resolution", a->resolution, "Rays per view W,H")->default_val("256,256");
-  cmd->add_option("--max-incidence", a->max_incidence, "Drop returns more oblique than this (degrees)")
+  cmd->add_option("--max-incidence", a->max_incidence,
+                  "Drop returns more oblique than this (degrees)")
       ->default_val(80);
-  cmd->add_option("--outliers", a->outliers, "Fraction of points that are uniform outliers")->default_val(0);
+  cmd->add_option("--outliers", a->outliers, "Fraction of points that are uniform outliers")
+      ->default_val(0);
   cmd->add_option("--seed", a->seed, "Random seed")->default_val(1);
   cmd->add_flag("-f,--force", a->force, "Overwrite existing outputs");
   cmd->callback([&g, a] { run_synth(g, *a); });
@@ -131,7 +144,8 @@ void add_synth_command(CLI::App& app, const Globals& g) {
   models->add_flag("-f,--force", *force, "Overwrite existing files");
   models->callback([&g, dir, list, force] {
     if (*list || dir->empty()) {
-      for (const auto& m : synth::model_library()) std::cout << m.name << "  " << m.description << '\n';
+      for (const auto& m : synth::model_library())
+        std::cout << m.name << "  " << m.description << '\n';
       return;
     }
     std::filesystem::create_directories(*dir);

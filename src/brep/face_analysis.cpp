@@ -3,6 +3,7 @@
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepGProp.hxx>
 #include <BRepTools.hxx>
+#include <Eigen/Geometry>
 #include <GProp_GProps.hxx>
 #include <TopExp.hxx>
 #include <TopTools_IndexedDataMapOfShapeListOfShape.hxx>
@@ -15,8 +16,6 @@
 #include <gp_Torus.hxx>
 #include <numeric>
 #include <set>
-
-#include <Eigen/Geometry>
 
 #include "c2c/brep/occt_shape.h"
 
@@ -70,7 +69,8 @@ bool parallel(const Eigen::Vector3d& a, const Eigen::Vector3d& b, bool oriented)
   return a.cross(b).norm() < 1e-6 && (!oriented || a.dot(b) > 0);
 }
 
-double line_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& dir) {
+double line_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                     const Eigen::Vector3d& dir) {
   const Eigen::Vector3d w = p - q;
   return (w - w.dot(dir) * dir).norm();
 }
@@ -82,7 +82,8 @@ bool same_surface(const Surface& a, const Surface& b, double tol) {
         using T = std::decay_t<decltype(x)>;
         const T& y = std::get<T>(b);
         if constexpr (std::is_same_v<T, Plane>) {
-          return parallel(x.normal, y.normal, false) && std::abs(y.normal.dot(x.point - y.point)) < tol;
+          return parallel(x.normal, y.normal, false) &&
+                 std::abs(y.normal.dot(x.point - y.point)) < tol;
         } else if constexpr (std::is_same_v<T, Sphere>) {
           return (x.center - y.center).norm() < tol && std::abs(x.radius - y.radius) < tol;
         } else if constexpr (std::is_same_v<T, Cylinder>) {
@@ -125,7 +126,8 @@ std::vector<FaceInfo> analyze_faces(const Shape& shape, double tolerance) {
   };
   for (std::size_t i = 0; i < out.size(); ++i)
     for (std::size_t j = i + 1; j < out.size(); ++j)
-      if (out[i].surface && out[j].surface && same_surface(*out[i].surface, *out[j].surface, tolerance))
+      if (out[i].surface && out[j].surface &&
+          same_surface(*out[i].surface, *out[j].surface, tolerance))
         parent[find(static_cast<int>(j))] = find(static_cast<int>(i));
   for (FaceInfo& f : out) f.group = find(f.id);
   return out;

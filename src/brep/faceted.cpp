@@ -7,6 +7,7 @@
 #include <BRepBuilderAPI_MakeWire.hxx>
 #include <BRepGProp.hxx>
 #include <BRep_Builder.hxx>
+#include <Eigen/Geometry>
 #include <GProp_GProps.hxx>
 #include <Standard_Failure.hxx>
 #include <TopoDS.hxx>
@@ -14,8 +15,6 @@
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
 #include <gp_Pnt.hxx>
-
-#include <Eigen/Geometry>
 #include <unordered_map>
 
 #include "c2c/brep/occt_shape.h"
@@ -25,15 +24,17 @@ namespace c2c {
 
 namespace {
 std::uint64_t edge_key(PointId a, PointId b) {
-  const auto lo = static_cast<std::uint32_t>(std::min(a, b)), hi = static_cast<std::uint32_t>(std::max(a, b));
+  const auto lo = static_cast<std::uint32_t>(std::min(a, b)),
+             hi = static_cast<std::uint32_t>(std::max(a, b));
   return (std::uint64_t{lo} << 32) | hi;
 }
 }  // namespace
 
 FacetedResult build_faceted(const PointCloud& mesh, const ProgressFn& progress) {
   if (!mesh.is_mesh())
-    throw Error(ErrorCode::kInput, "faceted conversion needs triangles: the scan is a bare point "
-                                   "cloud (give a scan mesh or an organised grid)");
+    throw Error(ErrorCode::kInput,
+                "faceted conversion needs triangles: the scan is a bare point "
+                "cloud (give a scan mesh or an organised grid)");
   FacetedResult result;
   try {
     std::vector<TopoDS_Vertex> vertices(mesh.size());
@@ -47,7 +48,7 @@ FacetedResult build_faceted(const PointCloud& mesh, const ProgressFn& progress) 
     struct EdgeUse {
       TopoDS_Edge edge;  // oriented from the lower to the higher point id
       int uses = 0;
-      int forward = 0;   // uses running from the lower to the higher id
+      int forward = 0;  // uses running from the lower to the higher id
     };
     std::unordered_map<std::uint64_t, EdgeUse> edges;
     edges.reserve(mesh.triangles.size() * 2);

@@ -1,5 +1,10 @@
 #include "guarded_occt.h"
 
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <BRepTools.hxx>
 #include <BRepTools_History.hxx>
 #include <BRep_Builder.hxx>
@@ -11,11 +16,6 @@
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopTools_ListOfShape.hxx>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -39,8 +39,8 @@ std::string images_to_text(const Images& r) {
   return out.str();
 }
 
-std::optional<Images> images_from_text(const std::string& text, std::size_t n_faces, const std::string& what,
-                                       std::string& why) {
+std::optional<Images> images_from_text(const std::string& text, std::size_t n_faces,
+                                       const std::string& what, std::string& why) {
   std::istringstream in(text);
   std::size_t count = 0;
   std::vector<std::pair<int, int>> pairs;
@@ -95,15 +95,17 @@ Images fix(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces) {
   Images r{fix.Shape(), {}};
   for (std::size_t k = 0; k < faces.size(); ++k) {
     const TopoDS_Shape now = fix.Context()->Value(faces[k]);
-    for (TopExp_Explorer e(now, TopAbs_FACE); e.More(); e.Next()) r.images.emplace_back(e.Current(), static_cast<int>(k));
+    for (TopExp_Explorer e(now, TopAbs_FACE); e.More(); e.Next())
+      r.images.emplace_back(e.Current(), static_cast<int>(k));
   }
   return r;
 }
 
 }  // namespace
 
-std::optional<std::string> run_in_child(const std::string& what, const std::function<std::string()>& fn,
-                                        double seconds, std::string& why) {
+std::optional<std::string> run_in_child(const std::string& what,
+                                        const std::function<std::string()>& fn, double seconds,
+                                        std::string& why) {
   int fds[2];
   if (pipe(fds) != 0) {
     why = "no pipe for " + what;
@@ -151,7 +153,8 @@ std::optional<std::string> run_in_child(const std::string& what, const std::func
   bool timed_out = false;
   char buf[1 << 16];
   for (;;) {
-    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const double left =
+        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
     if (left <= 0) {
       timed_out = true;
       break;
@@ -192,20 +195,23 @@ std::optional<std::string> run_in_child(const std::string& what, const std::func
   return text;
 }
 
-std::optional<Images> run_guarded(const std::string& what, const Operation& op, const TopoDS_Shape& shape,
-                                  const std::vector<TopoDS_Shape>& faces, double seconds, std::string& why) {
-  const auto text = run_in_child(what, [&] { return images_to_text(op(shape, faces)); }, seconds, why);
+std::optional<Images> run_guarded(const std::string& what, const Operation& op,
+                                  const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,
+                                  double seconds, std::string& why) {
+  const auto text = run_in_child(
+      what, [&] { return images_to_text(op(shape, faces)); }, seconds, why);
   if (!text) return std::nullopt;
   return images_from_text(*text, faces.size(), what, why);
 }
 
-std::optional<Images> unify_same_domain(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,
-                                        double seconds, std::string& why) {
+std::optional<Images> unify_same_domain(const TopoDS_Shape& shape,
+                                        const std::vector<TopoDS_Shape>& faces, double seconds,
+                                        std::string& why) {
   return run_guarded("UnifySameDomain", unify, shape, faces, seconds, why);
 }
 
-std::optional<Images> fix_shape(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces, double seconds,
-                                std::string& why) {
+std::optional<Images> fix_shape(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,
+                                double seconds, std::string& why) {
   return run_guarded("ShapeFix_Shape", fix, shape, faces, seconds, why);
 }
 

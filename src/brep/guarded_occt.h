@@ -16,29 +16,33 @@ namespace c2c::occt {
 
 struct Images {
   TopoDS_Shape shape;
-  std::vector<std::pair<TopoDS_Shape, int>> images;  // result face, index of the input face it came from
+  std::vector<std::pair<TopoDS_Shape, int>>
+      images;  // result face, index of the input face it came from
 };
 
 using Operation = std::function<Images(const TopoDS_Shape&, const std::vector<TopoDS_Shape>&)>;
 
 // fn() run in a forked child: the text it returns, or nullopt, with `why` naming `what` (and
 // saying what a c2c::Error or Standard_Failure said), when it threw, crashed or ran past `seconds`.
-std::optional<std::string> run_in_child(const std::string& what, const std::function<std::string()>& fn,
-                                        double seconds, std::string& why);
+std::optional<std::string> run_in_child(const std::string& what,
+                                        const std::function<std::string()>& fn, double seconds,
+                                        std::string& why);
 
 // op(shape, faces) run in a forked child; nullopt, with `why` naming `what`, when it threw,
 // crashed or ran past `seconds`.
-std::optional<Images> run_guarded(const std::string& what, const Operation& op, const TopoDS_Shape& shape,
-                                  const std::vector<TopoDS_Shape>& faces, double seconds, std::string& why);
+std::optional<Images> run_guarded(const std::string& what, const Operation& op,
+                                  const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,
+                                  double seconds, std::string& why);
 
 // Faces of one surface in `shape` merged (edges too); `faces` are the faces whose images are
 // wanted. nullopt, with `why` set, when the unify failed or ran past `seconds`.
-std::optional<Images> unify_same_domain(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,
-                                        double seconds, std::string& why);
+std::optional<Images> unify_same_domain(const TopoDS_Shape& shape,
+                                        const std::vector<TopoDS_Shape>& faces, double seconds,
+                                        std::string& why);
 
 // ShapeFix_Shape's repair of `shape`, with the images of `faces`; nullopt, with `why` set, when
 // it failed, crashed or ran past `seconds`.
-std::optional<Images> fix_shape(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces, double seconds,
-                                std::string& why);
+std::optional<Images> fix_shape(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,
+                                double seconds, std::string& why);
 
 }  // namespace c2c::occt

@@ -39,7 +39,7 @@ Handle(Geom_Surface) geom_surface(const Surface& s) {
       s);
 }
 
-void surface_uv(const Handle(Geom_Surface)& g, const Eigen::Vector3d& p, double& u, double& v) {
+void surface_uv(const Handle(Geom_Surface) & g, const Eigen::Vector3d& p, double& u, double& v) {
   const gp_Pnt q = pnt(p);
   if (auto pl = Handle(Geom_Plane)::DownCast(g)) {
     ElSLib::Parameters(pl->Pln(), q, u, v);

@@ -1,11 +1,10 @@
 // Internal to brep: c2c surfaces as OCCT geometry, and back from a point to its surface parameters.
 #pragma once
+#include <Eigen/Core>
 #include <Geom_Surface.hxx>
 #include <gp_Dir.hxx>
 #include <gp_Pnt.hxx>
 #include <gp_Vec.hxx>
-
-#include <Eigen/Core>
 
 #include "c2c/fit/surface.h"
 
@@ -22,6 +21,6 @@ Handle(Geom_Surface) geom_surface(const Surface& s);
 
 // Parameters (u, v) of the foot of p on g, an elementary surface made by geom_surface; u in
 // [0, 2 pi) for periodic directions.
-void surface_uv(const Handle(Geom_Surface)& g, const Eigen::Vector3d& p, double& u, double& v);
+void surface_uv(const Handle(Geom_Surface) & g, const Eigen::Vector3d& p, double& u, double& v);
 
 }  // namespace c2c::occt

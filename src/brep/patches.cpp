@@ -4,17 +4,16 @@
 #include <BRepBuilderAPI_MakePolygon.hxx>
 #include <BRepGProp.hxx>
 #include <BRep_Builder.hxx>
+#include <Eigen/Geometry>
 #include <GProp_GProps.hxx>
-#include <gp_Pln.hxx>
-#include <TopoDS_Wire.hxx>
 #include <Standard_Failure.hxx>
 #include <TopoDS_Compound.hxx>
 #include <TopoDS_Face.hxx>
+#include <TopoDS_Wire.hxx>
 #include <algorithm>
 #include <cmath>
+#include <gp_Pln.hxx>
 #include <numbers>
-
-#include <Eigen/Geometry>
 
 #include "c2c/brep/occt_shape.h"
 #include "occt_geometry.h"
@@ -47,7 +46,9 @@ std::pair<double, double> angle_range(std::vector<double> a) {
 }
 
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
   auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
   };
@@ -108,7 +109,8 @@ TopoDS_Face patch(const Surface& s, const std::vector<Vec3>& pts) {
 
 }  // namespace
 
-PatchResult build_patches(const std::vector<Surface>& surfaces, const std::vector<std::vector<Vec3>>& points) {
+PatchResult build_patches(const std::vector<Surface>& surfaces,
+                          const std::vector<std::vector<Vec3>>& points) {
   silence_occt_messages();
   PatchResult out;
   BRep_Builder b;

@@ -8,6 +8,9 @@
 #include <IFSelect_ReturnStatus.hxx>
 #include <IGESControl_Reader.hxx>
 #include <Interface_Static.hxx>
+#include <Message.hxx>
+#include <Message_Messenger.hxx>
+#include <Message_Printer.hxx>
 #include <STEPControl_Reader.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -15,9 +18,6 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <gp_Trsf.hxx>
-#include <Message.hxx>
-#include <Message_Messenger.hxx>
-#include <Message_Printer.hxx>
 #include <mutex>
 
 #include "c2c/brep/occt_shape.h"
@@ -93,7 +93,8 @@ Shape scaled_shape(const Shape& shape, double factor) {
   try {
     return make_shape(BRepBuilderAPI_Transform(shape.impl().shape, t, Standard_True).Shape());
   } catch (const Standard_Failure& f) {
-    throw Error(ErrorCode::kInternal, std::string("scaling a shape failed: ") + f.GetMessageString());
+    throw Error(ErrorCode::kInternal,
+                std::string("scaling a shape failed: ") + f.GetMessageString());
   }
 }
 
@@ -103,24 +104,28 @@ namespace {
 constexpr double kReadTimeLimitSeconds = 300;
 
 // OpenCASCADE's readers, unguarded: c2c::Error or Standard_Failure on what they refuse.
-TopoDS_Shape read_cad_here(const std::filesystem::path& path, const std::string& ext, const std::string& unit) {
+TopoDS_Shape read_cad_here(const std::filesystem::path& path, const std::string& ext,
+                           const std::string& unit) {
   silence_occt_messages();
   TopoDS_Shape shape;
   if (ext == ".step" || ext == ".stp") {
     STEPControl_Reader reader;  // registers the xstep parameters
     Interface_Static::SetCVal("xstep.cascade.unit", unit.c_str());
-    if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone) throw Error(ErrorCode::kFormat, "not a readable STEP file");
+    if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone)
+      throw Error(ErrorCode::kFormat, "not a readable STEP file");
     reader.TransferRoots();
     shape = reader.OneShape();
   } else if (ext == ".iges" || ext == ".igs") {
     IGESControl_Reader reader;
     Interface_Static::SetCVal("xstep.cascade.unit", unit.c_str());
-    if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone) throw Error(ErrorCode::kFormat, "not a readable IGES file");
+    if (reader.ReadFile(path.string().c_str()) != IFSelect_RetDone)
+      throw Error(ErrorCode::kFormat, "not a readable IGES file");
     reader.TransferRoots();
     shape = reader.OneShape();
   } else {
     BRep_Builder builder;
-    if (!BRepTools::Read(shape, path.string().c_str(), builder)) throw Error(ErrorCode::kFormat, "not a readable BREP file");
+    if (!BRepTools::Read(shape, path.string().c_str(), builder))
+      throw Error(ErrorCode::kFormat, "not a readable BREP file");
   }
   if (shape.IsNull()) throw Error(ErrorCode::kFormat, "the file holds no shape");
   return shape;
@@ -135,8 +140,9 @@ Shape read_cad(const std::filesystem::path& path, const std::string& unit) {
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext != ".step" && ext != ".stp" && ext != ".iges" && ext != ".igs" && ext != ".brep")
-    throw Error(ErrorCode::kFormat, path.string() + ": unknown CAD format (expected .step, "
-                                                    ".stp, .iges, .igs or .brep)");
+    throw Error(ErrorCode::kFormat, path.string() +
+                                        ": unknown CAD format (expected .step, "
+                                        ".stp, .iges, .igs or .brep)");
   // The readers are not hardened against hostile input: they read the file first in a child
   // process, so that one that crashes or hangs them is a format error here, not the end of `index`
   // over a whole library; then here, where the same reading of the same bytes gives the shape.

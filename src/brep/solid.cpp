@@ -1,8 +1,6 @@
 #include "c2c/brep/solid.h"
 
 #include <BOPAlgo_MakerVolume.hxx>
-#include <Message_ProgressIndicator.hxx>
-#include <Message_ProgressScope.hxx>
 #include <BRepAdaptor_Surface.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepCheck_Analyzer.hxx>
@@ -11,9 +9,12 @@
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Builder.hxx>
 #include <BRep_Tool.hxx>
+#include <Eigen/Geometry>
 #include <GProp_GProps.hxx>
 #include <GProp_PrincipalProps.hxx>
 #include <Geom2d_Curve.hxx>
+#include <Message_ProgressIndicator.hxx>
+#include <Message_ProgressScope.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
@@ -28,12 +29,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
-#include <limits>
 #include <numeric>
-
-#include <Eigen/Geometry>
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
@@ -45,9 +44,12 @@ namespace c2c {
 
 std::string edge_kind_name(EdgeKind k) {
   switch (k) {
-    case EdgeKind::kExact: return "exact";
-    case EdgeKind::kTangent: return "tangent";
-    case EdgeKind::kApproximate: return "approximate";
+    case EdgeKind::kExact:
+      return "exact";
+    case EdgeKind::kTangent:
+      return "tangent";
+    case EdgeKind::kApproximate:
+      return "approximate";
   }
   return "exact";
 }
@@ -59,7 +61,7 @@ constexpr double kTwoPi = 2 * std::numbers::pi;
 
 // The surface of f over its points' parameter range plus the margin (full turns for periodic
 // directions, whole spheres and tori): large enough to meet its neighbours across a gap.
-TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface)& g, double margin,
+TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface) & g, double margin,
                           const std::vector<Vec3>& corners, bool span_box) {
   double u0 = 0, u1 = kTwoPi, v0 = 0, v1 = kTwoPi;
   const SurfaceKind kind = kind_of(f.surface);
@@ -93,7 +95,7 @@ TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface)& g, dou
   return mf.IsDone() ? mf.Face() : TopoDS_Face();
 }
 
-Vec3 surface_normal_at(const Handle(Geom_Surface)& g, double u, double v) {
+Vec3 surface_normal_at(const Handle(Geom_Surface) & g, double u, double v) {
   gp_Pnt p;
   gp_Vec du, dv;
   g->D1(u, v, p, du, dv);
@@ -125,9 +127,12 @@ class Deadline : public Message_ProgressIndicator {
  public:
   explicit Deadline(double seconds)
       : end_(std::chrono::steady_clock::now() +
-             std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(seconds))),
+             std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                 std::chrono::duration<double>(seconds))),
         limited_(seconds > 0) {}
-  Standard_Boolean UserBreak() override { return limited_ && std::chrono::steady_clock::now() > end_; }
+  Standard_Boolean UserBreak() override {
+    return limited_ && std::chrono::steady_clock::now() > end_;
+  }
   void Show(const Message_ProgressScope&, const Standard_Boolean) override {}
 
  private:
@@ -144,7 +149,8 @@ int nearest_surface(const TopoDS_Face& face, const std::vector<SolidFace>& faces
   BRepTopAdaptor_FClass2d cls(face, 1e-9);
   // The middle of the parameter box may fall outside the face: try a few points on a grid.
   for (int k = 0; k < 25; ++k) {
-    const gp_Pnt2d uv(u0 + (u1 - u0) * (0.1 + 0.2 * (k % 5)), v0 + (v1 - v0) * (0.1 + 0.2 * (k / 5)));
+    const gp_Pnt2d uv(u0 + (u1 - u0) * (0.1 + 0.2 * (k % 5)),
+                      v0 + (v1 - v0) * (0.1 + 0.2 * (k / 5)));
     if (cls.Perform(uv, Standard_False) != TopAbs_IN) continue;
     const gp_Pnt p = s.Value(uv.X(), uv.Y());
     int best = -1;
@@ -193,7 +199,8 @@ MassProperties mass_properties(const Shape& shape) {
     pp.Moments(i1, i2, i3);
     m.principal_moments = {i1, i2, i3};
     int col = 0;
-    for (const gp_Vec& a : {pp.FirstAxisOfInertia(), pp.SecondAxisOfInertia(), pp.ThirdAxisOfInertia()})
+    for (const gp_Vec& a :
+         {pp.FirstAxisOfInertia(), pp.SecondAxisOfInertia(), pp.ThirdAxisOfInertia()})
       m.principal_axes.col(col++) = Eigen::Vector3d(a.X(), a.Y(), a.Z()).normalized();
   }
   return m;
@@ -202,9 +209,11 @@ MassProperties mass_properties(const Shape& shape) {
 namespace {
 
 // One construction; fuzzy > 0 lets the boolean treat entities that close as coincident.
-SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOptions& opt, double fuzzy) {
+SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOptions& opt,
+                             double fuzzy) {
   silence_occt_messages();
-  if (!(opt.density > 0)) throw Error(ErrorCode::kInternal, "build_solid: density must be positive");
+  if (!(opt.density > 0))
+    throw Error(ErrorCode::kInternal, "build_solid: density must be positive");
   SolidResult out;
   if (faces.empty()) {
     out.note = "no faces";
@@ -214,7 +223,8 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
   for (const SolidFace& f : faces)
     for (const Vec3& p : f.points) box.extend(p);
   std::vector<Vec3> corners;
-  for (int c = 0; c < 8; ++c) corners.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
+  for (int c = 0; c < 8; ++c)
+    corners.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
   const double margin = opt.margin > 0 ? opt.margin : 0.15 * box.diagonal().norm();
   try {
     // 1. Extended surfaces and their arrangement.
@@ -394,8 +404,10 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       int first = -1;
       for (const TopoDS_Shape& f : edge_faces(e)) {
         const int k = face_index.FindIndex(f) - 1;
-        if (first < 0) first = k;
-        else parent[find(k)] = find(first);
+        if (first < 0)
+          first = k;
+        else
+          parent[find(k)] = find(first);
       }
     }
     std::map<int, TopoDS_Shell> shells;
@@ -429,12 +441,16 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
     std::vector<std::pair<TopoDS_Shape, int>> piece_images;  // result face, boundary index
     bool unified = false;
     if (boundary.size() > kMaxUnify) {
-      out.repair = "faces of one surface left unmerged (" + std::to_string(boundary.size()) + " pieces)";
+      out.repair =
+          "faces of one surface left unmerged (" + std::to_string(boundary.size()) + " pieces)";
     } else if (!(opt.unify_time_limit_s > 0)) {
-      out.repair = "faces of one surface left unmerged (UnifySameDomain had already failed on these surfaces)";
+      out.repair =
+          "faces of one surface left unmerged (UnifySameDomain had already failed on these "
+          "surfaces)";
     } else {
       std::string why;
-      if (auto u = occt::unify_same_domain(raw, {boundary.begin(), boundary.end()}, opt.unify_time_limit_s, why)) {
+      if (auto u = occt::unify_same_domain(raw, {boundary.begin(), boundary.end()},
+                                           opt.unify_time_limit_s, why)) {
         result = u->shape;
         piece_images = std::move(u->images);
         unified = true;
@@ -444,7 +460,8 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       }
     }
     if (!unified)
-      for (std::size_t k = 0; k < boundary.size(); ++k) piece_images.emplace_back(boundary[k], static_cast<int>(k));
+      for (std::size_t k = 0; k < boundary.size(); ++k)
+        piece_images.emplace_back(boundary[k], static_cast<int>(k));
     BRepCheck_Analyzer check(result);
     out.valid = check.IsValid();
     if (!out.valid) {
@@ -459,7 +476,8 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
         for (const auto& [img, i] : f->images) fixed.emplace_back(img, piece_images[i].second);
         piece_images = std::move(fixed);
         out.valid = BRepCheck_Analyzer(result).IsValid();
-        outcome = std::string("ShapeFix_Shape after the exact construction: ") + (out.valid ? "valid after repair" : "still invalid");
+        outcome = std::string("ShapeFix_Shape after the exact construction: ") +
+                  (out.valid ? "valid after repair" : "still invalid");
       } else {
         outcome = why + " on the exact construction, which is kept as it is";
       }
@@ -489,11 +507,13 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
         const TopoDS_Face& face = TopoDS::Face(result_faces(r + 1));
         TopLoc_Location loc;
         const auto it = origin_of_surface.find(BRep_Tool::Surface(face, loc).get());
-        if (it != origin_of_surface.end()) rf.source = it->second;
-        else rf.source = nearest_surface(face, faces, 1e-6 * box.diagonal().norm());
+        if (it != origin_of_surface.end())
+          rf.source = it->second;
+        else
+          rf.source = nearest_surface(face, faces, 1e-6 * box.diagonal().norm());
       }
       if (expect[r] == 0 && rf.source >= 0)  // its pieces' history was lost (ShapeFix rebuilt it):
-        for (int s : boundary_piece)        // the support of its surface's pieces on the boundary
+        for (int s : boundary_piece)         // the support of its surface's pieces on the boundary
           if (origin[s] == rf.source) {
             got[r] += ev[s].points;
             expect[r] += ev[s].expected;
@@ -508,14 +528,16 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       if (BRep_Tool::Degenerated(edge)) continue;
       std::vector<TopoDS_Face> adj;
       for (const TopoDS_Shape& f : result_edges(e))
-        if (std::none_of(adj.begin(), adj.end(), [&f](const TopoDS_Face& a) { return a.IsSame(f); }))
+        if (std::none_of(adj.begin(), adj.end(),
+                         [&f](const TopoDS_Face& a) { return a.IsSame(f); }))
           adj.push_back(TopoDS::Face(f));
       if (adj.size() != 2) continue;  // seams of periodic faces
       SolidEdge se;
       se.face_a = out.faces[result_faces.FindIndex(adj[0]) - 1].source;
       se.face_b = out.faces[result_faces.FindIndex(adj[1]) - 1].source;
       const Vec3 n0 = normal_at_edge(edge, adj[0]), n1 = normal_at_edge(edge, adj[1]);
-      se.kind = n0.dot(n1) > std::cos(1.0 * std::numbers::pi / 180) ? EdgeKind::kTangent : EdgeKind::kExact;
+      se.kind = n0.dot(n1) > std::cos(1.0 * std::numbers::pi / 180) ? EdgeKind::kTangent
+                                                                    : EdgeKind::kExact;
       GProp_GProps g;
       BRepGProp::LinearProperties(edge, g);
       se.length = g.Mass();
@@ -553,14 +575,17 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
   SolidOptions again = opt;
   if (r.unify_failed) again.unify_time_limit_s = 0;
   if (opt.time_limit_s > 0) {  // the retry has what the first try left of the time limit
-    again.time_limit_s = opt.time_limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    again.time_limit_s =
+        opt.time_limit_s -
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (again.time_limit_s <= 0) return r;
     again.unify_time_limit_s = std::min(again.unify_time_limit_s, again.time_limit_s);
   }
   SolidResult fuzzy = build_solid_once(faces, again, 1e-5 * box.diagonal().norm());
   fuzzy.unify_failed = fuzzy.unify_failed || r.unify_failed;
   if (!fuzzy.shape.is_null() && fuzzy.valid && fuzzy.closed) {
-    fuzzy.repair += std::string(fuzzy.repair.empty() ? "" : "; ") + "boolean with a fuzzy tolerance (" + r.note + ")";
+    fuzzy.repair += std::string(fuzzy.repair.empty() ? "" : "; ") +
+                    "boolean with a fuzzy tolerance (" + r.note + ")";
     return fuzzy;
   }
   return r;

@@ -34,7 +34,8 @@ std::vector<Eigen::Vector3d> edge_polyline(const TopoDS_Edge& edge, const TopoDS
   const Handle(Poly_Triangulation) tri = BRep_Tool::Triangulation(face, floc);
   if (!tri.IsNull()) {
     TopLoc_Location eloc;
-    const Handle(Poly_PolygonOnTriangulation) poly = BRep_Tool::PolygonOnTriangulation(edge, tri, eloc);
+    const Handle(Poly_PolygonOnTriangulation) poly =
+        BRep_Tool::PolygonOnTriangulation(edge, tri, eloc);
     if (!poly.IsNull()) {
       for (int i = 1; i <= poly->NbNodes(); ++i)
         out.push_back(vec(tri->Node(poly->Node(i)).Transformed(eloc.Transformation()).XYZ()));
@@ -108,8 +109,10 @@ ShapeMesh tessellate(const Shape& shape, double deflection) {
       MeshEdge me;
       for (const TopoDS_Shape& f : edge_faces(e)) {
         const int id = faces.FindIndex(f) - 1;
-        if (me.face_a < 0) me.face_a = id;
-        else if (id != me.face_a && me.face_b < 0) me.face_b = id;
+        if (me.face_a < 0)
+          me.face_a = id;
+        else if (id != me.face_a && me.face_b < 0)
+          me.face_b = id;
       }
       // A seam, or an edge left inside a face, bounds one face on both sides: not an edge
       // anyone draws; a free boundary occurs once in its face.
@@ -119,7 +122,8 @@ ShapeMesh tessellate(const Shape& shape, double deflection) {
     }
     BRepTools::Clean(s);
   } catch (const Standard_Failure& f) {
-    throw Error(ErrorCode::kInternal, std::string("tessellating the model failed: ") + f.GetMessageString());
+    throw Error(ErrorCode::kInternal,
+                std::string("tessellating the model failed: ") + f.GetMessageString());
   }
   return mesh;
 }

@@ -9,7 +9,8 @@ namespace c2c {
 
 nlohmann::json read_json_file(const std::filesystem::path& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
+  if (!std::filesystem::exists(path, ec))
+    throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
   std::ifstream in(path);
   if (!in) throw Error(ErrorCode::kIo, path.string() + ": cannot open");
   try {

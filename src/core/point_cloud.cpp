@@ -72,7 +72,8 @@ std::vector<PointId> spatial_order(const std::vector<Eigen::Vector3d>& points) {
   std::vector<std::pair<std::uint64_t, PointId>> keyed(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d q = ((points[i] - box.min) * scale).cwiseMax(0.0);
-    keyed[i] = {spread3(std::uint64_t(q.x())) << 2 | spread3(std::uint64_t(q.y())) << 1 | spread3(std::uint64_t(q.z())),
+    keyed[i] = {spread3(std::uint64_t(q.x())) << 2 | spread3(std::uint64_t(q.y())) << 1 |
+                    spread3(std::uint64_t(q.z())),
                 static_cast<PointId>(i)};
   }
   std::sort(keyed.begin(), keyed.end());
@@ -97,9 +98,11 @@ PointCloud permuted(const PointCloud& cloud, std::span<const PointId> order) {
   out.colors = gather(cloud.colors, order);
   out.intensities = gather(cloud.intensities, order);
   for (const auto& [name, values] : cloud.attributes) out.attributes[name] = gather(values, order);
-  if (cloud.grid) out.grid = GridShape{cloud.grid->width, cloud.grid->height, gather(cloud.grid->pixel, order)};
+  if (cloud.grid)
+    out.grid = GridShape{cloud.grid->width, cloud.grid->height, gather(cloud.grid->pixel, order)};
   out.triangles.reserve(cloud.triangles.size());
-  for (const Triangle& t : cloud.triangles) out.triangles.push_back({position[t[0]], position[t[1]], position[t[2]]});
+  for (const Triangle& t : cloud.triangles)
+    out.triangles.push_back({position[t[0]], position[t[1]], position[t[2]]});
   out.sensor_origin = cloud.sensor_origin;
   return out;
 }

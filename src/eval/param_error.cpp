@@ -46,5 +46,4 @@ ParamError compare_surfaces(const Surface& fit, const Surface& truth, double siz
   return e;
 }
 
-
 }  // namespace c2c::eval

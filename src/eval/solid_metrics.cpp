@@ -25,7 +25,8 @@ int faces_above(const Shape& s, double area) {
 SolidMetrics compare_solids(const Shape& model, const Shape& result, std::size_t samples) {
   SolidMetrics m;
   const ShapeSummary ms = model.summary(), rs = result.summary();
-  const int model_faces = faces_above(model, kSliver * ms.area), result_faces = faces_above(result, kSliver * rs.area);
+  const int model_faces = faces_above(model, kSliver * ms.area),
+            result_faces = faces_above(result, kSliver * rs.area);
   m.valid = rs.valid;
   m.closed = rs.closed && rs.solids > 0;
   m.faces = result_faces;
@@ -42,7 +43,8 @@ SolidMetrics compare_solids(const Shape& model, const Shape& result, std::size_t
     m.distance = two_sided_distance(sa.cloud.positions, sb.cloud.positions, sa.truth.diagonal,
                                     sa.cloud.normals, sb.cloud.normals);
   } catch (const Error&) {
-    m.distance = {1, 1, 1};  // a result OCCT cannot even sample (degenerate faces) is as far as can be
+    m.distance = {1, 1,
+                  1};  // a result OCCT cannot even sample (degenerate faces) is as far as can be
   }
   return m;
 }

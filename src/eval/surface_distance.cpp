@@ -13,10 +13,12 @@ SurfaceDistance two_sided_distance(const std::vector<Eigen::Vector3d>& a,
                                    const std::vector<Eigen::Vector3d>& a_normals,
                                    const std::vector<Eigen::Vector3d>& b_normals) {
   if (a.empty() || b.empty() || !(diagonal > 0))
-    throw Error(ErrorCode::kInput, "surface distance: needs samples on both surfaces and a diagonal");
+    throw Error(ErrorCode::kInput,
+                "surface distance: needs samples on both surfaces and a diagonal");
   std::vector<double> d;
   d.reserve(a.size() + b.size());
-  auto one_way = [&d](const std::vector<Eigen::Vector3d>& from, const std::vector<Eigen::Vector3d>& to,
+  auto one_way = [&d](const std::vector<Eigen::Vector3d>& from,
+                      const std::vector<Eigen::Vector3d>& to,
                       const std::vector<Eigen::Vector3d>& to_normals) {
     const KnnIndex index(to);
     std::vector<Neighbor> nb;
@@ -27,7 +29,8 @@ SurfaceDistance two_sided_distance(const std::vector<Eigen::Vector3d>& a,
                                      : std::abs(to_normals[q].dot(p - to[q])));
     }
   };
-  if ((!a_normals.empty() && a_normals.size() != a.size()) || (!b_normals.empty() && b_normals.size() != b.size()))
+  if ((!a_normals.empty() && a_normals.size() != a.size()) ||
+      (!b_normals.empty() && b_normals.size() != b.size()))
     throw Error(ErrorCode::kInput, "surface distance: one normal per sample expected");
   one_way(a, b, b_normals);
   one_way(b, a, a_normals);

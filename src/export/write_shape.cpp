@@ -1,34 +1,34 @@
 #include "c2c/export/write_shape.h"
 
+#include <BRepAdaptor_Surface.hxx>
 #include <BRepBndLib.hxx>
+#include <BRepBuilderAPI_Transform.hxx>
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTools.hxx>
 #include <Bnd_Box.hxx>
 #include <IFSelect_ReturnStatus.hxx>
-#include <Message_ProgressIndicator.hxx>
-#include <Message_ProgressScope.hxx>
 #include <IGESControl_Controller.hxx>
 #include <IGESControl_Writer.hxx>
-#include <BRepBuilderAPI_Transform.hxx>
-#include <gp_Trsf.hxx>
-#include <UnitsMethods.hxx>
 #include <Interface_Static.hxx>
-#include <BRepAdaptor_Surface.hxx>
+#include <Message_ProgressIndicator.hxx>
+#include <Message_ProgressScope.hxx>
 #include <Quantity_Color.hxx>
 #include <STEPCAFControl_Controller.hxx>
 #include <STEPCAFControl_Writer.hxx>
+#include <Standard_Failure.hxx>
+#include <StlAPI_Writer.hxx>
 #include <TDataStd_Name.hxx>
 #include <TDocStd_Document.hxx>
 #include <TopExp.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
+#include <UnitsMethods.hxx>
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_ColorTool.hxx>
 #include <XCAFDoc_DocumentTool.hxx>
 #include <XCAFDoc_ShapeTool.hxx>
-#include <Standard_Failure.hxx>
-#include <StlAPI_Writer.hxx>
 #include <cmath>
+#include <gp_Trsf.hxx>
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
@@ -64,12 +64,18 @@ class ProgressBridge : public Message_ProgressIndicator {
 // A face's surface kind and the colour STEP gives it (the HTML report's palette).
 std::pair<std::string, Quantity_Color> kind_style(const TopoDS_Face& f) {
   switch (BRepAdaptor_Surface(f, Standard_False).GetType()) {
-    case GeomAbs_Plane: return {"plane", Quantity_Color(0.62, 0.70, 0.80, Quantity_TOC_RGB)};
-    case GeomAbs_Cylinder: return {"cylinder", Quantity_Color(0.90, 0.62, 0.25, Quantity_TOC_RGB)};
-    case GeomAbs_Cone: return {"cone", Quantity_Color(0.55, 0.80, 0.45, Quantity_TOC_RGB)};
-    case GeomAbs_Sphere: return {"sphere", Quantity_Color(0.85, 0.45, 0.55, Quantity_TOC_RGB)};
-    case GeomAbs_Torus: return {"torus", Quantity_Color(0.65, 0.50, 0.85, Quantity_TOC_RGB)};
-    default: return {"bspline", Quantity_Color(0.60, 0.60, 0.60, Quantity_TOC_RGB)};
+    case GeomAbs_Plane:
+      return {"plane", Quantity_Color(0.62, 0.70, 0.80, Quantity_TOC_RGB)};
+    case GeomAbs_Cylinder:
+      return {"cylinder", Quantity_Color(0.90, 0.62, 0.25, Quantity_TOC_RGB)};
+    case GeomAbs_Cone:
+      return {"cone", Quantity_Color(0.55, 0.80, 0.45, Quantity_TOC_RGB)};
+    case GeomAbs_Sphere:
+      return {"sphere", Quantity_Color(0.85, 0.45, 0.55, Quantity_TOC_RGB)};
+    case GeomAbs_Torus:
+      return {"torus", Quantity_Color(0.65, 0.50, 0.85, Quantity_TOC_RGB)};
+    default:
+      return {"bspline", Quantity_Color(0.60, 0.60, 0.60, Quantity_TOC_RGB)};
   }
 }
 
@@ -109,7 +115,7 @@ void write_shape(const std::filesystem::path& path, const Shape& shape,
         // The parameters first, then the writer: its model takes the units when it is made (set
         // after it, they reached only the next file written in this process). The coordinates
         // are in `unit` already: the session's unit is the file's, so the writer scales nothing.
-        STEPCAFControl_Controller::Init();  // registers the parameters
+        STEPCAFControl_Controller::Init();                             // registers the parameters
         Interface_Static::SetIVal("write.stepcaf.subshapes.name", 1);  // face names too
         Interface_Static::SetCVal("write.step.schema", "AP214IS");
         Interface_Static::SetCVal("xstep.cascade.unit", options.unit.c_str());
@@ -128,10 +134,12 @@ void write_shape(const std::filesystem::path& path, const Shape& shape,
         IGESControl_Controller::Init();
         // The IGES writer takes the shape to be in millimetres and scales it to the file's
         // unit; the coordinates are in that unit already, so scale them to millimetres first.
-        const UnitsMethods_LengthUnit unit = UnitsMethods::LengthUnitFromString(options.unit.c_str(), false);
-        const double mm = unit == UnitsMethods_LengthUnit_Undefined
-                              ? 1.0
-                              : UnitsMethods::GetLengthUnitScale(unit, UnitsMethods_LengthUnit_Millimeter);
+        const UnitsMethods_LengthUnit unit =
+            UnitsMethods::LengthUnitFromString(options.unit.c_str(), false);
+        const double mm =
+            unit == UnitsMethods_LengthUnit_Undefined
+                ? 1.0
+                : UnitsMethods::GetLengthUnitScale(unit, UnitsMethods_LengthUnit_Millimeter);
         TopoDS_Shape in_mm = s;
         if (std::abs(mm - 1.0) > 1e-12) {
           gp_Trsf scale;

@@ -27,7 +27,8 @@ double rms_radius(std::span<const Vec3> pts, const Vec3& c) {
 
 // Kasa circle fit in 2D: centre and radius minimising sum (|p - c|^2 - r^2)^2, in coordinates
 // centred and scaled for conditioning.
-std::optional<std::pair<Eigen::Vector2d, double>> fit_circle(const std::vector<Eigen::Vector2d>& p) {
+std::optional<std::pair<Eigen::Vector2d, double>> fit_circle(
+    const std::vector<Eigen::Vector2d>& p) {
   if (p.size() < 3) return std::nullopt;
   Eigen::Vector2d m = Eigen::Vector2d::Zero();
   for (const auto& x : p) m += x;
@@ -251,10 +252,14 @@ std::optional<FitResult> fit_kind(SurfaceKind kind, const FitInput& in,
       auto start = fit_plane(in.points);
       return start ? refine_geometric(start->surface, in.points, options) : start;
     }
-    case SurfaceKind::kSphere: return fit_sphere(in, options);
-    case SurfaceKind::kCylinder: return fit_cylinder(in, options);
-    case SurfaceKind::kCone: return fit_cone(in, options, extra_starts);
-    case SurfaceKind::kTorus: return fit_torus(in, options, extra_starts);
+    case SurfaceKind::kSphere:
+      return fit_sphere(in, options);
+    case SurfaceKind::kCylinder:
+      return fit_cylinder(in, options);
+    case SurfaceKind::kCone:
+      return fit_cone(in, options, extra_starts);
+    case SurfaceKind::kTorus:
+      return fit_torus(in, options, extra_starts);
   }
   return std::nullopt;
 }

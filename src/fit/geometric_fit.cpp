@@ -110,7 +110,8 @@ double row(const Surface& s, const Frame& c, const Vec3& p, double* j) {
           double rho, h;
           axial(p - x.center, x.axis_dir, rho, h, n);
           const double dr = rho - x.major_radius;
-          double s2 = std::sqrt(dr * dr + h * h);  // (std::hypot guards a range we never reach, slowly)
+          double s2 =
+              std::sqrt(dr * dr + h * h);  // (std::hypot guards a range we never reach, slowly)
           if (s2 == 0) s2 = 1e-300;
           const double k = h * x.major_radius / s2;
           j[0] = k * n.dot(u);
@@ -179,21 +180,26 @@ bool in_range(const Surface& s, double extent) {
 }
 
 // Standard errors of the CAD parameters from the chart covariance.
-std::vector<std::pair<std::string, double>> std_errors(SurfaceKind kind, const Eigen::MatrixXd& cov) {
+std::vector<std::pair<std::string, double>> std_errors(SurfaceKind kind,
+                                                       const Eigen::MatrixXd& cov) {
   auto sd = [&cov](int i) { return std::sqrt(std::max(cov(i, i), 0.0)); };
   auto pair_sd = [&cov](int i) { return std::sqrt(std::max(cov(i, i) + cov(i + 1, i + 1), 0.0)); };
   auto triple_sd = [&cov](int i) {
     return std::sqrt(std::max(cov(i, i) + cov(i + 1, i + 1) + cov(i + 2, i + 2), 0.0));
   };
   switch (kind) {
-    case SurfaceKind::kPlane: return {{"normal", pair_sd(0)}, {"offset", sd(2)}};
-    case SurfaceKind::kSphere: return {{"center", triple_sd(0)}, {"radius", sd(3)}};
+    case SurfaceKind::kPlane:
+      return {{"normal", pair_sd(0)}, {"offset", sd(2)}};
+    case SurfaceKind::kSphere:
+      return {{"center", triple_sd(0)}, {"radius", sd(3)}};
     case SurfaceKind::kCylinder:
       return {{"axis_dir", pair_sd(0)}, {"axis_point", pair_sd(2)}, {"radius", sd(4)}};
     case SurfaceKind::kCone:
       return {{"axis_dir", pair_sd(0)}, {"apex", triple_sd(2)}, {"half_angle", sd(5)}};
     case SurfaceKind::kTorus:
-      return {{"axis_dir", pair_sd(0)}, {"center", triple_sd(2)}, {"major_radius", sd(5)},
+      return {{"axis_dir", pair_sd(0)},
+              {"center", triple_sd(2)},
+              {"major_radius", sd(5)},
               {"minor_radius", sd(6)}};
   }
   return {};
@@ -209,8 +215,8 @@ Eigen::MatrixXd residual_jacobian(const Surface& s, std::span<const Eigen::Vecto
   return j;
 }
 
-std::vector<std::pair<std::string, double>> standard_errors(const FitResult& r,
-                                                            std::span<const Eigen::Vector3d> points) {
+std::vector<std::pair<std::string, double>> standard_errors(
+    const FitResult& r, std::span<const Eigen::Vector3d> points) {
   const SurfaceKind kind = kind_of(r.surface);
   const int m = parameter_count(kind);
   const std::size_t n = points.size();

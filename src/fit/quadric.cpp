@@ -86,7 +86,8 @@ std::optional<Quadric> fit_quadric_seed(std::span<const Vec3> points, QuadricBas
           b * b - c * c;
   }
   auto to_simple = [basis](const Vec10& k) {
-    // k: (1, x, y, z, 2xy, 2yz, 2xz, t7, t8, t9) -> simple (x^2, y^2, z^2, 2yz, 2xz, 2xy, 2x, 2y, 2z, 1)
+    // k: (1, x, y, z, 2xy, 2yz, 2xz, t7, t8, t9) -> simple (x^2, y^2, z^2, 2yz, 2xz, 2xy, 2x, 2y,
+    // 2z, 1)
     Vec10 s;
     double xx = k[7], yy = k[8], zz = k[9];
     if (basis == QuadricBasis::kPratt) {
@@ -132,11 +133,18 @@ std::optional<Quadric> fit_quadric_taubin(std::span<const Vec3> points) {
     m.noalias() += r.transpose() * r;
     // Gradient rows of the basis: d/dx, d/dy, d/dz of (x^2, y^2, z^2, 2yz, 2xz, 2xy, 2x, 2y, 2z, 1)
     Eigen::Matrix<double, 3, 10> d = Eigen::Matrix<double, 3, 10>::Zero();
-    d(0, 0) = 2 * p.x(); d(1, 1) = 2 * p.y(); d(2, 2) = 2 * p.z();
-    d(1, 3) = 2 * p.z(); d(2, 3) = 2 * p.y();
-    d(0, 4) = 2 * p.z(); d(2, 4) = 2 * p.x();
-    d(0, 5) = 2 * p.y(); d(1, 5) = 2 * p.x();
-    d(0, 6) = 2; d(1, 7) = 2; d(2, 8) = 2;
+    d(0, 0) = 2 * p.x();
+    d(1, 1) = 2 * p.y();
+    d(2, 2) = 2 * p.z();
+    d(1, 3) = 2 * p.z();
+    d(2, 3) = 2 * p.y();
+    d(0, 4) = 2 * p.z();
+    d(2, 4) = 2 * p.x();
+    d(0, 5) = 2 * p.y();
+    d(1, 5) = 2 * p.x();
+    d(0, 6) = 2;
+    d(1, 7) = 2;
+    d(2, 8) = 2;
     g.noalias() += d.transpose() * d;
   }
   // Eliminate the constant term (no gradient): c9 = -m(9, 0:9) c / m(9, 9).
@@ -181,8 +189,9 @@ std::vector<Surface> quadric_surfaces(const Quadric& q, std::span<const Vec3> po
   }
   // Cylinder: the eigenvector of the smallest |lambda| is the axis; centre by pseudo-inverse.
   if (lam[1] * lam[2] > 0) {
-    const Eigen::Matrix3d pinv = es.eigenvectors().col(idx[1]) * es.eigenvectors().col(idx[1]).transpose() / lam[1] +
-                                 es.eigenvectors().col(idx[2]) * es.eigenvectors().col(idx[2]).transpose() / lam[2];
+    const Eigen::Matrix3d pinv =
+        es.eigenvectors().col(idx[1]) * es.eigenvectors().col(idx[1]).transpose() / lam[1] +
+        es.eigenvectors().col(idx[2]) * es.eigenvectors().col(idx[2]).transpose() / lam[2];
     const Vec3 x0 = -pinv * q.b;
     const double mean = (lam[1] + lam[2]) / 2;
     const double r2 = -q.value(x0) / mean;

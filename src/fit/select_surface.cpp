@@ -21,9 +21,15 @@ std::vector<FitResult> algebraic_candidates(const FitInput& in, const SelectOpti
     if (auto p = fit_plane(in.points)) out.push_back(std::move(*p));
   std::optional<Quadric> q;
   switch (options.method) {
-    case FitMethod::kSeedSvd: q = fit_quadric_seed(in.points, QuadricBasis::kPratt); break;
-    case FitMethod::kSeedSvdSimple: q = fit_quadric_seed(in.points, QuadricBasis::kSimple); break;
-    default: q = fit_quadric_taubin(in.points); break;
+    case FitMethod::kSeedSvd:
+      q = fit_quadric_seed(in.points, QuadricBasis::kPratt);
+      break;
+    case FitMethod::kSeedSvdSimple:
+      q = fit_quadric_seed(in.points, QuadricBasis::kSimple);
+      break;
+    default:
+      q = fit_quadric_taubin(in.points);
+      break;
   }
   if (q) {
     // One candidate per kind: the quadric's best reading of it.
@@ -31,10 +37,13 @@ std::vector<FitResult> algebraic_candidates(const FitInput& in, const SelectOpti
     for (const Surface& s : quadric_surfaces(*q, in.points)) {
       if (!wanted(kind_of(s))) continue;
       FitResult r = make_result(s, in.points);
-      auto same = std::find_if(by_kind.begin(), by_kind.end(),
-                               [&](const FitResult& x) { return kind_of(x.surface) == kind_of(s); });
-      if (same == by_kind.end()) by_kind.push_back(std::move(r));
-      else if (r.rms < same->rms) *same = std::move(r);
+      auto same = std::find_if(by_kind.begin(), by_kind.end(), [&](const FitResult& x) {
+        return kind_of(x.surface) == kind_of(s);
+      });
+      if (same == by_kind.end())
+        by_kind.push_back(std::move(r));
+      else if (r.rms < same->rms)
+        *same = std::move(r);
     }
     for (auto& r : by_kind) out.push_back(std::move(r));
   }
@@ -52,7 +61,8 @@ std::optional<std::string> degenerate_for(const Surface& s, double extent) {
   auto flat = [&](const char* kind, double radius) -> std::optional<std::string> {
     if (radius <= kRadiusOverExtent * extent) return std::nullopt;
     return std::string(kind) + " radius " + std::to_string(radius) + " over " +
-           std::to_string(int(kRadiusOverExtent)) + " times the points' extent " + std::to_string(extent);
+           std::to_string(int(kRadiusOverExtent)) + " times the points' extent " +
+           std::to_string(extent);
   };
   if (const auto* p = std::get_if<Sphere>(&s)) return flat("sphere", p->radius);
   if (const auto* c = std::get_if<Cylinder>(&s)) return flat("cylinder", c->radius);
@@ -61,7 +71,8 @@ std::optional<std::string> degenerate_for(const Surface& s, double extent) {
     if (c->half_angle > 80 * kDegree) return "cone half-angle over 80 degrees (a plane)";
   }
   if (const auto* t = std::get_if<Torus>(&s)) {
-    if (t->minor_radius > t->major_radius) return std::string("torus tube radius over its major radius (a spindle)");
+    if (t->minor_radius > t->major_radius)
+      return std::string("torus tube radius over its major radius (a spindle)");
     return flat("torus tube", t->minor_radius);
   }
   return std::nullopt;
@@ -100,7 +111,8 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
     const auto split = static_cast<std::size_t>(nested - kinds.begin());
     fit_from(0, split);
     for (std::size_t i = 0; i < split; ++i)
-      if (kinds[i] == SurfaceKind::kCylinder && fits[i]) cylinder = std::get<Cylinder>(fits[i]->surface);
+      if (kinds[i] == SurfaceKind::kCylinder && fits[i])
+        cylinder = std::get<Cylinder>(fits[i]->surface);
     fit_from(split, kinds.size());
     for (auto& r : fits)
       if (r) sel.candidates.push_back(std::move(*r));
@@ -115,8 +127,8 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
     hi = hi.cwiseMax(p);
   }
   const double floor = 1e-9 * (hi - lo).norm();
-  double sigma2 = options.noise ? *options.noise * *options.noise
-                                : std::numeric_limits<double>::infinity();
+  double sigma2 =
+      options.noise ? *options.noise * *options.noise : std::numeric_limits<double>::infinity();
   if (!options.noise)
     for (const FitResult& r : sel.candidates) {
       const double p = parameter_count(kind_of(r.surface));
@@ -143,12 +155,16 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
   const double sigma = std::sqrt(sigma2);
   auto disguise = [&](std::size_t i) -> std::string {
     for (std::size_t j = 0; j < sel.candidates.size(); ++j) {
-      if (curvature_rank(kind_of(sel.candidates[j].surface)) >= curvature_rank(kind_of(sel.candidates[i].surface))) continue;
+      if (curvature_rank(kind_of(sel.candidates[j].surface)) >=
+          curvature_rank(kind_of(sel.candidates[i].surface)))
+        continue;
       double dev = 0;
       for (const Eigen::Vector3d& p : in.points)
-        dev = std::max(dev, std::abs(signed_distance(sel.candidates[j].surface, project(sel.candidates[i].surface, p))));
+        dev = std::max(dev, std::abs(signed_distance(sel.candidates[j].surface,
+                                                     project(sel.candidates[i].surface, p))));
       if (dev < sigma)
-        return std::string("within the noise of the ") + kind_name(kind_of(sel.candidates[j].surface));
+        return std::string("within the noise of the ") +
+               kind_name(kind_of(sel.candidates[j].surface));
     }
     return {};
   };
@@ -172,8 +188,10 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
     if (options.method == FitMethod::kGeometric) {
       // Refine the winner on every point, from where the subset left it.
       auto refined = refine_geometric(sel.best.surface, full.points, options.geometric);
-      if (refined) sel.best = std::move(*refined);
-      else sel.best = make_result(sel.best.surface, full.points);
+      if (refined)
+        sel.best = std::move(*refined);
+      else
+        sel.best = make_result(sel.best.surface, full.points);
     } else {
       sel.best = make_result(sel.best.surface, full.points);
     }

@@ -7,11 +7,16 @@ namespace c2c {
 
 std::string kind_name(SurfaceKind k) {
   switch (k) {
-    case SurfaceKind::kPlane: return "plane";
-    case SurfaceKind::kSphere: return "sphere";
-    case SurfaceKind::kCylinder: return "cylinder";
-    case SurfaceKind::kCone: return "cone";
-    case SurfaceKind::kTorus: return "torus";
+    case SurfaceKind::kPlane:
+      return "plane";
+    case SurfaceKind::kSphere:
+      return "sphere";
+    case SurfaceKind::kCylinder:
+      return "cylinder";
+    case SurfaceKind::kCone:
+      return "cone";
+    case SurfaceKind::kTorus:
+      return "torus";
   }
   return "unknown";
 }
@@ -20,11 +25,16 @@ int parameter_count(SurfaceKind k) { return 3 + static_cast<int>(k); }
 
 int curvature_rank(SurfaceKind k) {
   switch (k) {
-    case SurfaceKind::kPlane: return 0;
-    case SurfaceKind::kCylinder: return 1;
-    case SurfaceKind::kCone: return 2;
-    case SurfaceKind::kSphere: return 3;
-    case SurfaceKind::kTorus: return 4;
+    case SurfaceKind::kPlane:
+      return 0;
+    case SurfaceKind::kCylinder:
+      return 1;
+    case SurfaceKind::kCone:
+      return 2;
+    case SurfaceKind::kSphere:
+      return 3;
+    case SurfaceKind::kTorus:
+      return 4;
   }
   return 4;
 }
@@ -38,7 +48,8 @@ void orthonormal_frame(const Eigen::Vector3d& a, Eigen::Vector3d& u, Eigen::Vect
 
 namespace {
 
-// Radial unit vector from an axis through p (any unit vector orthogonal to the axis when p is on it).
+// Radial unit vector from an axis through p (any unit vector orthogonal to the axis when p is on
+// it).
 Eigen::Vector3d radial(const Eigen::Vector3d& w, const Eigen::Vector3d& a, double& rho, double& h) {
   h = w.dot(a);
   Eigen::Vector3d q = w - h * a;
@@ -65,7 +76,8 @@ double signed_distance(const Surface& s, const Eigen::Vector3d& p) {
           return rho * std::cos(x.half_angle) - h * std::sin(x.half_angle);
         } else {
           radial(p - x.center, x.axis_dir, rho, h);
-          return std::sqrt((rho - x.major_radius) * (rho - x.major_radius) + h * h) - x.minor_radius;
+          return std::sqrt((rho - x.major_radius) * (rho - x.major_radius) + h * h) -
+                 x.minor_radius;
         }
       },
       s);

@@ -18,12 +18,18 @@ nlohmann::json surface_params_json(const Surface& s) {
         } else if constexpr (std::is_same_v<T, Sphere>) {
           return {{"center", vector_json(x.center)}, {"radius", x.radius}};
         } else if constexpr (std::is_same_v<T, Cylinder>) {
-          return {{"axis_point", vector_json(x.axis_point)}, {"axis_dir", vector_json(x.axis_dir)}, {"radius", x.radius}};
+          return {{"axis_point", vector_json(x.axis_point)},
+                  {"axis_dir", vector_json(x.axis_dir)},
+                  {"radius", x.radius}};
         } else if constexpr (std::is_same_v<T, Cone>) {
-          return {{"apex", vector_json(x.apex)}, {"axis_dir", vector_json(x.axis_dir)}, {"half_angle", x.half_angle}};
+          return {{"apex", vector_json(x.apex)},
+                  {"axis_dir", vector_json(x.axis_dir)},
+                  {"half_angle", x.half_angle}};
         } else {
-          return {{"center", vector_json(x.center)}, {"axis_dir", vector_json(x.axis_dir)},
-                  {"major_radius", x.major_radius}, {"minor_radius", x.minor_radius}};
+          return {{"center", vector_json(x.center)},
+                  {"axis_dir", vector_json(x.axis_dir)},
+                  {"major_radius", x.major_radius},
+                  {"minor_radius", x.minor_radius}};
         }
       },
       s);
@@ -48,7 +54,8 @@ std::optional<Surface> surface_from_json(const nlohmann::json& face, const std::
     const nlohmann::json& p = face.at("params");
     auto v = [&p](const char* key) {
       const auto& a = p.at(key);
-      if (!a.is_array() || a.size() != 3) throw std::runtime_error(std::string(key) + " is not [x, y, z]");
+      if (!a.is_array() || a.size() != 3)
+        throw std::runtime_error(std::string(key) + " is not [x, y, z]");
       const Eigen::Vector3d x(a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
       if (!x.allFinite()) throw std::runtime_error(std::string(key) + " is not finite");
       return x;
@@ -61,17 +68,19 @@ std::optional<Surface> surface_from_json(const nlohmann::json& face, const std::
     auto d = [&p](const char* key, double above, double below) {
       const double x = p.at(key).get<double>();
       if (!(x > above && x < below))
-        throw std::runtime_error(std::string(key) + " " + std::to_string(x) + " is not in (" + std::to_string(above) +
-                                 ", " + std::to_string(below) + ")");
+        throw std::runtime_error(std::string(key) + " " + std::to_string(x) + " is not in (" +
+                                 std::to_string(above) + ", " + std::to_string(below) + ")");
       return x;
     };
     constexpr double kInf = std::numeric_limits<double>::infinity();
     if (type == "plane") return Plane{v("point"), dir("normal")};
     if (type == "sphere") return Sphere{v("center"), d("radius", 0, kInf)};
     if (type == "cylinder") return Cylinder{v("axis_point"), dir("axis_dir"), d("radius", 0, kInf)};
-    if (type == "cone") return Cone{v("apex"), dir("axis_dir"), d("half_angle", 0, std::numbers::pi / 2)};
+    if (type == "cone")
+      return Cone{v("apex"), dir("axis_dir"), d("half_angle", 0, std::numbers::pi / 2)};
     if (type == "torus")
-      return Torus{v("center"), dir("axis_dir"), d("major_radius", 0, kInf), d("minor_radius", 0, kInf)};
+      return Torus{v("center"), dir("axis_dir"), d("major_radius", 0, kInf),
+                   d("minor_radius", 0, kInf)};
     throw std::runtime_error("unknown type '" + type + "'");
   } catch (const std::exception& e) {
     throw Error(ErrorCode::kFormat, where + ": bad face: " + e.what());

@@ -1,9 +1,10 @@
 #include "c2c/io/atomic_file.h"
 
-#include <cerrno>
-#include <cstring>
 #include <sys/resource.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include "c2c/core/error.h"
 
@@ -53,7 +54,8 @@ void AtomicFile::commit() {
     throw Error(ErrorCode::kIo, target_.string() + ": write failed: the file size limit (" +
                                     std::to_string(limit.rlim_cur) + " bytes) was reached");
   std::filesystem::rename(temp_, target_, ec);
-  if (ec) throw Error(ErrorCode::kIo, target_.string() + ": cannot rename into place: " + ec.message());
+  if (ec)
+    throw Error(ErrorCode::kIo, target_.string() + ": cannot rename into place: " + ec.message());
   committed_ = true;
 }
 

@@ -30,7 +30,8 @@ void add_warning(ReadReport& report, std::string text);
 // is 0.
 inline std::uint8_t colour_byte(double v, bool unit = false) {
   const double s = unit ? v * 255.0 : v;
-  return s >= 0 ? static_cast<std::uint8_t>(std::min(std::round(s), 255.0)) : 0;  // NaN fails s >= 0
+  return s >= 0 ? static_cast<std::uint8_t>(std::min(std::round(s), 255.0))
+                : 0;  // NaN fails s >= 0
 }
 
 }  // namespace c2c::io::detail

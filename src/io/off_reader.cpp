@@ -46,9 +46,10 @@ PointCloud parse_off(const std::filesystem::path& path, std::string_view data,
   for (std::int64_t i = 0; i < *nv; ++i) {
     auto line = content_line();
     if (!line)
-      throw_format_error(path, 0, "file ends after " + std::to_string(i) + " of " +
-                                      std::to_string(*nv) + " vertices (truncated file, or a "
-                                      "header count larger than the body)");
+      throw_format_error(path, 0,
+                         "file ends after " + std::to_string(i) + " of " + std::to_string(*nv) +
+                             " vertices (truncated file, or a "
+                             "header count larger than the body)");
     std::string_view r = *line;
     double v[10];
     int got = 0;
@@ -58,7 +59,8 @@ PointCloud parse_off(const std::filesystem::path& path, std::string_view data,
       v[got++] = *d;
     }
     const int need = 3 + (vertex_normals ? 3 : 0) + (vertex_colors ? 3 : 0);
-    if (got < need) fail("vertex needs " + std::to_string(need) + " values, found " + std::to_string(got));
+    if (got < need)
+      fail("vertex needs " + std::to_string(need) + " values, found " + std::to_string(got));
     const Eigen::Vector3d p(v[0], v[1], v[2]);
     if (!p.allFinite()) fail("non-finite coordinate");
     cloud.positions.push_back(p);
@@ -71,7 +73,8 @@ PointCloud parse_off(const std::filesystem::path& path, std::string_view data,
       const bool unit = v[k] <= 1 && v[k + 1] <= 1 && v[k + 2] <= 1 &&
                         (v[k] != std::floor(v[k]) || v[k + 1] != std::floor(v[k + 1]) ||
                          v[k + 2] != std::floor(v[k + 2]));
-      cloud.colors.push_back(Rgb{detail::colour_byte(v[k], unit), detail::colour_byte(v[k + 1], unit),
+      cloud.colors.push_back(Rgb{detail::colour_byte(v[k], unit),
+                                 detail::colour_byte(v[k + 1], unit),
                                  detail::colour_byte(v[k + 2], unit)});
     }
   }
@@ -80,19 +83,22 @@ PointCloud parse_off(const std::filesystem::path& path, std::string_view data,
   for (std::int64_t i = 0; i < *nf; ++i) {
     auto line = content_line();
     if (!line)
-      throw_format_error(path, 0, "file ends after " + std::to_string(i) + " of " +
-                                      std::to_string(*nf) + " faces (truncated file, or a "
-                                      "header count larger than the body)");
+      throw_format_error(path, 0,
+                         "file ends after " + std::to_string(i) + " of " + std::to_string(*nf) +
+                             " faces (truncated file, or a "
+                             "header count larger than the body)");
     std::string_view r = *line;
     const auto count = detail::parse_int(detail::next_token(r));
     if (!count) fail("face line does not start with a vertex count");
-    if (*count < 3) fail("face with " + std::to_string(*count) + " vertices (a face needs 3 or more)");
+    if (*count < 3)
+      fail("face with " + std::to_string(*count) + " vertices (a face needs 3 or more)");
     poly.clear();
     for (std::int64_t j = 0; j < *count; ++j) {
       const std::string_view t = detail::next_token(r);
       const auto id = detail::parse_int(t);
-      if (!id) fail(t.empty() ? "face has fewer indices than its count" :
-                                "non-integer vertex index '" + std::string(t) + "'");
+      if (!id)
+        fail(t.empty() ? "face has fewer indices than its count"
+                       : "non-integer vertex index '" + std::string(t) + "'");
       if (*id < 0 || *id >= *nv)
         fail("vertex index " + std::to_string(*id) + " out of range (the file has " +
              std::to_string(*nv) + " vertices)");

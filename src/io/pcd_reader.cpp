@@ -2,8 +2,8 @@
 #include <lzf.h>
 
 #include <bit>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
@@ -43,7 +43,8 @@ struct Header {
 constexpr std::int64_t kMaxFieldCount = 1 << 16;
 constexpr std::uint64_t kMaxSide = (std::uint64_t(1) << 31) - 1;
 constexpr std::size_t kMaxPointBytes = std::size_t(1) << 24;  // what one point's fields may take
-constexpr std::uint64_t kLzfMaxRatio = 88;  // LZF expands at most about 88 times (a 3-byte back reference copies 264)
+constexpr std::uint64_t kLzfMaxRatio =
+    88;  // LZF expands at most about 88 times (a 3-byte back reference copies 264)
 
 std::optional<Scalar> pcd_scalar(char type, std::size_t size) {
   if (type == 'F' && size == 4) return Scalar::kF32;
@@ -130,8 +131,9 @@ Header parse_header(const std::filesystem::path& path, std::string_view data) {
       for (std::size_t i = 0; i < names.size(); ++i) {
         Field f{names[i], sizes[i], types[i], counts[i]};
         auto s = pcd_scalar(f.type, f.size);
-        if (!s) fail("unsupported field type " + std::string(1, f.type) + std::to_string(f.size) +
-                     " for field " + f.name);
+        if (!s)
+          fail("unsupported field type " + std::string(1, f.type) + std::to_string(f.size) +
+               " for field " + f.name);
         f.scalar = *s;
         f.offset = h.point_step;
         h.point_step += f.size * f.count;
@@ -198,28 +200,33 @@ PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
   Layout layout{nullptr, false, n, h.point_step};
   const std::string_view body = data.substr(std::min(h.body_offset, data.size()));
   if (h.data == "ascii") {
-    ascii_values.reserve(detail::safe_reserve(std::uint64_t(n) * h.values_per_point, body.size(), 2));
+    ascii_values.reserve(
+        detail::safe_reserve(std::uint64_t(n) * h.values_per_point, body.size(), 2));
     detail::LineCursor lines(body);
     std::size_t read = 0;
     while (read < n) {
       auto line = lines.next();
       const std::int64_t line_no = h.body_line + lines.line() - 1;
       if (!line)
-        throw_format_error(path, 0, "body ends after " + std::to_string(read) + " of " +
-                                        std::to_string(n) + " points (truncated file, or a "
-                                        "POINTS count larger than the body)");
+        throw_format_error(path, 0,
+                           "body ends after " + std::to_string(read) + " of " + std::to_string(n) +
+                               " points (truncated file, or a "
+                               "POINTS count larger than the body)");
       std::string_view rest = *line;
       if (std::string_view probe = rest; detail::next_token(probe).empty()) continue;
       for (std::size_t k = 0; k < h.values_per_point; ++k) {
         const std::string_view tok = detail::next_token(rest);
         if (tok.empty())
-          throw_format_error(path, line_no, "expected " + std::to_string(h.values_per_point) +
-                                                " values, found " + std::to_string(k));
+          throw_format_error(path, line_no,
+                             "expected " + std::to_string(h.values_per_point) + " values, found " +
+                                 std::to_string(k));
         auto v = detail::parse_double(tok);
         if (!v) {
           const std::string t = detail::lower(tok);
-          if (t == "nan" || t == "-nan") v = std::numeric_limits<double>::quiet_NaN();
-          else throw_format_error(path, line_no, "non-numeric value '" + std::string(tok) + "'");
+          if (t == "nan" || t == "-nan")
+            v = std::numeric_limits<double>::quiet_NaN();
+          else
+            throw_format_error(path, line_no, "non-numeric value '" + std::string(tok) + "'");
         }
         ascii_values.push_back(*v);
       }
@@ -227,31 +234,36 @@ PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
     }
   } else if (h.data == "binary") {
     if (body.size() < n * h.point_step)
-      throw_format_error(path, 0, "binary body holds " + std::to_string(body.size()) +
-                                      " bytes, " + std::to_string(n) + " points need " +
-                                      std::to_string(n * h.point_step) +
-                                      " (truncated file, or a POINTS count larger than the body)");
+      throw_format_error(path, 0,
+                         "binary body holds " + std::to_string(body.size()) + " bytes, " +
+                             std::to_string(n) + " points need " +
+                             std::to_string(n * h.point_step) +
+                             " (truncated file, or a POINTS count larger than the body)");
     layout.base = body.data();
   } else {
     if (body.size() < 8) throw_format_error(path, 0, "binary_compressed body is truncated");
-    const auto csize = detail::load<std::uint32_t>(body.data(), std::endian::native == std::endian::big);
-    const auto usize = detail::load<std::uint32_t>(body.data() + 4, std::endian::native == std::endian::big);
+    const auto csize =
+        detail::load<std::uint32_t>(body.data(), std::endian::native == std::endian::big);
+    const auto usize =
+        detail::load<std::uint32_t>(body.data() + 4, std::endian::native == std::endian::big);
     if (std::uint64_t(usize) != std::uint64_t(n) * h.point_step)
-      throw_format_error(path, 0, "binary_compressed: uncompressed size " + std::to_string(usize) +
-                                      " does not match " + std::to_string(n) + " points of " +
-                                      std::to_string(h.point_step) + " bytes");
+      throw_format_error(path, 0,
+                         "binary_compressed: uncompressed size " + std::to_string(usize) +
+                             " does not match " + std::to_string(n) + " points of " +
+                             std::to_string(h.point_step) + " bytes");
     if (csize > body.size() - 8)
-      throw_format_error(path, 0, "binary_compressed: compressed size " + std::to_string(csize) +
-                                      " exceeds the file (truncated file?)");
+      throw_format_error(path, 0,
+                         "binary_compressed: compressed size " + std::to_string(csize) +
+                             " exceeds the file (truncated file?)");
     if (usize > kLzfMaxRatio * std::uint64_t(csize) + 64)
-      throw_format_error(path, 0, "binary_compressed: " + std::to_string(csize) + " compressed bytes cannot hold " +
-                                      std::to_string(usize) + " (LZF expands at most " +
-                                      std::to_string(kLzfMaxRatio) + " times)");
+      throw_format_error(path, 0,
+                         "binary_compressed: " + std::to_string(csize) +
+                             " compressed bytes cannot hold " + std::to_string(usize) +
+                             " (LZF expands at most " + std::to_string(kLzfMaxRatio) + " times)");
     decompressed.resize(usize);
     if (usize > 0) {
       const unsigned got = lzf_decompress(body.data() + 8, csize, decompressed.data(), usize);
-      if (got != usize)
-        throw_format_error(path, 0, "binary_compressed: LZF data is corrupt");
+      if (got != usize) throw_format_error(path, 0, "binary_compressed: LZF data is corrupt");
     }
     layout.base = decompressed.data();
     layout.soa = true;
@@ -271,10 +283,12 @@ PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
     if (layout.base != nullptr) return detail::load<std::uint32_t>(layout.at(f, i, 0), swap);
     const double v = ascii_values[i * h.values_per_point + first_value[field]];
     const bool fits = f.type == 'F' ? std::abs(v) <= std::numeric_limits<float>::max()
-                                    : v >= 0 && v <= std::numeric_limits<std::uint32_t>::max() && v == std::floor(v);
+                                    : v >= 0 && v <= std::numeric_limits<std::uint32_t>::max() &&
+                                          v == std::floor(v);
     if (!fits)  // (a cast of a value the type cannot hold is undefined)
-      throw_format_error(path, 0, "point " + std::to_string(i) + ": packed colour " + std::to_string(v) +
-                                      " is not a 4-byte " + (f.type == 'F' ? "float" : "unsigned integer"));
+      throw_format_error(path, 0,
+                         "point " + std::to_string(i) + ": packed colour " + std::to_string(v) +
+                             " is not a 4-byte " + (f.type == 'F' ? "float" : "unsigned integer"));
     if (f.type == 'F') return std::bit_cast<std::uint32_t>(static_cast<float>(v));
     return static_cast<std::uint32_t>(v);
   };

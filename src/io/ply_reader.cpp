@@ -63,15 +63,20 @@ Header parse_header(const std::filesystem::path& path, std::string_view data) {
     if (key == "format") {
       if (have_format) fail("a second 'format' line");
       const std::string_view enc = detail::next_token(rest);
-      if (enc == "ascii") h.encoding = Encoding::kAscii;
-      else if (enc == "binary_little_endian") h.encoding = Encoding::kLittle;
-      else if (enc == "binary_big_endian") h.encoding = Encoding::kBig;
-      else fail("unknown PLY format '" + std::string(enc) + "'");
+      if (enc == "ascii")
+        h.encoding = Encoding::kAscii;
+      else if (enc == "binary_little_endian")
+        h.encoding = Encoding::kLittle;
+      else if (enc == "binary_big_endian")
+        h.encoding = Encoding::kBig;
+      else
+        fail("unknown PLY format '" + std::string(enc) + "'");
       have_format = true;
     } else if (key == "obj_info") {
       const std::string_view what = detail::next_token(rest);
       if (what == "sensor_origin") {
-        const auto x = detail::parse_double(detail::next_token(rest)), y = detail::parse_double(detail::next_token(rest)),
+        const auto x = detail::parse_double(detail::next_token(rest)),
+                   y = detail::parse_double(detail::next_token(rest)),
                    z = detail::parse_double(detail::next_token(rest));
         if (!x || !y || !z) fail("obj_info sensor_origin needs three numbers");
         h.sensor_origin = Eigen::Vector3d(*x, *y, *z);
@@ -119,7 +124,10 @@ Header parse_header(const std::filesystem::path& path, std::string_view data) {
 class Body {
  public:
   Body(const std::filesystem::path& path, std::string_view data, const Header& h)
-      : path_(path), data_(data), pos_(h.body_offset), ascii_(h.encoding == Encoding::kAscii),
+      : path_(path),
+        data_(data),
+        pos_(h.body_offset),
+        ascii_(h.encoding == Encoding::kAscii),
         swap_((h.encoding == Encoding::kBig) != (std::endian::native == std::endian::big)),
         line_(h.body_line - 1) {}
 
@@ -153,7 +161,8 @@ class Body {
     // Every entry takes a byte at least: a longer list cannot be in what is left (ascii: of this
     // line and the rest).
     if (c > double(remaining() + (ascii_ ? rest_.size() : 0)))
-      fail("list length " + std::to_string(std::uint64_t(std::min(c, 1e19))) + " longer than the file");
+      fail("list length " + std::to_string(std::uint64_t(std::min(c, 1e19))) +
+           " longer than the file");
     const auto n = static_cast<std::uint64_t>(c);
     // Even one byte per entry must fit in what is left.
     if (!ascii_ && n * detail::scalar_size(p.type) > data_.size() - pos_) truncated();
@@ -166,8 +175,8 @@ class Body {
     if (!(v >= 0 && v < static_cast<double>(vertex_count)) || v != std::floor(v)) {
       char shown[32];
       std::snprintf(shown, sizeof shown, "%.17g", v);
-      fail("vertex index " + std::string(shown) + " out of range (the file has " + std::to_string(vertex_count) +
-           " vertices)");
+      fail("vertex index " + std::string(shown) + " out of range (the file has " +
+           std::to_string(vertex_count) + " vertices)");
     }
     return static_cast<PointId>(v);
   }
@@ -188,7 +197,8 @@ class Body {
   [[noreturn]] void fail(const std::string& what) const {
     // Before the first element is read (a header that lacks what the body needs) there is no
     // element to name: the message names it itself.
-    const std::string where = element_ ? "element " + element_->name + " " + std::to_string(index_) + ": " : "";
+    const std::string where =
+        element_ ? "element " + element_->name + " " + std::to_string(index_) + ": " : "";
     throw_format_error(path_, ascii_ && element_ ? line_ : 0, where + what);
   }
 
@@ -253,7 +263,8 @@ void read_vertices(Body& body, const Element& e, PointCloud& cloud, bool allow_m
     slots.push_back(s);
     if (s == kAttr) {  // a name given twice keeps both values: the second as NAME_2, and so on
       std::string name = p.name;
-      for (int k = 2; std::find(attr_names.begin(), attr_names.end(), name) != attr_names.end(); ++k)
+      for (int k = 2; std::find(attr_names.begin(), attr_names.end(), name) != attr_names.end();
+           ++k)
         name = p.name + "_" + std::to_string(k);
       attr_names.push_back(name);
     }
@@ -288,8 +299,10 @@ void read_vertices(Body& body, const Element& e, PointCloud& cloud, bool allow_m
         body.skip(e.props[k]);
       } else {
         const double v = body.value(e.props[k].type);
-        if (s == kAttr) attrs[a++]->push_back(v);
-        else vals[s] = v;
+        if (s == kAttr)
+          attrs[a++]->push_back(v);
+        else
+          vals[s] = v;
       }
     }
     const Eigen::Vector3d p(vals[kX], vals[kY], vals[kZ]);
@@ -298,7 +311,8 @@ void read_vertices(Body& body, const Element& e, PointCloud& cloud, bool allow_m
     if (normals) cloud.normals.emplace_back(vals[kNx], vals[kNy], vals[kNz]);
     if (present[kIntensity]) cloud.intensities.push_back(static_cast<float>(vals[kIntensity]));
     if (colors)
-      cloud.colors.push_back(Rgb{detail::colour_byte(vals[kR], float_rgb[0]), detail::colour_byte(vals[kG], float_rgb[1]),
+      cloud.colors.push_back(Rgb{detail::colour_byte(vals[kR], float_rgb[0]),
+                                 detail::colour_byte(vals[kG], float_rgb[1]),
                                  detail::colour_byte(vals[kB], float_rgb[2])});
   }
 }
@@ -307,8 +321,8 @@ void read_faces(Body& body, const Element& e, PointCloud& cloud, std::uint64_t v
                 ReadReport& report) {
   int list = -1;
   for (std::size_t k = 0; k < e.props.size(); ++k)
-    if (e.props[k].is_list && (e.props[k].name == "vertex_indices" ||
-                               e.props[k].name == "vertex_index"))
+    if (e.props[k].is_list &&
+        (e.props[k].name == "vertex_indices" || e.props[k].name == "vertex_index"))
       list = static_cast<int>(k);
   if (list < 0) body.fail("face element has no vertex_indices list");
   cloud.triangles.reserve(detail::safe_reserve(e.count, body.remaining(), 4));
@@ -352,14 +366,16 @@ void read_range_grid(Body& body, const Element& e, const Header& h, PointCloud& 
       const std::uint64_t n = body.list_count(p);
       if (n == 0) ++report.missing_returns;
       for (std::uint64_t j = 0; j < n; ++j) {
-        pixel[static_cast<std::size_t>(body.vertex_index(p.type, vertex_count))] = static_cast<std::int32_t>(i);
+        pixel[static_cast<std::size_t>(body.vertex_index(p.type, vertex_count))] =
+            static_cast<std::int32_t>(i);
       }
     }
   }
   for (std::int32_t px : pixel)
     if (px < 0) {
-      detail::add_warning(report, path.string() + ": range_grid leaves vertices without a cell; "
-                                                  "grid structure ignored");
+      detail::add_warning(report, path.string() +
+                                      ": range_grid leaves vertices without a cell; "
+                                      "grid structure ignored");
       return;
     }
   cloud.grid = GridShape{*h.num_cols, *h.num_rows, std::move(pixel)};
@@ -381,7 +397,7 @@ PointCloud parse_ply(const std::filesystem::path& path, std::string_view data,
   if (vertex->count > std::uint64_t(std::numeric_limits<PointId>::max()))
     throw_format_error(path, 0, "more vertices than cloud2cad supports (2^31 - 1)");
   const bool header_grid = h.num_cols && h.num_rows &&
-      std::uint64_t(*h.num_cols) * std::uint64_t(*h.num_rows) == vertex->count;
+                           std::uint64_t(*h.num_cols) * std::uint64_t(*h.num_rows) == vertex->count;
   const bool allow_missing = has_range_grid || header_grid || options.grid.has_value();
 
   PointCloud cloud;

@@ -8,12 +8,18 @@ namespace c2c::io {
 
 std::string format_name(ScanFormat f) {
   switch (f) {
-    case ScanFormat::kPly: return "ply";
-    case ScanFormat::kPcd: return "pcd";
-    case ScanFormat::kXyz: return "xyz";
-    case ScanFormat::kOff: return "off";
-    case ScanFormat::kObj: return "obj";
-    case ScanFormat::kStl: return "stl";
+    case ScanFormat::kPly:
+      return "ply";
+    case ScanFormat::kPcd:
+      return "pcd";
+    case ScanFormat::kXyz:
+      return "xyz";
+    case ScanFormat::kOff:
+      return "off";
+    case ScanFormat::kObj:
+      return "obj";
+    case ScanFormat::kStl:
+      return "stl";
   }
   return "?";
 }
@@ -40,7 +46,8 @@ bool has_obj_lines(std::string_view head) {
     const std::string_view key = detail::next_token(rest);
     if (key.empty() || key.front() == '#') continue;
     ++seen;
-    if (key == "v") vertex = true;
+    if (key == "v")
+      vertex = true;
     else if (key != "vn" && key != "vt" && key != "f" && key != "o" && key != "g" &&
              key != "mtllib" && key != "usemtl" && key != "s" && key != "l")
       return false;
@@ -103,12 +110,24 @@ PointCloud read_scan(const std::filesystem::path& path, const ReadOptions& optio
   const ScanFormat format = detect_format(path, std::string_view(data).substr(0, 65536));
   PointCloud cloud;
   switch (format) {
-    case ScanFormat::kPly: cloud = parse_ply(path, data, options, rep); break;
-    case ScanFormat::kPcd: cloud = parse_pcd(path, data, options, rep); break;
-    case ScanFormat::kXyz: cloud = parse_xyz(path, data, options, rep); break;
-    case ScanFormat::kOff: cloud = parse_off(path, data, options, rep); break;
-    case ScanFormat::kObj: cloud = parse_obj(path, data, options, rep); break;
-    case ScanFormat::kStl: cloud = parse_stl(path, data, options, rep); break;
+    case ScanFormat::kPly:
+      cloud = parse_ply(path, data, options, rep);
+      break;
+    case ScanFormat::kPcd:
+      cloud = parse_pcd(path, data, options, rep);
+      break;
+    case ScanFormat::kXyz:
+      cloud = parse_xyz(path, data, options, rep);
+      break;
+    case ScanFormat::kOff:
+      cloud = parse_off(path, data, options, rep);
+      break;
+    case ScanFormat::kObj:
+      cloud = parse_obj(path, data, options, rep);
+      break;
+    case ScanFormat::kStl:
+      cloud = parse_stl(path, data, options, rep);
+      break;
   }
   if (cloud.empty())
     throw Error(ErrorCode::kInput, path.string() + ": the file holds no points" +

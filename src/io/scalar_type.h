@@ -13,10 +13,18 @@ enum class Scalar : std::uint8_t { kI8, kU8, kI16, kU16, kI32, kU32, kF32, kF64 
 
 inline std::size_t scalar_size(Scalar s) {
   switch (s) {
-    case Scalar::kI8: case Scalar::kU8: return 1;
-    case Scalar::kI16: case Scalar::kU16: return 2;
-    case Scalar::kI32: case Scalar::kU32: case Scalar::kF32: return 4;
-    case Scalar::kF64: return 8;
+    case Scalar::kI8:
+    case Scalar::kU8:
+      return 1;
+    case Scalar::kI16:
+    case Scalar::kU16:
+      return 2;
+    case Scalar::kI32:
+    case Scalar::kU32:
+    case Scalar::kF32:
+      return 4;
+    case Scalar::kF64:
+      return 8;
   }
   return 0;
 }
@@ -43,14 +51,22 @@ T load(const char* p, bool swap) {
 // Decodes one value of type s at p; swap is true when the data's byte order differs from ours.
 inline double decode(Scalar s, const char* p, bool swap) {
   switch (s) {
-    case Scalar::kI8: return static_cast<std::int8_t>(*p);
-    case Scalar::kU8: return static_cast<std::uint8_t>(*p);
-    case Scalar::kI16: return load<std::int16_t>(p, swap);
-    case Scalar::kU16: return load<std::uint16_t>(p, swap);
-    case Scalar::kI32: return load<std::int32_t>(p, swap);
-    case Scalar::kU32: return load<std::uint32_t>(p, swap);
-    case Scalar::kF32: return load<float>(p, swap);
-    case Scalar::kF64: return load<double>(p, swap);
+    case Scalar::kI8:
+      return static_cast<std::int8_t>(*p);
+    case Scalar::kU8:
+      return static_cast<std::uint8_t>(*p);
+    case Scalar::kI16:
+      return load<std::int16_t>(p, swap);
+    case Scalar::kU16:
+      return load<std::uint16_t>(p, swap);
+    case Scalar::kI32:
+      return load<std::int32_t>(p, swap);
+    case Scalar::kU32:
+      return load<std::uint32_t>(p, swap);
+    case Scalar::kF32:
+      return load<float>(p, swap);
+    case Scalar::kF64:
+      return load<double>(p, swap);
   }
   return 0;
 }

@@ -43,7 +43,8 @@ class Welder {
 
 bool is_binary_stl(std::string_view data) {
   if (data.size() < 84) return false;
-  const auto n = detail::load<std::uint32_t>(data.data() + 80, std::endian::native == std::endian::big);
+  const auto n =
+      detail::load<std::uint32_t>(data.data() + 80, std::endian::native == std::endian::big);
   return data.size() == 84 + std::uint64_t(n) * 50;
 }
 
@@ -72,15 +73,21 @@ PointCloud parse_stl(const std::filesystem::path& path, std::string_view data,
     }
   } else {
     // Binary STL headers often start with "solid" too; an ascii STL has "facet" lines.
-    const bool ascii = data.starts_with("solid") && (data.find("facet") != std::string_view::npos ||
-                                                     data.find("endsolid") != std::string_view::npos);
+    const bool ascii =
+        data.starts_with("solid") && (data.find("facet") != std::string_view::npos ||
+                                      data.find("endsolid") != std::string_view::npos);
     if (!ascii && data.size() >= 84) {
-      const auto n = detail::load<std::uint32_t>(data.data() + 80, std::endian::native == std::endian::big);
-      throw_format_error(path, 0, "binary STL of " + std::to_string(data.size()) + " bytes, but its " +
-                                      std::to_string(n) + " facets need " + std::to_string(84 + std::uint64_t(n) * 50) +
-                                      " (truncated file, or a count larger than the body)");
+      const auto n =
+          detail::load<std::uint32_t>(data.data() + 80, std::endian::native == std::endian::big);
+      throw_format_error(path, 0,
+                         "binary STL of " + std::to_string(data.size()) + " bytes, but its " +
+                             std::to_string(n) + " facets need " +
+                             std::to_string(84 + std::uint64_t(n) * 50) +
+                             " (truncated file, or a count larger than the body)");
     }
-    if (!ascii) throw_format_error(path, 0, "not an STL file (too short for binary, no 'solid' line with facets)");
+    if (!ascii)
+      throw_format_error(path, 0,
+                         "not an STL file (too short for binary, no 'solid' line with facets)");
     detail::LineCursor lines(data);
     int corner = 0;
     std::uint64_t facets = 0;

@@ -30,13 +30,17 @@ class Out {
     if (enc_ == PlyEncoding::kAscii) {
       if (!first_) os_ << ' ';
       first_ = false;
-      if constexpr (sizeof(T) == 1) os_ << static_cast<int>(v);
-      else os_ << v;
+      if constexpr (sizeof(T) == 1)
+        os_ << static_cast<int>(v);
+      else
+        os_ << v;
       return;
     }
     if (enc_ == PlyEncoding::kBinaryBigEndian) {
-      if constexpr (sizeof(T) == 4) v = std::bit_cast<T>(__builtin_bswap32(std::bit_cast<std::uint32_t>(v)));
-      if constexpr (sizeof(T) == 8) v = std::bit_cast<T>(__builtin_bswap64(std::bit_cast<std::uint64_t>(v)));
+      if constexpr (sizeof(T) == 4)
+        v = std::bit_cast<T>(__builtin_bswap32(std::bit_cast<std::uint32_t>(v)));
+      if constexpr (sizeof(T) == 8)
+        v = std::bit_cast<T>(__builtin_bswap64(std::bit_cast<std::uint64_t>(v)));
     }
     const char* p = reinterpret_cast<const char*>(&v);
     buf_.insert(buf_.end(), p, p + sizeof(T));
@@ -68,7 +72,7 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud, PlyEn
   std::ostream& os = file.stream();
   std::vector<std::pair<const std::vector<double>*, bool>> attrs;  // values, written as int
   os << "ply\nformat "
-     << (encoding == PlyEncoding::kAscii ? "ascii"
+     << (encoding == PlyEncoding::kAscii             ? "ascii"
          : encoding == PlyEncoding::kBinaryBigEndian ? "binary_big_endian"
                                                      : "binary_little_endian")
      << " 1.0\ncomment written by cloud2cad\n";
@@ -77,11 +81,12 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud, PlyEn
        << "\n";
   if (cloud.sensor_origin) {
     const std::streamsize precision = os.precision(17);
-    os << "obj_info sensor_origin " << cloud.sensor_origin->x() << ' ' << cloud.sensor_origin->y() << ' '
-       << cloud.sensor_origin->z() << '\n';
+    os << "obj_info sensor_origin " << cloud.sensor_origin->x() << ' ' << cloud.sensor_origin->y()
+       << ' ' << cloud.sensor_origin->z() << '\n';
     os.precision(precision);
   }
-  os << "element vertex " << cloud.size() << "\nproperty double x\nproperty double y\nproperty double z\n";
+  os << "element vertex " << cloud.size()
+     << "\nproperty double x\nproperty double y\nproperty double z\n";
   if (cloud.has_normals()) os << "property float nx\nproperty float ny\nproperty float nz\n";
   if (cloud.has_colors()) os << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   if (cloud.has_intensities()) os << "property float intensity\n";
@@ -90,11 +95,11 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud, PlyEn
     os << "property " << (as_int ? "int " : "double ") << name << "\n";
     attrs.emplace_back(&values, as_int);
   }
-  if (cloud.is_mesh()) os << "element face " << cloud.triangles.size()
-                          << "\nproperty list uchar int vertex_indices\n";
-  const std::int64_t cells =
-      cloud.grid ? std::int64_t{cloud.grid->width} * cloud.grid->height : 0;
-  if (cloud.grid) os << "element range_grid " << cells << "\nproperty list uchar int vertex_indices\n";
+  if (cloud.is_mesh())
+    os << "element face " << cloud.triangles.size() << "\nproperty list uchar int vertex_indices\n";
+  const std::int64_t cells = cloud.grid ? std::int64_t{cloud.grid->width} * cloud.grid->height : 0;
+  if (cloud.grid)
+    os << "element range_grid " << cells << "\nproperty list uchar int vertex_indices\n";
   os << "end_header\n";
 
   Out out(os, encoding);
@@ -106,8 +111,10 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud, PlyEn
       for (int k = 0; k < 3; ++k) out.put(cloud.colors[i][k]);
     if (cloud.has_intensities()) out.put(cloud.intensities[i]);
     for (const auto& [values, as_int] : attrs) {
-      if (as_int) out.put(static_cast<std::int32_t>((*values)[i]));
-      else out.put((*values)[i]);
+      if (as_int)
+        out.put(static_cast<std::int32_t>((*values)[i]));
+      else
+        out.put((*values)[i]);
     }
     out.end_element();
   }
@@ -118,7 +125,8 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud, PlyEn
   }
   if (cloud.grid) {
     std::vector<PointId> at(static_cast<std::size_t>(cells), -1);
-    for (std::size_t i = 0; i < cloud.size(); ++i) at[cloud.grid->pixel[i]] = static_cast<PointId>(i);
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      at[cloud.grid->pixel[i]] = static_cast<PointId>(i);
     for (PointId v : at) {
       out.put(static_cast<std::uint8_t>(v >= 0 ? 1 : 0));
       if (v >= 0) out.put(static_cast<std::int32_t>(v));

@@ -40,17 +40,28 @@ std::vector<Column> columns_from_names(const std::vector<std::string>& names) {
   std::vector<Column> out;
   for (const std::string& raw : names) {
     const std::string n = detail::lower(raw);
-    if (n == "x" || n == "//x") out.push_back(Column::kX);
-    else if (n == "y") out.push_back(Column::kY);
-    else if (n == "z") out.push_back(Column::kZ);
-    else if (n == "nx" || n == "normal_x") out.push_back(Column::kNx);
-    else if (n == "ny" || n == "normal_y") out.push_back(Column::kNy);
-    else if (n == "nz" || n == "normal_z") out.push_back(Column::kNz);
-    else if (n == "r" || n == "red") out.push_back(Column::kR);
-    else if (n == "g" || n == "green") out.push_back(Column::kG);
-    else if (n == "b" || n == "blue") out.push_back(Column::kB);
-    else if (n == "i" || n == "intensity" || n == "scalar_intensity") out.push_back(Column::kIntensity);
-    else out.push_back(Column::kAttr);
+    if (n == "x" || n == "//x")
+      out.push_back(Column::kX);
+    else if (n == "y")
+      out.push_back(Column::kY);
+    else if (n == "z")
+      out.push_back(Column::kZ);
+    else if (n == "nx" || n == "normal_x")
+      out.push_back(Column::kNx);
+    else if (n == "ny" || n == "normal_y")
+      out.push_back(Column::kNy);
+    else if (n == "nz" || n == "normal_z")
+      out.push_back(Column::kNz);
+    else if (n == "r" || n == "red")
+      out.push_back(Column::kR);
+    else if (n == "g" || n == "green")
+      out.push_back(Column::kG);
+    else if (n == "b" || n == "blue")
+      out.push_back(Column::kB);
+    else if (n == "i" || n == "intensity" || n == "scalar_intensity")
+      out.push_back(Column::kIntensity);
+    else
+      out.push_back(Column::kAttr);
   }
   return out;
 }
@@ -75,7 +86,8 @@ std::vector<Column> columns_by_content(const std::vector<double>& v, std::size_t
   };
   auto unit_at = [&](std::size_t c) {
     return all_rows([c](const double* row) {
-      const double len = std::sqrt(row[c] * row[c] + row[c + 1] * row[c + 1] + row[c + 2] * row[c + 2]);
+      const double len =
+          std::sqrt(row[c] * row[c] + row[c + 1] * row[c + 1] + row[c + 2] * row[c + 2]);
       return std::abs(len - 1.0) < 1e-2;
     });
   };
@@ -83,7 +95,8 @@ std::vector<Column> columns_by_content(const std::vector<double>& v, std::size_t
   bool have_rgb = false, have_normal = false, have_intensity = false;
   std::size_t c = 3;
   if (pts_convention && ncols == 7 && rgb_at(4)) {
-    return {Column::kX, Column::kY, Column::kZ, Column::kIntensity, Column::kR, Column::kG, Column::kB};
+    return {Column::kX, Column::kY, Column::kZ, Column::kIntensity,
+            Column::kR, Column::kG, Column::kB};
   }
   while (c < ncols) {
     if (c + 3 <= ncols && !have_rgb && rgb_at(c) && !(unit_at(c) && !have_normal)) {
@@ -109,7 +122,8 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
                      const ReadOptions& options, ReadReport& report) {
   report.format = "xyz";
   const bool pts = detail::lower(path.extension().string()) == ".pts";
-  if (data.starts_with("\xEF\xBB\xBF")) data.remove_prefix(3);  // the UTF-8 byte order mark Excel writes
+  if (data.starts_with("\xEF\xBB\xBF"))
+    data.remove_prefix(3);  // the UTF-8 byte order mark Excel writes
   // Columns split by ';' mean the commas are decimal commas (a spreadsheet's CSV in a locale that
   // writes 1,5); otherwise ',' and ';' both split columns.
   // The first three lines that are not comments decide (the first may name the columns): a line
@@ -150,15 +164,17 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
     std::string bad;
     std::size_t tokens = 0;
     std::vector<std::string_view> toks;
-    for (auto t = detail::next_token(rest, separators); !t.empty(); t = detail::next_token(rest, separators)) {
+    for (auto t = detail::next_token(rest, separators); !t.empty();
+         t = detail::next_token(rest, separators)) {
       if (++tokens > kMaxColumns)
-        throw_format_error(path, lines.line(), "more than " + std::to_string(kMaxColumns) +
-                                                   " values on one line (not a point per line)");
+        throw_format_error(path, lines.line(),
+                           "more than " + std::to_string(kMaxColumns) +
+                               " values on one line (not a point per line)");
       toks.push_back(t);
       auto v = decimal_commas ? parse_decimal_comma(t) : detail::parse_double(t);
       if (!v) {
-        if (bad.empty()) bad = "column " + std::to_string(tokens) + ": non-numeric value '" +
-                               std::string(t) + "'";
+        if (bad.empty())
+          bad = "column " + std::to_string(tokens) + ": non-numeric value '" + std::string(t) + "'";
         continue;
       }
       row.push_back(*v);
@@ -185,7 +201,8 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
       if (row[0] >= 0 && row[0] <= 1e15 && row[0] == std::floor(row[0]))
         count_line = static_cast<std::uint64_t>(row[0]);
       else
-        reject("the count line '" + std::string(toks[0]) + "' is not a point count (a whole number of points)");
+        reject("the count line '" + std::string(toks[0]) +
+               "' is not a point count (a whole number of points)");
       continue;
     }
     if (!bad.empty()) {
@@ -224,11 +241,12 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
   if (ncols == 0) throw_format_error(path, 0, "no points in the file");
   const std::size_t n = values.size() / ncols;
   if (count_line && *count_line != n)
-    throw_format_error(path, 1, "the count line says " + std::to_string(*count_line) +
-                                    " points, the file has " + std::to_string(n));
+    throw_format_error(path, 1,
+                       "the count line says " + std::to_string(*count_line) +
+                           " points, the file has " + std::to_string(n));
 
-  std::vector<Column> cols = names.empty() ? columns_by_content(values, ncols, pts)
-                                           : columns_from_names(names);
+  std::vector<Column> cols =
+      names.empty() ? columns_by_content(values, ncols, pts) : columns_from_names(names);
   auto has = [&](Column c) { return std::find(cols.begin(), cols.end(), c) != cols.end(); };
   if (!has(Column::kX) || !has(Column::kY) || !has(Column::kZ))
     throw_format_error(path, 1, "the header names no x, y and z columns");
@@ -251,17 +269,39 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
     for (std::size_t c = 0; c < ncols; ++c) {
       const double v = r[c];
       switch (cols[c]) {
-        case Column::kX: cloud.positions[i].x() = v; break;
-        case Column::kY: cloud.positions[i].y() = v; break;
-        case Column::kZ: cloud.positions[i].z() = v; break;
-        case Column::kNx: if (normals) cloud.normals[i].x() = v; break;
-        case Column::kNy: if (normals) cloud.normals[i].y() = v; break;
-        case Column::kNz: if (normals) cloud.normals[i].z() = v; break;
-        case Column::kR: if (colors) cloud.colors[i][0] = detail::colour_byte(v); break;
-        case Column::kG: if (colors) cloud.colors[i][1] = detail::colour_byte(v); break;
-        case Column::kB: if (colors) cloud.colors[i][2] = detail::colour_byte(v); break;
-        case Column::kIntensity: cloud.intensities[i] = static_cast<float>(v); break;
-        case Column::kAttr: (*attr_of[c])[i] = v; break;
+        case Column::kX:
+          cloud.positions[i].x() = v;
+          break;
+        case Column::kY:
+          cloud.positions[i].y() = v;
+          break;
+        case Column::kZ:
+          cloud.positions[i].z() = v;
+          break;
+        case Column::kNx:
+          if (normals) cloud.normals[i].x() = v;
+          break;
+        case Column::kNy:
+          if (normals) cloud.normals[i].y() = v;
+          break;
+        case Column::kNz:
+          if (normals) cloud.normals[i].z() = v;
+          break;
+        case Column::kR:
+          if (colors) cloud.colors[i][0] = detail::colour_byte(v);
+          break;
+        case Column::kG:
+          if (colors) cloud.colors[i][1] = detail::colour_byte(v);
+          break;
+        case Column::kB:
+          if (colors) cloud.colors[i][2] = detail::colour_byte(v);
+          break;
+        case Column::kIntensity:
+          cloud.intensities[i] = static_cast<float>(v);
+          break;
+        case Column::kAttr:
+          (*attr_of[c])[i] = v;
+          break;
       }
     }
   }

@@ -24,11 +24,10 @@ std::vector<Triangle> triangulate_grid(const PointCloud& cloud, const Neighborho
       const PointId p00 = at[base], p10 = at[base + 1], p01 = at[base + g.width],
                     p11 = at[base + g.width + 1];
       // Split along the shorter diagonal when all four corners are there.
-      const bool main_diag =
-          p00 >= 0 && p11 >= 0 &&
-          (p10 < 0 || p01 < 0 ||
-           (cloud.positions[p00] - cloud.positions[p11]).squaredNorm() <=
-               (cloud.positions[p10] - cloud.positions[p01]).squaredNorm());
+      const bool main_diag = p00 >= 0 && p11 >= 0 &&
+                             (p10 < 0 || p01 < 0 ||
+                              (cloud.positions[p00] - cloud.positions[p11]).squaredNorm() <=
+                                  (cloud.positions[p10] - cloud.positions[p01]).squaredNorm());
       if (main_diag) {
         add(p00, p10, p11);
         add(p00, p11, p01);

@@ -18,7 +18,9 @@ struct Adaptor {
   std::size_t kdtree_get_point_count() const { return pts.size(); }
   double kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<int>(d)]; }
   template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
 };
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Adaptor>,
                                                  Adaptor, 3, std::uint32_t>;
@@ -70,7 +72,8 @@ std::vector<Neighbor> KnnIndex::nearest(const Eigen::Vector3d& q, int k) const {
   return out;
 }
 
-void KnnIndex::all_nearest(int k, const std::function<void(std::size_t, std::span<const Neighbor>)>& visit,
+void KnnIndex::all_nearest(int k,
+                           const std::function<void(std::size_t, std::span<const Neighbor>)>& visit,
                            std::string_view stage, const ProgressFn& progress) const {
   const std::vector<Eigen::Vector3d>& pts = impl_->adaptor.pts;
   const std::size_t n = pts.size();
@@ -97,14 +100,16 @@ void KnnIndex::all_nearest(int k, const std::function<void(std::size_t, std::spa
   const bool cells = h > 0 && (box.extent() / h).maxCoeff() < double(1 << 20);
   auto cell_of = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d c = (p - lo) / h;
-    return std::array<std::int64_t, 3>{std::int64_t(c.x()), std::int64_t(c.y()), std::int64_t(c.z())};
+    return std::array<std::int64_t, 3>{std::int64_t(c.x()), std::int64_t(c.y()),
+                                       std::int64_t(c.z())};
   };
   auto key_of = [](const std::array<std::int64_t, 3>& c) {
     return std::uint64_t(c[0]) << 42 | std::uint64_t(c[1]) << 21 | std::uint64_t(c[2]);
   };
   std::vector<std::pair<std::uint64_t, PointId>> keyed(cells ? n : 0);
-  tbb::parallel_for(std::size_t{0}, keyed.size(),
-                    [&](std::size_t i) { keyed[i] = {key_of(cell_of(pts[i])), static_cast<PointId>(i)}; });
+  tbb::parallel_for(std::size_t{0}, keyed.size(), [&](std::size_t i) {
+    keyed[i] = {key_of(cell_of(pts[i])), static_cast<PointId>(i)};
+  });
   tbb::parallel_sort(keyed.begin(), keyed.end());
   std::vector<std::size_t> starts;  // of each cell's run in `keyed`, and the end
   for (std::size_t i = 0; i < keyed.size(); ++i)
@@ -128,10 +133,12 @@ void KnnIndex::all_nearest(int k, const std::function<void(std::size_t, std::spa
       cand.clear();
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy) {
-          const std::array<std::int64_t, 3> q{cc[0] + dx, cc[1] + dy, std::max<std::int64_t>(cc[2] - 1, 0)};
+          const std::array<std::int64_t, 3> q{cc[0] + dx, cc[1] + dy,
+                                              std::max<std::int64_t>(cc[2] - 1, 0)};
           if (q[0] < 0 || q[1] < 0) continue;
           const std::uint64_t last = key_of({q[0], q[1], cc[2] + 1});
-          for (auto it = runs_from(key_of(q)); it != starts.end() - 1 && keyed[*it].first <= last; ++it)
+          for (auto it = runs_from(key_of(q)); it != starts.end() - 1 && keyed[*it].first <= last;
+               ++it)
             for (std::size_t j = *it; j < *(it + 1); ++j) cand.push_back(keyed[j].second);
         }
       const std::size_t m = cand.size();
@@ -144,7 +151,8 @@ void KnnIndex::all_nearest(int k, const std::function<void(std::size_t, std::spa
         cy[j] = pts[cand[j]].y();
         cz[j] = pts[cand[j]].z();
       }
-      const Eigen::Vector3d block_lo = lo + h * Eigen::Vector3d(double(cc[0] - 1), double(cc[1] - 1), double(cc[2] - 1));
+      const Eigen::Vector3d block_lo =
+          lo + h * Eigen::Vector3d(double(cc[0] - 1), double(cc[1] - 1), double(cc[2] - 1));
       const Eigen::Vector3d block_hi = block_lo + Eigen::Vector3d::Constant(3 * h);
       for (std::size_t s = b; s < e; ++s) {
         const std::size_t i = static_cast<std::size_t>(keyed[s].second);

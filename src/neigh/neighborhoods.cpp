@@ -75,7 +75,8 @@ Neighborhoods symmetrize(const Neighborhoods& graph) {
   Neighborhoods out;
   out.offsets.assign(n + 1, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 4096), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) out.offsets[i + 1] = static_cast<std::int64_t>(merge(i, nullptr));
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      out.offsets[i + 1] = static_cast<std::int64_t>(merge(i, nullptr));
   });
   for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
   out.ids.resize(static_cast<std::size_t>(out.offsets[n]));
@@ -139,7 +140,8 @@ CoarseGraph coarsen(const Neighborhoods& graph, std::size_t stride) {
   });
   Neighborhoods& g = out.graph;
   g.offsets.assign(m + 1, 0);
-  for (std::size_t c = 0; c < m; ++c) g.offsets[c + 1] = g.offsets[c] + static_cast<std::int64_t>(lists[c].size());
+  for (std::size_t c = 0; c < m; ++c)
+    g.offsets[c + 1] = g.offsets[c] + static_cast<std::int64_t>(lists[c].size());
   g.ids.reserve(static_cast<std::size_t>(g.offsets[m]));
   for (const auto& l : lists) g.ids.insert(g.ids.end(), l.begin(), l.end());
   return out;
@@ -176,7 +178,8 @@ Neighborhoods grid_graph(const PointCloud& cloud, const GridGraphOptions& option
     return at[static_cast<std::size_t>(y) * grid.width + x];
   };
   auto step_length = [&](PointId i, PointId j, int d) {
-    return (cloud.positions[i] - cloud.positions[j]).norm() / (kDx[d] && kDy[d] ? std::sqrt(2.0) : 1.0);
+    return (cloud.positions[i] - cloud.positions[j]).norm() /
+           (kDx[d] && kDy[d] ? std::sqrt(2.0) : 1.0);
   };
   // Typical edge length around each point: the lower median of its edges' lengths per grid step.
   std::vector<float> typical(n, 0.f);

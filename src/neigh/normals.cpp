@@ -16,8 +16,8 @@ namespace c2c {
 namespace {
 
 // PCA normal (and surface variation) of point i from its neighbours.
-void pca_normal(const std::vector<Eigen::Vector3d>& points, std::size_t i, std::span<const PointId> nb,
-                Eigen::Vector3d& normal, float* variation) {
+void pca_normal(const std::vector<Eigen::Vector3d>& points, std::size_t i,
+                std::span<const PointId> nb, Eigen::Vector3d& normal, float* variation) {
   const Eigen::Vector3d& p0 = points[i];
   // Covariance about the mean, accumulated relative to p0 for numerical safety.
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -52,7 +52,8 @@ std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>
                                               std::vector<float>* variation,
                                               const ProgressFn& progress) {
   const std::size_t n = points.size();
-  if (graph.size() != n) throw Error(ErrorCode::kInternal, "normals: graph and points differ in size");
+  if (graph.size() != n)
+    throw Error(ErrorCode::kInternal, "normals: graph and points differ in size");
   std::vector<Eigen::Vector3d> normals(n);
   if (variation) variation->assign(n, 0.f);
   std::atomic<std::size_t> done{0};
@@ -77,7 +78,8 @@ std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>
     throw Error(ErrorCode::kUsage, "normals: the graph's k must be between 1 and the normals' k");
   if (graph) {
     graph->offsets.resize(points.size() + 1);
-    for (std::size_t i = 0; i <= points.size(); ++i) graph->offsets[i] = static_cast<std::int64_t>(i * gk);
+    for (std::size_t i = 0; i <= points.size(); ++i)
+      graph->offsets[i] = static_cast<std::int64_t>(i * gk);
     graph->ids.resize(points.size() * gk);
   }
   std::vector<Eigen::Vector3d> normals(points.size());
@@ -88,9 +90,11 @@ std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>
         thread_local std::vector<PointId> ids;
         ids.clear();
         for (const Neighbor& x : nb)
-          if (x.id != static_cast<PointId>(i) && ids.size() < static_cast<std::size_t>(k)) ids.push_back(x.id);
+          if (x.id != static_cast<PointId>(i) && ids.size() < static_cast<std::size_t>(k))
+            ids.push_back(x.id);
         // The graph takes the nearest gk of the same list, as knn_graph() would.
-        if (gk) std::copy_n(ids.begin(), gk, graph->ids.begin() + static_cast<std::ptrdiff_t>(i * gk));
+        if (gk)
+          std::copy_n(ids.begin(), gk, graph->ids.begin() + static_cast<std::ptrdiff_t>(i * gk));
         pca_normal(points, i, ids, normals[i], nullptr);
       },
       "normals", progress);
@@ -239,16 +243,20 @@ std::vector<Eigen::Vector3d> scan_normals(const PointCloud& cloud, const Neighbo
     }
     if (valid) return normals;
   }
-  std::vector<Eigen::Vector3d> normals = estimate_normals(cloud.positions, graph, nullptr, progress);
+  std::vector<Eigen::Vector3d> normals =
+      estimate_normals(cloud.positions, graph, nullptr, progress);
   std::optional<Eigen::Vector3d> view = options.viewpoint;
   if (!view && cloud.grid) view = cloud.sensor_origin.value_or(Eigen::Vector3d::Zero());
-  if (view) orient_normals_toward(cloud.positions, *view, normals);
-  else orient_normals_mst(cloud.positions, graph, normals, progress);
+  if (view)
+    orient_normals_toward(cloud.positions, *view, normals);
+  else
+    orient_normals_mst(cloud.positions, graph, normals, progress);
   return normals;
 }
 
 void orient_normals_toward(const std::vector<Eigen::Vector3d>& points,
-                           const Eigen::Vector3d& viewpoint, std::vector<Eigen::Vector3d>& normals) {
+                           const Eigen::Vector3d& viewpoint,
+                           std::vector<Eigen::Vector3d>& normals) {
   for (std::size_t i = 0; i < points.size(); ++i)
     if (normals[i].dot(viewpoint - points[i]) < 0) normals[i] = -normals[i];
 }

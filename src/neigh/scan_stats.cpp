@@ -93,7 +93,9 @@ ScanStats compute_scan_stats(const std::vector<Eigen::Vector3d>& points, const K
     const double median_factor = std::pow(1.0 - 2.0 / (9.0 * nu), 3);
     stats.noise = std::sqrt(median_of(variance) / median_factor);
     const double r = median_of(radius);
-    if (stats.noise < 0.3 * r || 4 * static_cast<std::size_t>(k) > std::min<std::size_t>(n / 4, 2000)) break;
+    if (stats.noise < 0.3 * r ||
+        4 * static_cast<std::size_t>(k) > std::min<std::size_t>(n / 4, 2000))
+      break;
     k *= 4;
     samples = std::max<std::size_t>(500, samples / 4);
   }

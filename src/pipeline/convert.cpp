@@ -1,10 +1,9 @@
 #include "c2c/pipeline/convert.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <map>
-
-#include <Eigen/Geometry>
 
 #include "c2c/brep/patches.h"
 #include "c2c/core/stopwatch.h"
@@ -18,7 +17,8 @@ namespace {
 
 // Face pairs that share graph edges, with at least a few of them (boundary points whose
 // neighbours belong to the other face).
-std::vector<std::pair<int, int>> face_adjacency(const Neighborhoods& graph, const std::vector<int>& labels) {
+std::vector<std::pair<int, int>> face_adjacency(const Neighborhoods& graph,
+                                                const std::vector<int>& labels) {
   std::map<std::pair<int, int>, int> count;
   for (std::size_t i = 0; i < graph.size(); ++i) {
     const int a = labels[i];
@@ -48,7 +48,8 @@ std::vector<Eigen::Vector3d> oriented_normals(const PointCloud& cloud, const Nei
                                        ? estimate_normals(cloud.positions, graph, nullptr, progress)
                                        : estimate_normals(cloud.positions, index, kn, progress);
   if (cloud.grid || cloud.sensor_origin) {
-    orient_normals_toward(cloud.positions, cloud.sensor_origin.value_or(Eigen::Vector3d::Zero()), n);
+    orient_normals_toward(cloud.positions, cloud.sensor_origin.value_or(Eigen::Vector3d::Zero()),
+                          n);
     return n;
   }
   orient_normals_mst(cloud.positions, graph, n, progress);
@@ -64,8 +65,8 @@ std::vector<Eigen::Vector3d> oriented_normals(const PointCloud& cloud, const Nei
 
 std::string too_partial(double inferred, double allowed) {
   return "the scan covers too little of the part: " + std::to_string(std::lround(100 * inferred)) +
-         "% of a closed solid's area would be inferred (at most " + std::to_string(std::lround(100 * allowed)) +
-         "% allowed)";
+         "% of a closed solid's area would be inferred (at most " +
+         std::to_string(std::lround(100 * allowed)) + "% allowed)";
 }
 
 bool usable(const SolidResult& s) { return !s.shape.is_null() && s.closed && s.valid; }
@@ -82,7 +83,8 @@ double inferred_fraction(const SolidResult& s) {
 // Candidate faces for what the scan did not see: the six planes that bound the points in the
 // part's own frame (its largest plane's normal, the direction most perpendicular to it among
 // the other planes and axes, and their cross product), where no fitted plane already bounds.
-std::vector<Plane> closing_planes(const std::vector<Surface>& surfaces, const std::vector<std::size_t>& sizes,
+std::vector<Plane> closing_planes(const std::vector<Surface>& surfaces,
+                                  const std::vector<std::size_t>& sizes,
                                   const std::vector<Eigen::Vector3d>& points, double diagonal) {
   // Plane normals and cylinder axes; the first direction is the largest plane's normal (the
   // largest cylinder's axis when there is no plane).
@@ -147,7 +149,8 @@ void restore_order(ConvertResult& r, const std::vector<PointId>& order) {
 
 }  // namespace
 
-ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt, const ProgressFn& progress) {
+ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt,
+                           const ProgressFn& progress) {
   ConvertResult r;
   Stopwatch clock;
   // Every stage runs on the points in Z-order, where neighbours sit near each other in memory
@@ -165,11 +168,15 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt, c
                            kn > graph_options.k && cloud.size() > std::size_t(kn);
   Neighborhoods graph;
   std::vector<Eigen::Vector3d> pca;
-  if (cloud.grid) graph = grid_graph(cloud);
-  else if (pca_in_pass) pca = estimate_normals(cloud.positions, index, kn, progress, &graph, graph_options);
-  else graph = knn_graph(cloud.positions, index, graph_options, progress);
+  if (cloud.grid)
+    graph = grid_graph(cloud);
+  else if (pca_in_pass)
+    pca = estimate_normals(cloud.positions, index, kn, progress, &graph, graph_options);
+  else
+    graph = knn_graph(cloud.positions, index, graph_options, progress);
   r.timings.emplace_back("neighbourhoods", clock.lap());
-  r.normals = oriented_normals(cloud, graph, index, r.stats, opt.reestimate_normals, std::move(pca), progress);
+  r.normals = oriented_normals(cloud, graph, index, r.stats, opt.reestimate_normals, std::move(pca),
+                               progress);
   r.timings.emplace_back("normals", clock.lap());
   SegmentOptions segment = opt.segment;
   const bool pca_normals = !cloud.has_normals() || opt.reestimate_normals;
@@ -200,13 +207,15 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt, c
   for (const auto& [stage, s] : r.timings) spent += s;
   auto remaining = [&](double fallback) {
     if (opt.segment.time_limit_s <= 0) return fallback;
-    const double now = spent + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double now =
+        spent + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return std::max(0.1, opt.segment.time_limit_s - now);
   };
   // A scan that engineering surfaces mostly do not explain (foliage, a random walk) is no part.
   std::size_t assigned = 0;  // to faces with a surface: unknown regions explain nothing
   for (int l : seg.labels) assigned += l >= 0 && seg.faces[l].surface;
-  const double explained = static_cast<double>(assigned) / std::max<std::size_t>(1, seg.labels.size());
+  const double explained =
+      static_cast<double>(assigned) / std::max<std::size_t>(1, seg.labels.size());
   const bool part = explained >= 0.5;
   so.time_limit_s = remaining(so.time_limit_s);
   if (opt.snap && part) {
@@ -236,14 +245,17 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt, c
       double sense = 0;
       for (std::size_t j = 0; j < face.points.size(); ++j)
         sense += surface_normal(s.surface, s.points[j]).dot(r.normals[face.points[j]]);
-      for (const auto& p : s.points) s.normals.push_back((sense >= 0 ? 1 : -1) * surface_normal(s.surface, p));
+      for (const auto& p : s.points)
+        s.normals.push_back((sense >= 0 ? 1 : -1) * surface_normal(s.surface, p));
       sf.push_back(std::move(s));
     }
     // Every attempt at the solid shares one budget.
     const double solid_budget = remaining(opt.solid_time_limit_s);
     const auto solid_start = std::chrono::steady_clock::now();
     auto solid_left = [&] {
-      return std::max(0.1, solid_budget - std::chrono::duration<double>(std::chrono::steady_clock::now() - solid_start).count());
+      return std::max(0.1, solid_budget - std::chrono::duration<double>(
+                                              std::chrono::steady_clock::now() - solid_start)
+                                              .count());
     };
     SolidOptions sopt;
     sopt.time_limit_s = solid_budget;
@@ -258,7 +270,8 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt, c
     // close it better, with planes bounding the points in the part's frame. Not for a single
     // range image, which shows one side of the part: its back is not there to infer.
     if (cloud.grid && !usable(r.solid) && r.solid.note.empty())
-      r.solid.note = "a single range image shows one side of the part: no closed solid is supported";
+      r.solid.note =
+          "a single range image shows one side of the part: no closed solid is supported";
     if (!cloud.grid && (!usable(r.solid) || r.solid.explained < 0.95)) {
       std::vector<std::size_t> sizes;
       for (int f : known) sizes.push_back(seg.faces[f].points.size());
@@ -271,7 +284,8 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt, c
       sopt.time_limit_s = solid_left();
       SolidResult retry = closing.empty() ? SolidResult{} : build_solid(sf, sopt);
       const double inferred = inferred_fraction(retry);
-      const bool better = usable(retry) && (!usable(r.solid) || retry.explained > r.solid.explained + 0.02);
+      const bool better =
+          usable(retry) && (!usable(r.solid) || retry.explained > r.solid.explained + 0.02);
       if (better && inferred <= opt.max_inferred_area) {
         r.solid = std::move(retry);
       } else {
@@ -280,9 +294,11 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt, c
       }
     }
     // A closed solid that most of the scan's surface points are not on is the wrong model.
-    if (usable(r.solid) && r.solid.explained < (cloud.grid ? opt.min_explained_one_view : opt.min_explained)) {
+    if (usable(r.solid) &&
+        r.solid.explained < (cloud.grid ? opt.min_explained_one_view : opt.min_explained)) {
       r.solid.note = "no closed solid explains the scan: the best one has only " +
-                     std::to_string(std::lround(100 * r.solid.explained)) + "% of the points on its faces";
+                     std::to_string(std::lround(100 * r.solid.explained)) +
+                     "% of the points on its faces";
       r.solid.shape = Shape();
       closing.clear();
     }
@@ -374,9 +390,11 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
     for (int i : {rel.a, rel.b})
       if (i >= 0 && i < static_cast<int>(r.snap.rms_after.size()))
         change = std::max(change, r.snap.rms_after[i] - r.snap.rms_before[i]);
-    rep.relations.push_back({relation_name(rel.kind), face_of_known[rel.a], face_of_known[rel.b], change});
+    rep.relations.push_back(
+        {relation_name(rel.kind), face_of_known[rel.a], face_of_known[rel.b], change});
   }
-  for (const SolidEdge& e : r.edges) rep.edges.push_back({e.face_a, e.face_b, edge_kind_name(e.kind), e.length});
+  for (const SolidEdge& e : r.edges)
+    rep.edges.push_back({e.face_a, e.face_b, edge_kind_name(e.kind), e.length});
   const MassProperties m = r.note.empty() ? r.solid.mass : mass_properties(r.model);
   rep.solid.closed = r.note.empty() && r.solid.closed;
   rep.solid.valid = r.model.summary().valid;

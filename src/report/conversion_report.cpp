@@ -10,14 +10,15 @@ nlohmann::json report_json(const ConversionReport& r) {
   nlohmann::json faces = nlohmann::json::array();
   for (std::size_t i = 0; i < r.faces.size(); ++i) {
     const ReportFace& f = r.faces[i];
-    faces.push_back({{"id", i},
-                     {"type", f.surface ? kind_name(kind_of(*f.surface)) : "unknown"},
-                     {"params", f.surface ? surface_params_json(*f.surface) : nlohmann::json::object()},
-                     {"points", f.points},
-                     {"rms", f.rms},
-                     {"max_error", f.max_error},
-                     {"area", f.area},
-                     {"inferred", f.inferred}});
+    faces.push_back(
+        {{"id", i},
+         {"type", f.surface ? kind_name(kind_of(*f.surface)) : "unknown"},
+         {"params", f.surface ? surface_params_json(*f.surface) : nlohmann::json::object()},
+         {"points", f.points},
+         {"rms", f.rms},
+         {"max_error", f.max_error},
+         {"area", f.area},
+         {"inferred", f.inferred}});
   }
   nlohmann::json timings = nlohmann::json::object();
   double total = 0;
@@ -52,17 +53,10 @@ nlohmann::json report_json(const ConversionReport& r) {
                                 {"model", r.files.model},
                                 {"labels", r.files.labels},
                                 {"unit", r.files.unit}};
-  return {{"points", r.points},
-          {"spacing", r.spacing},
-          {"noise", r.noise},
-          {"faces", faces},
-          {"relations", relations},
-          {"edges", edges},
-          {"solid", solid},
-          {"timings", timings},
-          {"rescan", rescan},
-          {"files", files},
-          {"model_faces", r.model_faces}};
+  return {{"points", r.points}, {"spacing", r.spacing},        {"noise", r.noise},
+          {"faces", faces},     {"relations", relations},      {"edges", edges},
+          {"solid", solid},     {"timings", timings},          {"rescan", rescan},
+          {"files", files},     {"model_faces", r.model_faces}};
 }
 
 namespace {
@@ -77,7 +71,9 @@ std::pair<int, int> face_pair(const JsonField& f, std::size_t faces) {
   return {face_id(f.at(std::size_t{0}), faces, true), face_id(f.at(1), faces, true)};
 }
 
-std::size_t count(const JsonField& f) { return static_cast<std::size_t>(f.integer(0, kJsonCountMax)); }
+std::size_t count(const JsonField& f) {
+  return static_cast<std::size_t>(f.integer(0, kJsonCountMax));
+}
 
 }  // namespace
 
@@ -108,7 +104,8 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
     for (std::size_t i = 0; i < list.size(); ++i) {
       const JsonField x = list.at(i);
       const auto [a, b] = face_pair(x.at("faces"), n);
-      r.relations.push_back({x.at("kind").text(), a, b, x.has("rms_change") ? x.at("rms_change").number() : 0.0});
+      r.relations.push_back(
+          {x.at("kind").text(), a, b, x.has("rms_change") ? x.at("rms_change").number() : 0.0});
     }
   }
   if (root.has("edges")) {
@@ -116,7 +113,8 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
     for (std::size_t i = 0; i < list.size(); ++i) {
       const JsonField e = list.at(i);
       const auto [a, b] = face_pair(e.at("faces"), n);
-      r.edges.push_back({a, b, e.at("kind").text(), e.has("length") ? e.at("length").number(0) : 0.0});
+      r.edges.push_back(
+          {a, b, e.at("kind").text(), e.has("length") ? e.at("length").number(0) : 0.0});
     }
   }
   if (root.has("solid")) {
@@ -140,20 +138,24 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
     const JsonField list = root.at("rescan");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const JsonField h = list.at(i);
-      r.rescan.push_back({h.at("kind").text(), face_id(h.at("face"), n, true), h.at("center").vector(),
-                          h.at("radius").number(0), count(h.at("points")),
+      r.rescan.push_back({h.at("kind").text(), face_id(h.at("face"), n, true),
+                          h.at("center").vector(), h.at("radius").number(0), count(h.at("points")),
                           h.has("note") ? h.at("note").text() : std::string()});
     }
   }
   if (root.has("files")) {
     const JsonField files = root.at("files");
     files.expect_object();
-    auto path = [&files](const char* key) { return files.has(key) ? files.at(key).text() : std::string(); };
-    r.files = {path("scan"), path("model"), path("labels"), files.has("unit") ? files.at("unit").text() : "MM"};
+    auto path = [&files](const char* key) {
+      return files.has(key) ? files.at(key).text() : std::string();
+    };
+    r.files = {path("scan"), path("model"), path("labels"),
+               files.has("unit") ? files.at("unit").text() : "MM"};
   }
   if (root.has("model_faces")) {
     const JsonField list = root.at("model_faces");
-    for (std::size_t i = 0; i < list.size(); ++i) r.model_faces.push_back(face_id(list.at(i), n, true));
+    for (std::size_t i = 0; i < list.size(); ++i)
+      r.model_faces.push_back(face_id(list.at(i), n, true));
   }
   return r;
 }

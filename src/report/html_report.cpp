@@ -14,7 +14,8 @@ namespace {
 
 void push(std::vector<float>& out, const Eigen::Vector3d& p, const Eigen::Vector3d& origin) {
   const Eigen::Vector3d q = p - origin;
-  out.insert(out.end(), {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())});
+  out.insert(out.end(),
+             {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())});
 }
 
 // JSON that may sit inside a <script> element: no "</" (so no "</script>") and ASCII only.
@@ -23,8 +24,10 @@ std::string script_json(const nlohmann::json& j) {
   std::string out;
   out.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '<' && i + 1 < s.size() && (s[i + 1] == '/' || s[i + 1] == '!')) out += "\\u003c";
-    else out += s[i];
+    if (s[i] == '<' && i + 1 < s.size() && (s[i + 1] == '/' || s[i + 1] == '!'))
+      out += "\\u003c";
+    else
+      out += s[i];
   }
   return out;
 }
@@ -37,18 +40,22 @@ FacePair ordered(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
 std::string html_report(const nlohmann::json& report, const HtmlScene& sc, const HtmlOptions& opt) {
   const std::size_t n = sc.positions.size();
   if (sc.labels.size() != n || sc.residuals.size() != n)
-    throw Error(ErrorCode::kInternal, "html_report: labels and residuals must have one entry per point");
+    throw Error(ErrorCode::kInternal,
+                "html_report: labels and residuals must have one entry per point");
   const ShapeMesh empty;
   const ShapeMesh& mesh = sc.mesh ? *sc.mesh : empty;
   auto report_face = [&](int mesh_face) {
-    return mesh_face >= 0 && mesh_face < static_cast<int>(sc.model_faces.size()) ? sc.model_faces[mesh_face] : -1;
+    return mesh_face >= 0 && mesh_face < static_cast<int>(sc.model_faces.size())
+               ? sc.model_faces[mesh_face]
+               : -1;
   };
 
   // Coordinates relative to the middle of the data: float32 keeps them exact enough to draw.
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
   for (const auto& p : sc.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   for (const auto& p : mesh.vertices) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  const Eigen::Vector3d origin = lo.x() <= hi.x() ? Eigen::Vector3d(0.5 * (lo + hi)) : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d origin =
+      lo.x() <= hi.x() ? Eigen::Vector3d(0.5 * (lo + hi)) : Eigen::Vector3d::Zero();
 
   const std::size_t shown = std::min(n, opt.max_points);
   std::vector<float> positions, residuals;
@@ -79,12 +86,15 @@ std::string html_report(const nlohmann::json& report, const HtmlScene& sc, const
     const auto& f = e.at("faces");
     kinds[ordered(f.at(0).get<int>(), f.at(1).get<int>())] = e.at("kind").get<std::string>();
   }
-  std::map<std::string, std::vector<float>> segments{{"exact", {}}, {"tangent", {}}, {"approximate", {}}};
+  std::map<std::string, std::vector<float>> segments{
+      {"exact", {}}, {"tangent", {}}, {"approximate", {}}};
   for (const MeshEdge& e : mesh.edges) {
     const int a = report_face(e.face_a), b = e.face_b >= 0 ? report_face(e.face_b) : -1;
     std::string kind = "exact";
-    if (e.face_b < 0) kind = "approximate";
-    else if (const auto it = kinds.find(ordered(a, b)); it != kinds.end()) kind = it->second;
+    if (e.face_b < 0)
+      kind = "approximate";
+    else if (const auto it = kinds.find(ordered(a, b)); it != kinds.end())
+      kind = it->second;
     if (!segments.count(kind)) kind = "exact";
     std::vector<float>& out = segments[kind];
     for (std::size_t i = 0; i + 1 < e.points.size(); ++i) {
@@ -100,24 +110,30 @@ std::string html_report(const nlohmann::json& report, const HtmlScene& sc, const
       {"unit", sc.unit},
       {"origin", {origin.x(), origin.y(), origin.z()}},
       {"total_points", n},
-      {"points", {{"positions", base64_of(positions)}, {"labels", base64_of(labels)}, {"residuals", base64_of(residuals)}}},
+      {"points",
+       {{"positions", base64_of(positions)},
+        {"labels", base64_of(labels)},
+        {"residuals", base64_of(residuals)}}},
       {"mesh",
        {{"positions", base64_of(mesh_positions)},
         {"normals", base64_of(mesh_normals)},
         {"indices", base64_of(indices)},
         {"vertex_face", base64_of(vertex_face)}}},
       {"edges", edges},
-      {"view_from", sc.view_from ? nlohmann::json{sc.view_from->x() - origin.x(), sc.view_from->y() - origin.y(),
-                                                   sc.view_from->z() - origin.z()}
-                                 : nlohmann::json()}};
+      {"view_from",
+       sc.view_from ? nlohmann::json{sc.view_from->x() - origin.x(), sc.view_from->y() - origin.y(),
+                                     sc.view_from->z() - origin.z()}
+                    : nlohmann::json()}};
 
-  const std::string data = "<script id=\"c2c-report\" type=\"application/json\">" + script_json(report) +
+  const std::string data = "<script id=\"c2c-report\" type=\"application/json\">" +
+                           script_json(report) +
                            "</script>\n<script id=\"c2c-scene\" type=\"application/json\">" +
                            script_json(scene) + "</script>";
   const std::string_view page = detail::report_template();
   const std::string_view marker = "<!--C2C-DATA-->";
   const std::size_t at = page.find(marker);
-  if (at == std::string_view::npos) throw Error(ErrorCode::kInternal, "the report page template has no data marker");
+  if (at == std::string_view::npos)
+    throw Error(ErrorCode::kInternal, "the report page template has no data marker");
   std::string out;
   out.reserve(page.size() + data.size());
   out.append(page.substr(0, at)).append(data).append(page.substr(at + marker.size()));

@@ -1,5 +1,5 @@
-// The report page with the viewer inlined (generated from web/ by cmake/embed_report_template.cmake);
-// the scene and report go where the page says <!--C2C-DATA-->.
+// The report page with the viewer inlined (generated from web/ by
+// cmake/embed_report_template.cmake); the scene and report go where the page says <!--C2C-DATA-->.
 #pragma once
 
 #include <string_view>

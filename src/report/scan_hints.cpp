@@ -22,20 +22,23 @@ struct Cell {
 // Flagged points grouped into clusters: cells (of size `cell`) where at least `fraction` of the
 // candidate points (and 5 or more) are flagged, joined across their 26 neighbours, with the
 // flagged points of the cells around them.
-std::vector<std::vector<int>> clusters(std::span<const Eigen::Vector3d> positions, const Eigen::Vector3d& lo,
-                                       double cell, double fraction,
+std::vector<std::vector<int>> clusters(std::span<const Eigen::Vector3d> positions,
+                                       const Eigen::Vector3d& lo, double cell, double fraction,
                                        const std::function<int(std::size_t)>& state) {
   std::map<Key, Cell> cells;  // ordered: the same input gives the same clusters
   for (std::size_t i = 0; i < positions.size(); ++i) {
     const int s = state(i);  // -1: not a candidate, 0: candidate, 1: flagged
     if (s < 0) continue;
     const Eigen::Vector3d q = (positions[i] - lo) / cell;
-    Cell& c = cells[{static_cast<long long>(std::floor(q.x())), static_cast<long long>(std::floor(q.y())),
-                     static_cast<long long>(std::floor(q.z()))}];
+    Cell& c =
+        cells[{static_cast<long long>(std::floor(q.x())), static_cast<long long>(std::floor(q.y())),
+               static_cast<long long>(std::floor(q.z()))}];
     ++c.total;
     if (s > 0) c.flagged.push_back(static_cast<int>(i));
   }
-  auto hot = [&](const Cell& c) { return c.flagged.size() >= 5 && c.flagged.size() >= fraction * c.total; };
+  auto hot = [&](const Cell& c) {
+    return c.flagged.size() >= 5 && c.flagged.size() >= fraction * c.total;
+  };
   std::map<Key, bool> seen;
   std::vector<std::vector<int>> out;
   for (const auto& [key, c] : cells) {
@@ -85,7 +88,8 @@ void place(ScanHint& h, std::span<const Eigen::Vector3d> positions, const std::v
 
 std::string face_name(const ConversionReport& rep, int f) {
   const auto& face = rep.faces[f];
-  return "face " + std::to_string(f) + " (" + (face.surface ? kind_name(kind_of(*face.surface)) : "unknown") + ")";
+  return "face " + std::to_string(f) + " (" +
+         (face.surface ? kind_name(kind_of(*face.surface)) : "unknown") + ")";
 }
 
 std::string number(double x) {
@@ -97,16 +101,17 @@ std::string number(double x) {
 
 // Largest first, at most `keep`.
 void keep_largest(std::vector<ScanHint>& hints, std::size_t keep) {
-  std::stable_sort(hints.begin(), hints.end(), [](const ScanHint& a, const ScanHint& b) { return a.points > b.points; });
+  std::stable_sort(hints.begin(), hints.end(),
+                   [](const ScanHint& a, const ScanHint& b) { return a.points > b.points; });
   if (hints.size() > keep) hints.resize(keep);
 }
 
 }  // namespace
 
-std::vector<ScanHint> scan_hints(std::span<const Eigen::Vector3d> positions, std::span<const int> labels,
-                                 std::span<const double> residuals, const ConversionReport& rep,
-                                 const ShapeMesh& mesh, std::span<const int> model_faces,
-                                 const ScanHintOptions& opt) {
+std::vector<ScanHint> scan_hints(std::span<const Eigen::Vector3d> positions,
+                                 std::span<const int> labels, std::span<const double> residuals,
+                                 const ConversionReport& rep, const ShapeMesh& mesh,
+                                 std::span<const int> model_faces, const ScanHintOptions& opt) {
   const int nfaces = static_cast<int>(rep.faces.size());
   const std::string& unit = rep.files.unit;
   auto valid_face = [&](int f) { return f >= 0 && f < nfaces; };
@@ -119,7 +124,8 @@ std::vector<ScanHint> scan_hints(std::span<const Eigen::Vector3d> positions, std
     const int f = mf >= 0 && mf < static_cast<int>(model_faces.size()) ? model_faces[mf] : -1;
     if (!valid_face(f)) continue;
     const auto& tri = mesh.triangles[t];
-    const Eigen::Vector3d &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+    const Eigen::Vector3d &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]],
+                          &c = mesh.vertices[tri[2]];
     const double area = 0.5 * (b - a).cross(c - a).norm();
     centre[f] += area * (a + b + c) / 3;
     weight[f] += area;
@@ -130,7 +136,8 @@ std::vector<ScanHint> scan_hints(std::span<const Eigen::Vector3d> positions, std
     const int mf = mesh.triangle_face[t];
     const int f = mf >= 0 && mf < static_cast<int>(model_faces.size()) ? model_faces[mf] : -1;
     if (!valid_face(f)) continue;
-    for (int v : mesh.triangles[t]) extent[f] = std::max(extent[f], (mesh.vertices[v] - centre[f]).norm());
+    for (int v : mesh.triangles[t])
+      extent[f] = std::max(extent[f], (mesh.vertices[v] - centre[f]).norm());
   }
 
   std::vector<ScanHint> out;
@@ -150,7 +157,8 @@ std::vector<ScanHint> scan_hints(std::span<const Eigen::Vector3d> positions, std
     const std::size_t min_points = std::max(opt.min_points, positions.size() / 2000);
 
     std::vector<ScanHint> unexplained;
-    for (const auto& ids : clusters(positions, lo, cell, 0.5, [&](std::size_t i) { return labels[i] < 0 ? 1 : 0; })) {
+    for (const auto& ids :
+         clusters(positions, lo, cell, 0.5, [&](std::size_t i) { return labels[i] < 0 ? 1 : 0; })) {
       if (ids.size() < min_points) continue;
       ScanHint h{"unexplained", -1, {}, 0, 0, ""};
       place(h, positions, ids);
@@ -174,13 +182,14 @@ std::vector<ScanHint> scan_hints(std::span<const Eigen::Vector3d> positions, std
         ++votes[labels[i]];
         worst = std::max(worst, std::abs(residuals[i]));
       }
-      const int face = std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) {
-                         return a.second < b.second;
-                       })->first;
+      const int face =
+          std::max_element(votes.begin(), votes.end(), [](const auto& a, const auto& b) {
+            return a.second < b.second;
+          })->first;
       ScanHint h{"high_residual", face, {}, 0, 0, ""};
       place(h, positions, ids);
-      h.note = std::to_string(ids.size()) + " points far from " + face_name(rep, face) + ", up to " +
-               number(worst) + " " + unit;
+      h.note = std::to_string(ids.size()) + " points far from " + face_name(rep, face) +
+               ", up to " + number(worst) + " " + unit;
       poor.push_back(h);
     }
     keep_largest(poor, opt.max_per_kind);
@@ -209,8 +218,9 @@ std::vector<ScanHint> scan_hints(std::span<const Eigen::Vector3d> positions, std
       if (face.inferred || face.area <= 0 || face.points == 0 || weight[f] <= 0) continue;
       const double ratio = face.points / face.area / median;
       if (ratio >= opt.low_density_ratio) continue;
-      sparse.push_back({"low_density", f, centre[f], extent[f], face.points,
-                        face_name(rep, f) + " has " + number(100 * ratio) + "% of the typical point density"});
+      sparse.push_back(
+          {"low_density", f, centre[f], extent[f], face.points,
+           face_name(rep, f) + " has " + number(100 * ratio) + "% of the typical point density"});
     }
     keep_largest(sparse, opt.max_per_kind);
     out.insert(out.end(), sparse.begin(), sparse.end());

@@ -20,11 +20,16 @@ Anchor anchor(const Surface& s) {
   return std::visit(
       [](const auto& x) -> Anchor {
         using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, Plane>) return {AnchorKind::kPlane, x.point, x.normal};
-        else if constexpr (std::is_same_v<T, Cylinder>) return {AnchorKind::kLine, x.axis_point, x.axis_dir};
-        else if constexpr (std::is_same_v<T, Sphere>) return {AnchorKind::kPoint, x.center, Eigen::Vector3d::Zero()};
-        else if constexpr (std::is_same_v<T, Cone>) return {AnchorKind::kPoint, x.apex, x.axis_dir};
-        else return {AnchorKind::kPoint, x.center, x.axis_dir};
+        if constexpr (std::is_same_v<T, Plane>)
+          return {AnchorKind::kPlane, x.point, x.normal};
+        else if constexpr (std::is_same_v<T, Cylinder>)
+          return {AnchorKind::kLine, x.axis_point, x.axis_dir};
+        else if constexpr (std::is_same_v<T, Sphere>)
+          return {AnchorKind::kPoint, x.center, Eigen::Vector3d::Zero()};
+        else if constexpr (std::is_same_v<T, Cone>)
+          return {AnchorKind::kPoint, x.apex, x.axis_dir};
+        else
+          return {AnchorKind::kPoint, x.center, x.axis_dir};
       },
       s);
 }
@@ -42,14 +47,19 @@ std::optional<Eigen::Vector3d> direction(const Surface& s) {
   return std::visit(
       [](const auto& x) -> std::optional<Eigen::Vector3d> {
         using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, Plane>) return x.normal;
-        else if constexpr (std::is_same_v<T, Sphere>) return std::nullopt;
-        else return x.axis_dir;
+        if constexpr (std::is_same_v<T, Plane>)
+          return x.normal;
+        else if constexpr (std::is_same_v<T, Sphere>)
+          return std::nullopt;
+        else
+          return x.axis_dir;
       },
       s);
 }
 
-bool direction_signed(const Surface& s) { return std::holds_alternative<Plane>(s) || std::holds_alternative<Cone>(s); }
+bool direction_signed(const Surface& s) {
+  return std::holds_alternative<Plane>(s) || std::holds_alternative<Cone>(s);
+}
 
 std::optional<double> angle_between(const Surface& a, const Surface& b) {
   const auto da = direction(a), db = direction(b);
@@ -86,11 +96,15 @@ bool same_size(const Surface& a, const Surface& b, double tol, double angle_tol_
       [&](const auto& x) {
         using T = std::decay_t<decltype(x)>;
         const T& y = std::get<T>(b);
-        if constexpr (std::is_same_v<T, Plane>) return true;
-        else if constexpr (std::is_same_v<T, Cone>) return std::abs(x.half_angle - y.half_angle) * kDeg < angle_tol_deg;
+        if constexpr (std::is_same_v<T, Plane>)
+          return true;
+        else if constexpr (std::is_same_v<T, Cone>)
+          return std::abs(x.half_angle - y.half_angle) * kDeg < angle_tol_deg;
         else if constexpr (std::is_same_v<T, Torus>)
-          return std::abs(x.major_radius - y.major_radius) < tol && std::abs(x.minor_radius - y.minor_radius) < tol;
-        else return std::abs(x.radius - y.radius) < tol;
+          return std::abs(x.major_radius - y.major_radius) < tol &&
+                 std::abs(x.minor_radius - y.minor_radius) < tol;
+        else
+          return std::abs(x.radius - y.radius) < tol;
       },
       a);
 }

@@ -4,10 +4,9 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
-
-#include <nlohmann/json.hpp>
 
 #include "c2c/brep/face_analysis.h"
 #include "c2c/brep/tessellation.h"
@@ -24,11 +23,14 @@ namespace {
 constexpr const char* kFormat = "cloud2cad model index";
 
 // Area-uniform samples on the mesh triangles, moved onto the exact surface of their feature.
-void sample_surface(IndexedModel& m, const ShapeMesh& mesh, const std::vector<int>& feature_of_face, int count) {
+void sample_surface(IndexedModel& m, const ShapeMesh& mesh, const std::vector<int>& feature_of_face,
+                    int count) {
   std::vector<double> cumulative;
   double total = 0;
   for (const auto& t : mesh.triangles) {
-    total += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm();
+    total += 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                       .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]])
+                       .norm();
     cumulative.push_back(total);
   }
   if (total <= 0) return;
@@ -41,7 +43,8 @@ void sample_surface(IndexedModel& m, const ShapeMesh& mesh, const std::vector<in
     double a = u(rng), b = u(rng);
     if (a + b > 1) a = 1 - a, b = 1 - b;
     const auto& tri = mesh.triangles[t];
-    const Eigen::Vector3d &p0 = mesh.vertices[tri[0]], &p1 = mesh.vertices[tri[1]], &p2 = mesh.vertices[tri[2]];
+    const Eigen::Vector3d &p0 = mesh.vertices[tri[0]], &p1 = mesh.vertices[tri[1]],
+                          &p2 = mesh.vertices[tri[2]];
     Eigen::Vector3d p = p0 + a * (p1 - p0) + b * (p2 - p0);
     Eigen::Vector3d n = (p1 - p0).cross(p2 - p0).normalized();
     const int f = feature_of_face[mesh.triangle_face[t]];
@@ -61,9 +64,11 @@ void sample_surface(IndexedModel& m, const ShapeMesh& mesh, const std::vector<in
 // on it, spheres centred on it, planes across it (axisymmetric).
 void find_axis(IndexedModel& m) {
   const double tol = 1e-4 * m.diagonal;
-  if (!m.features.empty() && std::all_of(m.features.begin(), m.features.end(), [&](const Feature& f) {
+  if (!m.features.empty() &&
+      std::all_of(m.features.begin(), m.features.end(), [&](const Feature& f) {
         return std::holds_alternative<Sphere>(f.surface) &&
-               (std::get<Sphere>(f.surface).center - std::get<Sphere>(m.features[0].surface).center).norm() < tol;
+               (std::get<Sphere>(f.surface).center - std::get<Sphere>(m.features[0].surface).center)
+                       .norm() < tol;
       })) {
     m.spherical = true;
     m.axis_point = std::get<Sphere>(m.features[0].surface).center;
@@ -73,13 +78,19 @@ void find_axis(IndexedModel& m) {
   for (const Feature& f : m.features)
     if (!std::holds_alternative<Plane>(f.surface) && !std::holds_alternative<Sphere>(f.surface)) {
       dir = direction(f.surface);
-      point = std::visit([](const auto& x) -> Eigen::Vector3d {
-        using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, Cylinder>) return x.axis_point;
-        else if constexpr (std::is_same_v<T, Cone>) return x.apex;
-        else if constexpr (std::is_same_v<T, Torus>) return x.center;
-        else return Eigen::Vector3d::Zero();
-      }, f.surface);
+      point = std::visit(
+          [](const auto& x) -> Eigen::Vector3d {
+            using T = std::decay_t<decltype(x)>;
+            if constexpr (std::is_same_v<T, Cylinder>)
+              return x.axis_point;
+            else if constexpr (std::is_same_v<T, Cone>)
+              return x.apex;
+            else if constexpr (std::is_same_v<T, Torus>)
+              return x.center;
+            else
+              return Eigen::Vector3d::Zero();
+          },
+          f.surface);
       break;
     }
   if (!dir) return;
@@ -112,7 +123,8 @@ nlohmann::json model_json(const IndexedModel& m) {
     relations.push_back({r.a, r.b, r.angle_deg, r.distance, r.adjacent});
   std::vector<float> samples;
   for (std::size_t i = 0; i < m.samples.size(); ++i)
-    for (const Eigen::Vector3f& v : {m.samples[i], m.sample_normals[i]}) samples.insert(samples.end(), {v.x(), v.y(), v.z()});
+    for (const Eigen::Vector3f& v : {m.samples[i], m.sample_normals[i]})
+      samples.insert(samples.end(), {v.x(), v.y(), v.z()});
   nlohmann::json j = {{"path", m.path}, {"size", m.file_size}, {"mtime", m.mtime}};
   if (!m.error.empty()) {
     j["error"] = m.error;
@@ -136,8 +148,10 @@ nlohmann::json model_json(const IndexedModel& m) {
 IndexedModel model_from_json(const JsonField& j) {
   IndexedModel m;
   m.path = j.at("path").text();
-  m.file_size = static_cast<std::uintmax_t>(j.at("size").integer(0, std::numeric_limits<std::int64_t>::max()));
-  m.mtime = j.at("mtime").integer(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max());
+  m.file_size = static_cast<std::uintmax_t>(
+      j.at("size").integer(0, std::numeric_limits<std::int64_t>::max()));
+  m.mtime = j.at("mtime").integer(std::numeric_limits<std::int64_t>::min(),
+                                  std::numeric_limits<std::int64_t>::max());
   if (j.has("error")) {
     m.error = j.at("error").text();
     return m;
@@ -153,7 +167,8 @@ IndexedModel model_from_json(const JsonField& j) {
     const double area = f.at("area").number(0);
     const JsonField faces = f.at("faces");
     std::vector<int> ids;
-    for (std::size_t k = 0; k < faces.size(); ++k) ids.push_back(static_cast<int>(faces.at(k).integer(0, m.cad_faces - 1)));
+    for (std::size_t k = 0; k < faces.size(); ++k)
+      ids.push_back(static_cast<int>(faces.at(k).integer(0, m.cad_faces - 1)));
     m.features.push_back({*s, area, std::move(ids), area});
   }
   const int n = static_cast<int>(m.features.size());
@@ -161,8 +176,9 @@ IndexedModel model_from_json(const JsonField& j) {
   for (std::size_t i = 0; i < relations.size(); ++i) {
     const JsonField r = relations.at(i);
     if (r.size() != 5) r.fail("is not [a, b, angle, distance, adjacent]");
-    const Relation x{static_cast<int>(r.at(std::size_t{0}).integer(0, n - 1)), static_cast<int>(r.at(1).integer(0, n - 1)),
-                     r.at(2).number(-1, 180), r.at(3).number(0), r.at(4).boolean()};
+    const Relation x{static_cast<int>(r.at(std::size_t{0}).integer(0, n - 1)),
+                     static_cast<int>(r.at(1).integer(0, n - 1)), r.at(2).number(-1, 180),
+                     r.at(3).number(0), r.at(4).boolean()};
     if (x.a == x.b) r.fail("relates a feature to itself");
     m.relations.push_back(x);
   }
@@ -179,8 +195,10 @@ IndexedModel model_from_json(const JsonField& j) {
     const float* v = samples->data() + 6 * i;
     m.samples.emplace_back(v[0], v[1], v[2]);
     m.sample_normals.emplace_back(v[3], v[4], v[5]);
-    if (!m.samples.back().allFinite() || !m.sample_normals.back().allFinite()) j.fail("has a sample that is not finite");
-    if ((*sample_features)[i] < -1 || (*sample_features)[i] >= n) j.fail("has a sample on no feature of the model");
+    if (!m.samples.back().allFinite() || !m.sample_normals.back().allFinite())
+      j.fail("has a sample that is not finite");
+    if ((*sample_features)[i] < -1 || (*sample_features)[i] >= n)
+      j.fail("has a sample on no feature of the model");
   }
   m.sample_feature = *sample_features;
   return m;
@@ -216,7 +234,8 @@ IndexedModel describe_model(const Shape& shape, const IndexOptions& opt) {
   }
   for (auto& [g, f] : groups)
     if (f.weight >= opt.sliver_fraction * m.area) m.features.push_back(std::move(f));
-  std::stable_sort(m.features.begin(), m.features.end(), [](const Feature& a, const Feature& b) { return a.weight > b.weight; });
+  std::stable_sort(m.features.begin(), m.features.end(),
+                   [](const Feature& a, const Feature& b) { return a.weight > b.weight; });
   if (static_cast<int>(m.features.size()) > opt.max_features) m.features.resize(opt.max_features);
 
   std::vector<int> feature_of_face(faces.size(), -1);
@@ -230,7 +249,8 @@ IndexedModel describe_model(const Shape& shape, const IndexOptions& opt) {
   for (int a = 0; a < static_cast<int>(m.features.size()); ++a)
     for (int b = a + 1; b < static_cast<int>(m.features.size()); ++b) {
       const auto angle = angle_between(m.features[a].surface, m.features[b].surface);
-      m.relations.push_back({a, b, angle.value_or(-1), anchor_distance(m.features[a].surface, m.features[b].surface),
+      m.relations.push_back({a, b, angle.value_or(-1),
+                             anchor_distance(m.features[a].surface, m.features[b].surface),
                              adjacent.count({a, b}) > 0});
     }
   find_axis(m);
@@ -238,21 +258,27 @@ IndexedModel describe_model(const Shape& shape, const IndexOptions& opt) {
   return m;
 }
 
-IndexUpdate update_index(ModelIndex& index, const std::filesystem::path& dir, const ProgressFn& progress) {
+IndexUpdate update_index(ModelIndex& index, const std::filesystem::path& dir,
+                         const ProgressFn& progress) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw Error(ErrorCode::kFileNotFound, dir.string() + ": not a folder");
+  if (!fs::is_directory(dir, ec))
+    throw Error(ErrorCode::kFileNotFound, dir.string() + ": not a folder");
   std::vector<fs::path> files;
   std::set<fs::path> seen_dirs{fs::canonical(dir, ec)};
-  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::follow_directory_symlink |
-                                                           fs::directory_options::skip_permission_denied, ec);
+  for (auto it = fs::recursive_directory_iterator(dir,
+                                                  fs::directory_options::follow_directory_symlink |
+                                                      fs::directory_options::skip_permission_denied,
+                                                  ec);
        it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (ec) break;
     if (it->is_directory(ec)) {
-      if (!seen_dirs.insert(fs::canonical(it->path(), ec)).second) it.disable_recursion_pending();  // a link loop
+      if (!seen_dirs.insert(fs::canonical(it->path(), ec)).second)
+        it.disable_recursion_pending();  // a link loop
       continue;
     }
-    if (it->is_regular_file(ec) && is_cad_file(it->path())) files.push_back(fs::absolute(it->path()).lexically_normal());
+    if (it->is_regular_file(ec) && is_cad_file(it->path()))
+      files.push_back(fs::absolute(it->path()).lexically_normal());
   }
   std::sort(files.begin(), files.end());
 
@@ -261,10 +287,12 @@ IndexUpdate update_index(ModelIndex& index, const std::filesystem::path& dir, co
   IndexUpdate u;
   std::vector<IndexedModel> models;
   for (std::size_t i = 0; i < files.size(); ++i) {
-    report_progress(progress, "indexing", static_cast<double>(i) / std::max<std::size_t>(1, files.size()));
+    report_progress(progress, "indexing",
+                    static_cast<double>(i) / std::max<std::size_t>(1, files.size()));
     const std::string path = files[i].string();
     const std::uintmax_t size = fs::file_size(files[i], ec);
-    const std::int64_t mtime = static_cast<std::int64_t>(fs::last_write_time(files[i], ec).time_since_epoch().count());
+    const std::int64_t mtime =
+        static_cast<std::int64_t>(fs::last_write_time(files[i], ec).time_since_epoch().count());
     const auto it = old.find(path);
     if (it != old.end() && it->second.file_size == size && it->second.mtime == mtime) {
       ++u.unchanged;
@@ -312,21 +340,27 @@ void save_index(const ModelIndex& index, const std::filesystem::path& path) {
 
 ModelIndex index_from_json(const nlohmann::json& doc, const std::string& where) {
   const JsonField root(doc, where);
-  if (!doc.is_object() || doc.value("format", "") != kFormat) root.fail("is not a cloud2cad model index");
-  const std::int64_t version = root.at("version").integer(0, std::numeric_limits<std::int64_t>::max());
+  if (!doc.is_object() || doc.value("format", "") != kFormat)
+    root.fail("is not a cloud2cad model index");
+  const std::int64_t version =
+      root.at("version").integer(0, std::numeric_limits<std::int64_t>::max());
   if (version != ModelIndex::kVersion)
     root.fail("index version " + std::to_string(version) + ", this cloud2cad reads version " +
               std::to_string(ModelIndex::kVersion) + ": index the folder again into a new file");
   ModelIndex index;
   const JsonField o = root.at("options");
-  index.options = {static_cast<int>(o.at("samples").integer(0, std::numeric_limits<int>::max())),
-                   o.at("sliver_fraction").number(0, 1),
-                   static_cast<int>(o.at("max_features").integer(0, std::numeric_limits<int>::max()))};
+  index.options = {
+      static_cast<int>(o.at("samples").integer(0, std::numeric_limits<int>::max())),
+      o.at("sliver_fraction").number(0, 1),
+      static_cast<int>(o.at("max_features").integer(0, std::numeric_limits<int>::max()))};
   const JsonField models = root.at("models");
-  for (std::size_t i = 0; i < models.size(); ++i) index.models.push_back(model_from_json(models.at(i)));
+  for (std::size_t i = 0; i < models.size(); ++i)
+    index.models.push_back(model_from_json(models.at(i)));
   return index;
 }
 
-ModelIndex load_index(const std::filesystem::path& path) { return index_from_json(read_json_file(path), path.string()); }
+ModelIndex load_index(const std::filesystem::path& path) {
+  return index_from_json(read_json_file(path), path.string());
+}
 
 }  // namespace c2c::retrieve

@@ -30,9 +30,12 @@ double feature_size(const Surface& s) {
   return std::visit(
       [](const auto& x) {
         using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, Plane> || std::is_same_v<T, Cone>) return 0.0;
-        else if constexpr (std::is_same_v<T, Torus>) return x.major_radius;
-        else return x.radius;
+        if constexpr (std::is_same_v<T, Plane> || std::is_same_v<T, Cone>)
+          return 0.0;
+        else if constexpr (std::is_same_v<T, Torus>)
+          return x.major_radius;
+        else
+          return x.radius;
       },
       s);
 }
@@ -40,13 +43,16 @@ double feature_size(const Surface& s) {
 // Same kind and size, and no more of it seen than the model has (planes: the area the points
 // covered, with slack for noise and the cells along its outline).
 bool compatible(const Feature& scan, const Feature& model, const Prepared& pm, double angle_tol) {
-  const double tol = pm.size_tol + 0.03 * std::max(feature_size(scan.surface), feature_size(model.surface));
+  const double tol =
+      pm.size_tol + 0.03 * std::max(feature_size(scan.surface), feature_size(model.surface));
   if (!same_size(scan.surface, model.surface, tol, angle_tol)) return false;
-  return scan.area <= 0 || scan.area <= 1.5 * model.weight + 4 * pm.size_tol * std::sqrt(model.weight);
+  return scan.area <= 0 ||
+         scan.area <= 1.5 * model.weight + 4 * pm.size_tol * std::sqrt(model.weight);
 }
 
 // Directions agree under R (with sense where both surfaces have one).
-bool aligned(const Surface& scan, const Surface& model, const Eigen::Matrix3d& R, double angle_tol) {
+bool aligned(const Surface& scan, const Surface& model, const Eigen::Matrix3d& R,
+             double angle_tol) {
   const auto ds = direction(scan), dm = direction(model);
   if (!ds || !dm) return !ds && !dm;
   double c = ds->dot(R * *dm);
@@ -55,8 +61,8 @@ bool aligned(const Surface& scan, const Surface& model, const Eigen::Matrix3d& R
 }
 
 // Rows of the linear system in t that put the model surface, rotated by R, onto the scan's.
-void add_constraints(const Surface& scan, const Surface& model, const Eigen::Matrix3d& R, std::vector<V>& rows,
-                     std::vector<double>& rhs) {
+void add_constraints(const Surface& scan, const Surface& model, const Eigen::Matrix3d& R,
+                     std::vector<V>& rows, std::vector<double>& rhs) {
   std::visit(
       [&](const auto& m) {
         using T = std::decay_t<decltype(m)>;
@@ -74,9 +80,12 @@ void add_constraints(const Surface& scan, const Surface& model, const Eigen::Mat
           rows.push_back(v), rhs.push_back(v.dot(d));
         } else {
           V ps, pm;
-          if constexpr (std::is_same_v<T, Sphere>) ps = std::get<Sphere>(scan).center, pm = m.center;
-          else if constexpr (std::is_same_v<T, Cone>) ps = std::get<Cone>(scan).apex, pm = m.apex;
-          else ps = std::get<Torus>(scan).center, pm = m.center;
+          if constexpr (std::is_same_v<T, Sphere>)
+            ps = std::get<Sphere>(scan).center, pm = m.center;
+          else if constexpr (std::is_same_v<T, Cone>)
+            ps = std::get<Cone>(scan).apex, pm = m.apex;
+          else
+            ps = std::get<Torus>(scan).center, pm = m.center;
           const V d = ps - R * pm;
           for (int k = 0; k < 3; ++k) rows.push_back(V::Unit(k)), rhs.push_back(d[k]);
         }
@@ -86,8 +95,8 @@ void add_constraints(const Surface& scan, const Surface& model, const Eigen::Mat
 
 // Least-squares t; directions the rows leave free take `fallback`'s component. Returns the
 // number of free directions.
-int solve_translation(const std::vector<V>& rows, const std::vector<double>& rhs, const V& fallback, V& t,
-                      Eigen::Matrix3Xd* free_basis = nullptr) {
+int solve_translation(const std::vector<V>& rows, const std::vector<double>& rhs, const V& fallback,
+                      V& t, Eigen::Matrix3Xd* free_basis = nullptr) {
   Eigen::MatrixXd A(rows.size(), 3);
   Eigen::VectorXd b(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) A.row(i) = rows[i].transpose(), b[i] = rhs[i];
@@ -118,7 +127,8 @@ int solve_translation(const std::vector<V>& rows, const std::vector<double>& rhs
 std::optional<Eigen::Matrix3d> rotation_from(const V& m1, const V& m2, const V& s1, const V& s2) {
   const V mc = m1.cross(m2), sc = s1.cross(s2);
   if (mc.norm() < 0.1 || sc.norm() < 0.1) return std::nullopt;
-  Eigen::Matrix3d H = m1 * s1.transpose() + m2 * s2.transpose() + mc.normalized() * sc.normalized().transpose();
+  Eigen::Matrix3d H =
+      m1 * s1.transpose() + m2 * s2.transpose() + mc.normalized() * sc.normalized().transpose();
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d D = Eigen::Matrix3d::Identity();
   if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) D(2, 2) = -1;
@@ -149,7 +159,7 @@ struct Context {
   // which model surface the scanner should have seen.
   std::vector<V> ray_dirs;
   std::unique_ptr<KnnIndex> rays;  // over ray_dirs
-  double ray_spacing = 0;  // typical angle between neighbouring rays (radians)
+  double ray_spacing = 0;          // typical angle between neighbouring rays (radians)
   // Where a verifying point's distance stops counting: the same for every model, so that two
   // models' distances compare point by point.
   double cap = 0;
@@ -164,7 +174,8 @@ Hypothesis complete(const Context& c, const Prepared& pm, const Eigen::Matrix3d&
   const V fallback = c.scan_centroid - R * pm.centroid;
   std::vector<V> rows;
   std::vector<double> rhs;
-  for (const auto& [s, m] : seeds) add_constraints(c.q.features[s].surface, mf[m].surface, R, rows, rhs);
+  for (const auto& [s, m] : seeds)
+    add_constraints(c.q.features[s].surface, mf[m].surface, R, rows, rhs);
   V t;
   Eigen::Matrix3Xd free;
   solve_translation(rows, rhs, fallback, t, &free);
@@ -173,7 +184,8 @@ Hypothesis complete(const Context& c, const Prepared& pm, const Eigen::Matrix3d&
   // Every other scan surface joins the model surface that, with the translation still free
   // where it is free, lands closest to it; each one added fixes more of t.
   for (int s : c.scan_features) {
-    if (std::any_of(seeds.begin(), seeds.end(), [s](const auto& p) { return p.first == s; })) continue;
+    if (std::any_of(seeds.begin(), seeds.end(), [s](const auto& p) { return p.first == s; }))
+      continue;
     int best = -1;
     double best_d = pm.distance_tol;
     for (int m = 0; m < pm.features; ++m) {
@@ -185,7 +197,8 @@ Hypothesis complete(const Context& c, const Prepared& pm, const Eigen::Matrix3d&
       add_constraints(c.q.features[s].surface, mf[m].surface, R, cr, cb);
       Eigen::MatrixXd A(cr.size(), 3);
       Eigen::VectorXd e(cr.size());
-      for (std::size_t i = 0; i < cr.size(); ++i) A.row(i) = cr[i].transpose(), e[i] = cr[i].dot(t) - cb[i];
+      for (std::size_t i = 0; i < cr.size(); ++i)
+        A.row(i) = cr[i].transpose(), e[i] = cr[i].dot(t) - cb[i];
       if (free.cols() > 0) {
         const Eigen::MatrixXd AN = A * free;
         e -= AN * AN.completeOrthogonalDecomposition().solve(e);
@@ -205,7 +218,8 @@ Hypothesis complete(const Context& c, const Prepared& pm, const Eigen::Matrix3d&
   double explained = 0;
   std::vector<std::pair<int, int>> kept;
   for (const auto& [s, m] : h.pairs)
-    if (anchor_distance(transformed(mf[m].surface, h.pose), c.q.features[s].surface) < pm.distance_tol) {
+    if (anchor_distance(transformed(mf[m].surface, h.pose), c.q.features[s].surface) <
+        pm.distance_tol) {
       explained += c.q.features[s].weight;
       kept.push_back({s, m});
     }
@@ -231,8 +245,10 @@ void verify(const Context& c, const Prepared& pm, const std::vector<int>& points
     const double along = std::sqrt(nn[0].squared_distance);
     // Distance to the sample's tangent plane, but no closer than the sample itself allows
     // beyond a typical gap between samples (a plane does not go on across a hole).
-    const double d = std::max(std::abs(pm.normals[s].dot(q - pm.samples[s])), along - pm.sample_spacing);
-    const bool facing = c.q.normals.empty() || (G.linear() * c.q.normals[i]).dot(pm.normals[s]) >= 0.3;
+    const double d =
+        std::max(std::abs(pm.normals[s].dot(q - pm.samples[s])), along - pm.sample_spacing);
+    const bool facing =
+        c.q.normals.empty() || (G.linear() * c.q.normals[i]).dot(pm.normals[s]) >= 0.3;
     h.distances.push_back(static_cast<float>(facing ? std::min(d, c.cap) : c.cap));
     if (d > pm.inlier || !facing) continue;
     inliers.push_back(q);
@@ -246,7 +262,8 @@ void verify(const Context& c, const Prepared& pm, const std::vector<int>& points
   h.score = 0;
   if (inliers.empty() || scan_side_only) return;
   const std::size_t min_touch = std::max<std::size_t>(3, inliers.size() / 100);
-  const double spacing = c.q.spacing * std::sqrt(static_cast<double>(c.q.points.size()) / points.size());
+  const double spacing =
+      c.q.spacing * std::sqrt(static_cast<double>(c.q.points.size()) / points.size());
   const double r = std::max(2.5 * spacing, pm.inlier);
   std::size_t seen = 0, covered = 0;
   if (c.rays) {
@@ -254,7 +271,8 @@ void verify(const Context& c, const Prepared& pm, const std::vector<int>& points
     // is at it, hidden when that point is in front of it, and missed when the ray went
     // through it or (on a surface the scan touches) when no ray came near.
     const V sensor = *c.q.sensor;
-    const double fine_spacing = c.q.spacing * std::sqrt(static_cast<double>(c.q.points.size()) / c.subsample.size());
+    const double fine_spacing =
+        c.q.spacing * std::sqrt(static_cast<double>(c.q.points.size()) / c.subsample.size());
     const double r_fine = std::max(2.5 * fine_spacing, pm.inlier);
     for (std::size_t k = 0; k < pm.samples.size(); ++k) {
       const int f = pm.model->sample_feature[k];
@@ -288,7 +306,9 @@ void verify(const Context& c, const Prepared& pm, const std::vector<int>& points
     }
   }
   h.model_coverage = seen ? static_cast<double>(covered) / seen : 0;
-  h.score = h.coverage + h.model_coverage > 0 ? 2 * h.coverage * h.model_coverage / (h.coverage + h.model_coverage) : 0;
+  h.score = h.coverage + h.model_coverage > 0
+                ? 2 * h.coverage * h.model_coverage / (h.coverage + h.model_coverage)
+                : 0;
 }
 
 // Point-to-plane ICP on the scan points near the model (model frame), damped for directions
@@ -304,7 +324,9 @@ void refine(const Context& c, const Prepared& pm, Hypothesis& h) {
       const V q = G * c.q.points[i];
       pm.tree->nearest(q, 1, nn);
       const int s = nn[0].id;
-      if (nn[0].squared_distance > 4 * pm.inlier * pm.inlier + 4 * pm.sample_spacing * pm.sample_spacing) continue;
+      if (nn[0].squared_distance >
+          4 * pm.inlier * pm.inlier + 4 * pm.sample_spacing * pm.sample_spacing)
+        continue;
       if (!c.q.normals.empty() && (G.linear() * c.q.normals[i]).dot(pm.normals[s]) < 0.3) continue;
       const V& n = pm.normals[s];
       const double r = n.dot(q - pm.samples[s]);
@@ -320,7 +342,8 @@ void refine(const Context& c, const Prepared& pm, Hypothesis& h) {
     const Eigen::Matrix<double, 6, 1> x = A.ldlt().solve(b);
     const V w = x.head<3>();
     Pose step = Pose::Identity();
-    if (w.norm() > 0) step.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    if (w.norm() > 0)
+      step.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
     step.translation() = x.tail<3>();
     G = step * G;
     if (w.norm() < 1e-7 && x.tail<3>().norm() < 1e-7 * pm.model->diagonal) break;
@@ -331,10 +354,12 @@ void refine(const Context& c, const Prepared& pm, Hypothesis& h) {
 // Angle between two poses' rotations (degrees) and distance they put the model centre apart;
 // for an axisymmetric model only the axis direction counts.
 std::pair<double, double> pose_difference(const Prepared& pm, const Pose& a, const Pose& b) {
-  if (pm.model->spherical) return {0.0, (a * pm.model->axis_point - b * pm.model->axis_point).norm()};
+  if (pm.model->spherical)
+    return {0.0, (a * pm.model->axis_point - b * pm.model->axis_point).norm()};
   const double moved = (a * pm.centroid - b * pm.centroid).norm();
   if (pm.model->axisymmetric) {
-    const double c = std::abs((a.linear() * pm.model->axis_dir).dot(b.linear() * pm.model->axis_dir));
+    const double c =
+        std::abs((a.linear() * pm.model->axis_dir).dot(b.linear() * pm.model->axis_dir));
     return {std::acos(std::clamp(c, -1.0, 1.0)) * kDeg, moved};
   }
   const Eigen::AngleAxisd d(a.linear().transpose() * b.linear());
@@ -371,12 +396,14 @@ double prefilter(const Context& c, const Prepared& pm, double scan_extent) {
   double explained = 0;
   for (int s : c.scan_features) {
     bool any = false;
-    for (int f = 0; f < pm.features && !any; ++f) any = compatible(c.q.features[s], m.features[f], pm, c.opt.angle_tol_deg);
+    for (int f = 0; f < pm.features && !any; ++f)
+      any = compatible(c.q.features[s], m.features[f], pm, c.opt.angle_tol_deg);
     if (any) explained += c.q.features[s].weight;
   }
   explained /= std::max(c.scan_weight, 1e-12);
   if (explained < 0.6) return 0;
-  std::vector<std::vector<const Relation*>> rel(pm.features, std::vector<const Relation*>(pm.features, nullptr));
+  std::vector<std::vector<const Relation*>> rel(pm.features,
+                                                std::vector<const Relation*>(pm.features, nullptr));
   for (const Relation& r : m.relations)
     if (r.a < pm.features && r.b < pm.features) rel[r.a][r.b] = rel[r.b][r.a] = &r;
   int pairs = 0, found = 0;
@@ -394,9 +421,12 @@ double prefilter(const Context& c, const Prepared& pm, double scan_extent) {
       for (int a = 0; a < pm.features && !hit; ++a) {
         if (!compatible(fi, m.features[a], pm, c.opt.angle_tol_deg)) continue;
         for (int b = 0; b < pm.features && !hit; ++b) {
-          if (a == b || !rel[a][b] || !compatible(fj, m.features[b], pm, c.opt.angle_tol_deg)) continue;
+          if (a == b || !rel[a][b] || !compatible(fj, m.features[b], pm, c.opt.angle_tol_deg))
+            continue;
           const Relation& r = *rel[a][b];
-          const bool angle_ok = !angle ? r.angle_deg < 0 : r.angle_deg >= 0 && std::abs(*angle - r.angle_deg) < 2 * c.opt.angle_tol_deg;
+          const bool angle_ok =
+              !angle ? r.angle_deg < 0
+                     : r.angle_deg >= 0 && std::abs(*angle - r.angle_deg) < 2 * c.opt.angle_tol_deg;
           hit = angle_ok && std::abs(dist - r.distance) < pm.distance_tol;
         }
       }
@@ -426,13 +456,19 @@ std::vector<Hypothesis> hypotheses(const Context& c, const Prepared& pm) {
         if (!compatible(sf[i], mf[a], pm, tol)) continue;
         for (int b = 0; b < pm.features; ++b) {
           if (a == b || !compatible(sf[j], mf[b], pm, tol)) continue;
-          if (std::abs(anchor_distance(mf[a].surface, mf[b].surface) - dist) > pm.distance_tol) continue;
+          if (std::abs(anchor_distance(mf[a].surface, mf[b].surface) - dist) > pm.distance_tol)
+            continue;
           const V ma = *direction(mf[a].surface), mb = *direction(mf[b].surface);
           for (int sa : {1, -1}) {
-            if (sa < 0 && direction_signed(sf[i].surface) && direction_signed(mf[a].surface)) continue;
+            if (sa < 0 && direction_signed(sf[i].surface) && direction_signed(mf[a].surface))
+              continue;
             for (int sb : {1, -1}) {
-              if (sb < 0 && direction_signed(sf[j].surface) && direction_signed(mf[b].surface)) continue;
-              if (std::abs(std::acos(std::clamp(di.dot(dj), -1.0, 1.0)) - std::acos(std::clamp(sa * sb * ma.dot(mb), -1.0, 1.0))) * kDeg > tol)
+              if (sb < 0 && direction_signed(sf[j].surface) && direction_signed(mf[b].surface))
+                continue;
+              if (std::abs(std::acos(std::clamp(di.dot(dj), -1.0, 1.0)) -
+                           std::acos(std::clamp(sa * sb * ma.dot(mb), -1.0, 1.0))) *
+                      kDeg >
+                  tol)
                 continue;
               const auto R = rotation_from(sa * ma, sb * mb, di, dj);
               if (R) out.push_back(complete(c, pm, *R, {{i, a}, {j, b}}));
@@ -464,7 +500,8 @@ std::vector<Hypothesis> hypotheses(const Context& c, const Prepared& pm) {
   if (!out.empty()) return out;
   for (int i : c.scan_features)
     for (int a = 0; a < pm.features; ++a)
-      if (compatible(sf[i], mf[a], pm, tol)) out.push_back(complete(c, pm, Eigen::Matrix3d::Identity(), {{i, a}}));
+      if (compatible(sf[i], mf[a], pm, tol))
+        out.push_back(complete(c, pm, Eigen::Matrix3d::Identity(), {{i, a}}));
   return out;
 }
 
@@ -481,7 +518,8 @@ Candidate best_match(const Context& c, const Prepared& pm) {
   m.path = pm.model->path;
   if (hyps.empty()) return result;
   // One hypothesis per distinct pose (many seed pairs give the same one), the most plausible.
-  std::stable_sort(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.cheap > b.cheap; });
+  std::stable_sort(hyps.begin(), hyps.end(),
+                   [](const Hypothesis& a, const Hypothesis& b) { return a.cheap > b.cheap; });
   std::vector<Hypothesis> distinct;
   for (Hypothesis& h : hyps) {
     bool seen = false;
@@ -498,10 +536,13 @@ Candidate best_match(const Context& c, const Prepared& pm) {
   // Every pose by the scan points it explains (cheap), the best by both coverages, and the
   // best of those refined by ICP and verified on the fine subsample.
   for (Hypothesis& h : hyps) verify(c, pm, c.coarse, h, /*scan_side_only=*/true);
-  std::stable_sort(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.coverage > b.coverage; });
+  std::stable_sort(hyps.begin(), hyps.end(), [](const Hypothesis& a, const Hypothesis& b) {
+    return a.coverage > b.coverage;
+  });
   const std::size_t coarse = std::min<std::size_t>(hyps.size(), 10);
   for (std::size_t k = 0; k < coarse; ++k) verify(c, pm, c.coarse, hyps[k]);
-  std::stable_sort(hyps.begin(), hyps.begin() + coarse, [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  std::stable_sort(hyps.begin(), hyps.begin() + coarse,
+                   [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
   std::vector<Hypothesis> refined;
   for (std::size_t k = 0; k < coarse && refined.size() < 4; ++k) {
     if (hyps[k].score <= 0) break;
@@ -517,7 +558,8 @@ Candidate best_match(const Context& c, const Prepared& pm) {
     refined.push_back(h);
   }
   if (refined.empty()) return result;
-  std::stable_sort(refined.begin(), refined.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  std::stable_sort(refined.begin(), refined.end(),
+                   [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
   const Hypothesis& best = refined.front();
   m.score = best.score;
   m.rank = best.score - 0.1 * best.rms / pm.inlier;
@@ -526,18 +568,22 @@ Candidate best_match(const Context& c, const Prepared& pm) {
   m.model_coverage = best.model_coverage;
   m.rms = best.rms;
   m.pose = best.pose;
-  for (const auto& [s, f] : best.pairs) m.faces.push_back({c.q.features[s].faces, pm.model->features[f].faces});
+  for (const auto& [s, f] : best.pairs)
+    m.faces.push_back({c.q.features[s].faces, pm.model->features[f].faces});
   std::vector<std::string> why;
-  if (pm.model->axisymmetric) why.push_back("an axisymmetric part: rotation about its axis is free");
+  if (pm.model->axisymmetric)
+    why.push_back("an axisymmetric part: rotation about its axis is free");
   if (pm.model->spherical) why.push_back("a sphere: rotation about its centre is free");
   for (std::size_t k = 1; k < refined.size(); ++k) {
     const auto [deg, dist] = pose_difference(pm, best.pose, refined[k].pose);
     if (refined[k].score >= best.score - 0.02 && (deg > 5 || dist > 0.01 * pm.model->diagonal))
       m.alternatives.push_back(refined[k].pose);
   }
-  if (!m.alternatives.empty()) why.push_back("other poses explain the view as well (a symmetric part or view)");
+  if (!m.alternatives.empty())
+    why.push_back("other poses explain the view as well (a symmetric part or view)");
   if (best.free_directions > 0 && !pm.model->axisymmetric && !pm.model->spherical)
-    why.push_back("the surfaces seen leave " + std::to_string(best.free_directions) + " translation direction(s) free");
+    why.push_back("the surfaces seen leave " + std::to_string(best.free_directions) +
+                  " translation direction(s) free");
   for (const std::string& w : why) m.ambiguity += (m.ambiguity.empty() ? "" : "; ") + w;
   m.ambiguous = !why.empty();
   result.distances = std::move(refined.front().distances);
@@ -553,16 +599,17 @@ double covered_area(const Plane& plane, const std::vector<V>& points, double spa
   const double cell = 3 * spacing;
   std::vector<std::pair<long long, long long>> cells;
   for (const V& x : points)
-    cells.emplace_back(static_cast<long long>(std::floor(u.dot(x) / cell)), static_cast<long long>(std::floor(v.dot(x) / cell)));
+    cells.emplace_back(static_cast<long long>(std::floor(u.dot(x) / cell)),
+                       static_cast<long long>(std::floor(v.dot(x) / cell)));
   std::sort(cells.begin(), cells.end());
   return static_cast<double>(std::unique(cells.begin(), cells.end()) - cells.begin()) * cell * cell;
 }
 
 }  // namespace
 
-Query make_query(std::span<const V> positions, std::span<const V> normals, std::span<const int> labels,
-                 std::span<const std::optional<Surface>> faces, double spacing, double noise, std::optional<V> sensor,
-                 int min_points) {
+Query make_query(std::span<const V> positions, std::span<const V> normals,
+                 std::span<const int> labels, std::span<const std::optional<Surface>> faces,
+                 double spacing, double noise, std::optional<V> sensor, int min_points) {
   Query q;
   q.points.assign(positions.begin(), positions.end());
   q.normals.assign(normals.begin(), normals.end());
@@ -588,14 +635,17 @@ Query make_query(std::span<const V> positions, std::span<const V> normals, std::
     Surface s = *faces[f];
     if (auto* p = std::get_if<Plane>(&s)) {
       const V towards = !normals.empty() ? normal_sum[f]
-                        : sensor            ? V(*sensor - centroid[f] / count[f])
-                                            : p->normal;
+                        : sensor         ? V(*sensor - centroid[f] / count[f])
+                                         : p->normal;
       if (p->normal.dot(towards) < 0) p->normal = -p->normal;
     }
-    const double area = std::holds_alternative<Plane>(s) ? covered_area(std::get<Plane>(s), members[f], spacing) : 0.0;
+    const double area = std::holds_alternative<Plane>(s)
+                            ? covered_area(std::get<Plane>(s), members[f], spacing)
+                            : 0.0;
     q.features.push_back({s, static_cast<double>(count[f]), {static_cast<int>(f)}, area});
   }
-  std::stable_sort(q.features.begin(), q.features.end(), [](const Feature& a, const Feature& b) { return a.weight > b.weight; });
+  std::stable_sort(q.features.begin(), q.features.end(),
+                   [](const Feature& a, const Feature& b) { return a.weight > b.weight; });
   return q;
 }
 
@@ -604,12 +654,16 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
   result.models = static_cast<int>(index.models.size());
   if (q.points.empty() || q.features.empty()) return result;
   Context c{q, opt, {}, 0, {}, {}, V::Zero(), {}, nullptr, 0};
-  for (int i = 0; i < static_cast<int>(q.features.size()) && static_cast<int>(c.scan_features.size()) < opt.scan_features; ++i)
+  for (int i = 0; i < static_cast<int>(q.features.size()) &&
+                  static_cast<int>(c.scan_features.size()) < opt.scan_features;
+       ++i)
     if (q.features[i].weight >= 0.02 * q.features[0].weight) c.scan_features.push_back(i);
   for (int s : c.scan_features) c.scan_weight += q.features[s].weight;
   const std::size_t n = q.points.size();
-  for (std::size_t k = 0, m = std::min(n, opt.verify_points); k < m; ++k) c.subsample.push_back(static_cast<int>(k * n / m));
-  for (std::size_t k = 0, m = std::min(n, opt.verify_points / 3); k < m; ++k) c.coarse.push_back(static_cast<int>(k * n / m));
+  for (std::size_t k = 0, m = std::min(n, opt.verify_points); k < m; ++k)
+    c.subsample.push_back(static_cast<int>(k * n / m));
+  for (std::size_t k = 0, m = std::min(n, opt.verify_points / 3); k < m; ++k)
+    c.coarse.push_back(static_cast<int>(k * n / m));
   for (const V& p : q.points) c.scan_centroid += p;
   c.scan_centroid /= static_cast<double>(n);
   if (q.sensor) {
@@ -664,7 +718,9 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
     Candidate m = best_match(c, pm);
     if (m.match.score > 0) found.push_back(std::move(m));
   }
-  std::stable_sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) { return a.match.rank > b.match.rank; });
+  std::stable_sort(found.begin(), found.end(), [](const Candidate& a, const Candidate& b) {
+    return a.match.rank > b.match.rank;
+  });
   // Models that explain the view about equally well: the simplest goes first, as the
   // lowest-order explanation, unless one with more surfaces explains points it cannot (a
   // cylinder 0.5 mm proud of a face): a sign test over the verifying points whose distances to
@@ -672,24 +728,31 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
   // (a blind hole's unseen bottom) leaves the simplest first, and the answer ambiguous.
   std::size_t tied = std::min<std::size_t>(1, found.size());
   while (tied < found.size() && found[0].match.rank - found[tied].match.rank < 0.005) ++tied;
-  std::stable_sort(found.begin(), found.begin() + tied,
-                   [](const Candidate& a, const Candidate& b) { return a.match.surfaces < b.match.surfaces; });
-  const auto evidence = [margin = 2 * q.noise](const Candidate& a, const Candidate& b) {  // for b over a
+  std::stable_sort(found.begin(), found.begin() + tied, [](const Candidate& a, const Candidate& b) {
+    return a.match.surfaces < b.match.surfaces;
+  });
+  const auto evidence = [margin = 2 * q.noise](const Candidate& a,
+                                               const Candidate& b) {  // for b over a
     int b_better = 0, a_better = 0;
     for (std::size_t k = 0; k < a.distances.size() && k < b.distances.size(); ++k) {
       b_better += a.distances[k] > b.distances[k] + margin;
       a_better += b.distances[k] > a.distances[k] + margin;
     }
-    return (b_better - a_better) / std::sqrt(std::max(1.0, static_cast<double>(b_better + a_better)));
+    return (b_better - a_better) /
+           std::sqrt(std::max(1.0, static_cast<double>(b_better + a_better)));
   };
   std::size_t chosen = 0;
   for (std::size_t k = 1; k < tied; ++k)
-    if (found[k].match.surfaces > found[chosen].match.surfaces && evidence(found[chosen], found[k]) > 3) chosen = k;
-  if (!found.empty()) std::rotate(found.begin(), found.begin() + chosen, found.begin() + chosen + 1);
+    if (found[k].match.surfaces > found[chosen].match.surfaces &&
+        evidence(found[chosen], found[k]) > 3)
+      chosen = k;
+  if (!found.empty())
+    std::rotate(found.begin(), found.begin() + chosen, found.begin() + chosen + 1);
   for (std::size_t k = 1; k < tied; ++k)
     if (std::abs(evidence(found[0], found[k])) <= 3) {
       Match& best = found[0].match;
-      best.ambiguity += (best.ambiguity.empty() ? "" : "; ") + std::string("another model explains the view as well: ") +
+      best.ambiguity += (best.ambiguity.empty() ? "" : "; ") +
+                        std::string("another model explains the view as well: ") +
                         found[k].match.path;
       best.ambiguous = true;
       break;

@@ -47,11 +47,14 @@ void Segmenter::split_double_walls() {
     for (int round = 0; round < 3 && a && b; ++round) {
       std::vector<PointId> part[2];
       for (std::size_t k = 0; k < ids.size(); ++k) part[in_b[k] ? 1 : 0].push_back(ids[k]);
-      if (part[0].size() < min_face_ || part[1].size() < min_face_) a.reset();
-      else a = refine(*a, part[0]), b = refine(*b, part[1]);
+      if (part[0].size() < min_face_ || part[1].size() < min_face_)
+        a.reset();
+      else
+        a = refine(*a, part[0]), b = refine(*b, part[1]);
       if (!a || !b) break;
       for (std::size_t k = 0; k < ids.size(); ++k)
-        in_b[k] = std::abs(signed_distance(*b, pts_[ids[k]])) < std::abs(signed_distance(*a, pts_[ids[k]]));
+        in_b[k] = std::abs(signed_distance(*b, pts_[ids[k]])) <
+                  std::abs(signed_distance(*a, pts_[ids[k]]));
     }
     if (!a || !b) continue;
     const std::size_t nb = std::count(in_b.begin(), in_b.end(), 1);

@@ -11,14 +11,16 @@ void Segmenter::grow_faces(std::vector<char>& tried, const ProgressFn& progress)
     ++visited;
     if (label_[seed] >= 0 || tried[seed]) continue;
     if (options_.time_limit_s > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() > options_.time_limit_s)
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >
+            options_.time_limit_s)
       break;
     tried[seed] = 1;
     auto face = grow_from(seed, tried);
     if (!face) continue;
     assigned += face->points.size();
     faces_.push_back(std::move(*face));
-    report_progress(progress, "segmenting", std::max(double(assigned), double(visited)) / double(pts_.size()));
+    report_progress(progress, "segmenting",
+                    std::max(double(assigned), double(visited)) / double(pts_.size()));
   }
 }
 
@@ -52,7 +54,8 @@ bool Segmenter::free_misfits(std::vector<char>& tried) {
   return freed;
 }
 
-std::optional<Surface> Segmenter::seed_surface(PointId seed, std::size_t size, std::vector<PointId>& patch,
+std::optional<Surface> Segmenter::seed_surface(PointId seed, std::size_t size,
+                                               std::vector<PointId>& patch,
                                                std::vector<PointId>& region) {
   constexpr int kInPatch = -3;
   patch.assign(1, seed);
@@ -121,7 +124,9 @@ std::optional<SegmentFace> Segmenter::grow_from(PointId seed, std::vector<char>&
     }
     frontier = std::move(grown);
     if (region.size() >= next_refit) {
-      std::optional<Surface> s2 = region.size() >= next_select ? select(core(region, core_rings_ - 1), &region) : refine(*surface, region);
+      std::optional<Surface> s2 = region.size() >= next_select
+                                      ? select(core(region, core_rings_ - 1), &region)
+                                      : refine(*surface, region);
       if (region.size() >= next_select) next_select *= 4;
       next_refit = region.size() * 3 / 2;
       if (s2) {

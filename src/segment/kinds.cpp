@@ -7,7 +7,9 @@ void Segmenter::dissolve_explained_faces() {
   std::vector<std::vector<PointId>> members = face_members();
   std::vector<std::size_t> order(faces_.size());
   for (std::size_t f = 0; f < order.size(); ++f) order[f] = f;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return members[a].size() < members[b].size(); });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return members[a].size() < members[b].size();
+  });
   for (std::size_t f : order) {
     if (members[f].empty() || !faces_[f].surface) continue;
     std::vector<int> adjacent;
@@ -19,12 +21,13 @@ void Segmenter::dissolve_explained_faces() {
           adjacent.push_back(l);
       }
     if (adjacent.empty()) continue;
-    if (own_colour(members[f]) &&
-        std::all_of(adjacent.begin(), adjacent.end(), [&](int l) { return colours_differ(members[f], members[l]); }))
+    if (own_colour(members[f]) && std::all_of(adjacent.begin(), adjacent.end(), [&](int l) {
+          return colours_differ(members[f], members[l]);
+        }))
       continue;  // a patch of its own colour (not the blend along a colour edge)
     std::vector<int> to(members[f].size(), -1);
     std::size_t explained = 0;
-    double squares = 0;  // of the explained points' distances to the neighbours taking them
+    double squares = 0;        // of the explained points' distances to the neighbours taking them
     std::size_t agreeing = 0;  // explained points whose normals the neighbour accepts too
     for (std::size_t k = 0; k < members[f].size(); ++k) {
       double best = eps_;
@@ -72,7 +75,8 @@ void Segmenter::settle_kinds() {
       const double n = double(p.size());
       double curved = 0;
       for (const Vec3& x : p) curved += signed_distance(*s, x) * signed_distance(*s, x);
-      if (plane && plane->rms <= kClearlyWorse * std::max(std::sqrt(curved / n), noise_)) s = plane->surface;
+      if (plane && plane->rms <= kClearlyWorse * std::max(std::sqrt(curved / n), noise_))
+        s = plane->surface;
     }
     if (!s || kind_of(*s) == kind_of(*faces_[f].surface)) continue;
     if (auto r = refine(*s, members[f])) s = r;

@@ -18,7 +18,8 @@ bool Segmenter::merge_if_explained(int a, int b, const Surface& start) {
   // through a sphere corner and the ends of its three fillets accepts them all but misses by
   // 1.2-1.6 times as much; fragments of one surface by under 1.05 times.
   const double n = double(both.size());
-  const double pooled = std::sqrt((sum_squares(*fa.surface, fa.points) + sum_squares(*fb.surface, fb.points)) / n);
+  const double pooled =
+      std::sqrt((sum_squares(*fa.surface, fa.points) + sum_squares(*fb.surface, fb.points)) / n);
   if (rms(*s, both) > kClearlyWorse * std::max(pooled, noise_)) return false;
   fa.surface = s;
   fa.points = std::move(both);
@@ -42,12 +43,15 @@ void Segmenter::merge_faces() {
         int host = static_cast<int>(a), guest = static_cast<int>(b);
         if (kind_of(*fa.surface) != kind_of(*fb.surface)) {
           if (fb.points.size() > fa.points.size()) std::swap(host, guest);
-          if (curvature_rank(kind_of(*faces_[host].surface)) <= curvature_rank(kind_of(*faces_[guest].surface))) continue;
+          if (curvature_rank(kind_of(*faces_[host].surface)) <=
+              curvature_rank(kind_of(*faces_[guest].surface)))
+            continue;
         }
         // Cheap test first: the guest's points near the host's surface.
         std::size_t near = 0;
         const std::vector<Vec3> sample = subset(faces_[guest].points, false);
-        for (const Vec3& p : sample) near += std::abs(signed_distance(*faces_[host].surface, p)) <= eps_;
+        for (const Vec3& p : sample)
+          near += std::abs(signed_distance(*faces_[host].surface, p)) <= eps_;
         if (near < sample.size() * 8 / 10) continue;
         merged = merge_if_explained(host, guest, *faces_[host].surface);
       }
@@ -64,7 +68,8 @@ std::map<std::pair<int, int>, std::pair<int, double>> Segmenter::boundary_smooth
       if (b <= a || !faces_[b].surface) continue;
       auto& c = cross[{a, b}];
       ++c.first;
-      c.second += std::abs(surface_normal(*faces_[a].surface, pts_[i]).dot(surface_normal(*faces_[b].surface, pts_[q])));
+      c.second += std::abs(surface_normal(*faces_[a].surface, pts_[i])
+                               .dot(surface_normal(*faces_[b].surface, pts_[q])));
     }
   }
   return cross;
@@ -79,7 +84,9 @@ void Segmenter::merge_fragments() {
     std::vector<std::pair<std::size_t, std::pair<int, int>>> pairs;
     for (const auto& [ab, c] : cross) {
       const std::size_t na = faces_[ab.first].points.size(), nb = faces_[ab.second].points.size();
-      if (c.first < 5 || std::min(na, nb) > small || c.second / c.first < std::cos(20 * 3.14159265358979 / 180)) continue;
+      if (c.first < 5 || std::min(na, nb) > small ||
+          c.second / c.first < std::cos(20 * 3.14159265358979 / 180))
+        continue;
       pairs.push_back({std::min(na, nb), ab});
     }
     std::sort(pairs.begin(), pairs.end());

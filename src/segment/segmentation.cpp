@@ -6,9 +6,9 @@
 
 namespace c2c {
 
+using segment_detail::derive_tolerances;
 using segment_detail::Segmenter;
 using segment_detail::Tolerances;
-using segment_detail::derive_tolerances;
 
 Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
                                 const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
@@ -20,7 +20,8 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
     return Segmenter(cloud, graph, normals, fine, options).run(progress);
   // The subsample is segmented with the scan's own distance, angle and noise, with its sizes
   // (seed patches, the smallest face, border rings) in its own points.
-  const CoarseGraph coarse = coarsen(graph, (n + options.coarse_points - 1) / options.coarse_points);
+  const CoarseGraph coarse =
+      coarsen(graph, (n + options.coarse_points - 1) / options.coarse_points);
   const std::size_t m = coarse.points.size();
   PointCloud sub;
   std::vector<Eigen::Vector3d> sub_normals;
@@ -32,9 +33,11 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
     if (cloud.has_colors()) sub.colors.push_back(cloud.colors[i]);
   }
   SegmentOptions sub_options = options;
-  if (options.min_face_points) sub_options.min_face_points = std::max<std::size_t>(10, *options.min_face_points * m / n);
+  if (options.min_face_points)
+    sub_options.min_face_points = std::max<std::size_t>(10, *options.min_face_points * m / n);
   const double sub_degree = m ? double(coarse.graph.ids.size()) / double(m) : 12.0;
-  Tolerances t = derive_tolerances(m, stats.spacing * std::sqrt(double(n) / double(m)), sub_degree, stats, sub_options);
+  Tolerances t = derive_tolerances(m, stats.spacing * std::sqrt(double(n) / double(m)), sub_degree,
+                                   stats, sub_options);
   t.eps = fine.eps;
   t.cos_max = fine.cos_max;
   t.noise = fine.noise;

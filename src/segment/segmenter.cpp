@@ -4,8 +4,8 @@
 
 namespace c2c::segment_detail {
 
-Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighbours, const ScanStats& stats,
-                             const SegmentOptions& options) {
+Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighbours,
+                             const ScanStats& stats, const SegmentOptions& options) {
   Tolerances t;
   spacing = std::max(spacing, 1e-300);
   t.eps = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * spacing));
@@ -14,26 +14,38 @@ Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighb
   // with k the neighbours the normals were estimated over (64 at 1% noise: 25 degrees, where
   // the graph's 12 would allow 75 and a 4-mm chamfer under 0.7-mm noise would join the faces
   // beside it).
-  const double k = options.normal_neighbours ? double(*options.normal_neighbours) : normal_neighbours;
+  const double k =
+      options.normal_neighbours ? double(*options.normal_neighbours) : normal_neighbours;
   const double radius = spacing * std::sqrt(k / std::numbers::pi);
   const double normal_noise = std::atan(2 * stats.noise / (radius * std::sqrt(k)));
-  const double angle = std::clamp(std::max(options.max_angle_deg * std::numbers::pi / 180, 3 * normal_noise),
-                                  0.0, 75 * std::numbers::pi / 180);
+  const double angle =
+      std::clamp(std::max(options.max_angle_deg * std::numbers::pi / 180, 3 * normal_noise), 0.0,
+                 75 * std::numbers::pi / 180);
   t.cos_max = std::cos(angle);
   t.min_face = options.min_face_points.value_or(std::max<std::size_t>(30, n / 2000));
   t.noise = std::max(stats.noise, 0.05 * spacing);
   const double r = 5 * stats.noise / spacing;
   t.core_rings = static_cast<int>(std::clamp(std::ceil(1.5 * t.eps / spacing), 3.0, 20.0));
-  t.seed_size = options.seed_size.value_or(static_cast<int>(std::clamp(std::numbers::pi * r * r, 30.0, 2000.0)));
+  t.seed_size = options.seed_size.value_or(
+      static_cast<int>(std::clamp(std::numbers::pi * r * r, 30.0, 2000.0)));
   return t;
 }
 
-Segmenter::Segmenter(const PointCloud& cloud, const Neighborhoods& graph, const std::vector<Vec3>& normals,
-                     const Tolerances& tolerances, const SegmentOptions& options)
-               : pts_(cloud.positions), graph_(graph), normals_(normals), options_(options),
-                 label_(cloud.size(), -1), scratch_(cloud.size(), 0), eps_(tolerances.eps),
-                 cos_max_(tolerances.cos_max), noise_(tolerances.noise), min_face_(tolerances.min_face),
-                 seed_size_(tolerances.seed_size), core_rings_(tolerances.core_rings) {
+Segmenter::Segmenter(const PointCloud& cloud, const Neighborhoods& graph,
+                     const std::vector<Vec3>& normals, const Tolerances& tolerances,
+                     const SegmentOptions& options)
+    : pts_(cloud.positions),
+      graph_(graph),
+      normals_(normals),
+      options_(options),
+      label_(cloud.size(), -1),
+      scratch_(cloud.size(), 0),
+      eps_(tolerances.eps),
+      cos_max_(tolerances.cos_max),
+      noise_(tolerances.noise),
+      min_face_(tolerances.min_face),
+      seed_size_(tolerances.seed_size),
+      core_rings_(tolerances.core_rings) {
   if (options.use_color && cloud.has_colors()) {
     colors_ = &cloud.colors;
     // Each point's colour averaged over its neighbourhood: texture and sensor speckle average
@@ -78,7 +90,8 @@ Segmentation Segmenter::refine_from(const Segmentation& coarse, const std::vecto
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts_.size(), 4096), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const int l = coarse.labels[cell[i]];
-      const bool keep = l >= 0 && (!faces_[l].surface || accepts(*faces_[l].surface, static_cast<PointId>(i)));
+      const bool keep =
+          l >= 0 && (!faces_[l].surface || accepts(*faces_[l].surface, static_cast<PointId>(i)));
       label_[i] = keep ? l : -1;
     }
   });
@@ -105,7 +118,8 @@ std::optional<Selection> Segmenter::selection(const std::vector<PointId>& ids, b
   return select_surface({p, n}, opt);
 }
 
-std::optional<Surface> Segmenter::select(const std::vector<PointId>& ids, const std::vector<PointId>* whole) const {
+std::optional<Surface> Segmenter::select(const std::vector<PointId>& ids,
+                                         const std::vector<PointId>* whole) const {
   const auto sel = selection(ids, false, whole);
   if (!sel) return std::nullopt;
   return sel->best.surface;
@@ -156,8 +170,10 @@ void Segmenter::prune(std::vector<PointId>& region, const Surface& s, int id) {
   const std::vector<char> ok = accepted(s, region);
   std::size_t w = 0;
   for (std::size_t k = 0; k < region.size(); ++k) {
-    if (ok[k]) region[w++] = region[k];
-    else label_[region[k]] = -1;
+    if (ok[k])
+      region[w++] = region[k];
+    else
+      label_[region[k]] = -1;
   }
   region.resize(w);
   for (PointId i : region) label_[i] = id;

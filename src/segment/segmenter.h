@@ -44,8 +44,8 @@ struct Tolerances {
 
 // The tolerances for `n` points `spacing` apart, whose normals were estimated over
 // `normal_neighbours` points.
-Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighbours, const ScanStats& stats,
-                             const SegmentOptions& options);
+Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighbours,
+                             const ScanStats& stats, const SegmentOptions& options);
 
 // Two clusters of values by 1-D 2-means: their means, the threshold between them, and whether a
 // valley divides them: values within an eighth of the gap of the threshold under 3/4 as dense as
@@ -76,17 +76,19 @@ class Segmenter {
   void grow_faces(std::vector<char>& tried, const ProgressFn& progress);
 
   // A face whose surface misses its points clearly more than the scan's faces do (by 1.1 times
-  // the point-weighted median rms of the faces, or of the noise when that is larger) is a region grown across an edge its tolerances
-  // could not see (a plane that bent round the 16-degree crease where a cylinder rises out of it,
-  // into a 140-mm cylinder). Its points are freed: the neighbours take what their surfaces
-  // explain (as far as they reach: the plane that the crease cut off is taken back whole), the
-  // rest grows again (returns whether any face was freed).
+  // the point-weighted median rms of the faces, or of the noise when that is larger) is a region
+  // grown across an edge its tolerances could not see (a plane that bent round the 16-degree crease
+  // where a cylinder rises out of it, into a 140-mm cylinder). Its points are freed: the neighbours
+  // take what their surfaces explain (as far as they reach: the plane that the crease cut off is
+  // taken back whole), the rest grows again (returns whether any face was freed).
   bool free_misfits(std::vector<char>& tried);
 
   // Growth takes a point on distance and normal; the stages after it judge a face's surface on
   // distances (and rms) alone, since within a normal neighbourhood's radius of an edge the
   // normals are blurred, and on a 6-mm face that is half of it.
-  bool within(const Surface& s, PointId i) const { return std::abs(signed_distance(s, pts_[i])) <= eps_; }
+  bool within(const Surface& s, PointId i) const {
+    return std::abs(signed_distance(s, pts_[i])) <= eps_;
+  }
 
   bool accepts(const Surface& s, PointId i) const {
     return within(s, i) && std::abs(surface_normal(s, pts_[i]).dot(normals_[i])) >= cos_max_;
@@ -199,7 +201,8 @@ class Segmenter {
   std::optional<Selection> selection(const std::vector<PointId>& ids, bool seed,
                                      const std::vector<PointId>* whole = nullptr) const;
 
-  std::optional<Surface> select(const std::vector<PointId>& ids, const std::vector<PointId>* whole = nullptr) const;
+  std::optional<Surface> select(const std::vector<PointId>& ids,
+                                const std::vector<PointId>* whole = nullptr) const;
 
   // The region without its outer rings: where a region meets a tangent neighbour (a fillet), its
   // border holds a few of the neighbour's points that bend the kind choice; its core does not.
@@ -313,7 +316,8 @@ class Segmenter {
   std::vector<PointId> order_;  // seeds, smoothest (lowest PCA variation) first
   std::chrono::steady_clock::time_point start_;
   const std::vector<Rgb>* colors_ = nullptr;  // the scan's colours, with the colour cue
-  std::vector<Eigen::Vector3f> colour_;       // with the colour cue: colours averaged over each neighbourhood
+  std::vector<Eigen::Vector3f>
+      colour_;  // with the colour cue: colours averaged over each neighbourhood
   const double eps_, cos_max_, noise_;
   const std::size_t min_face_;
   const int seed_size_;

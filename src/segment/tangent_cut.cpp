@@ -12,9 +12,13 @@ std::vector<char> Segmenter::cut_tangent_contacts() {
     const Surface& sa = *faces_[a].surface;
     const Surface& sb = *faces_[b].surface;
     const auto ours = [&](PointId i) { return label_[i] == a || label_[i] == b; };
-    const auto within = [&](const Surface& s, PointId i, double t) { return std::abs(signed_distance(s, pts_[i])) <= t; };
+    const auto within = [&](const Surface& s, PointId i, double t) {
+      return std::abs(signed_distance(s, pts_[i])) <= t;
+    };
     const auto near = [&](const Surface& s, PointId i) { return within(s, i, eps_); };
-    const auto in_band = [&](PointId i) { return ours(i) && within(sa, i, 2 * eps_) && within(sb, i, 2 * eps_); };
+    const auto in_band = [&](PointId i) {
+      return ours(i) && within(sa, i, 2 * eps_) && within(sb, i, 2 * eps_);
+    };
     std::vector<PointId> band;
     for (std::size_t i = 0; i < pts_.size(); ++i) {
       if (!ours(static_cast<PointId>(i)) || !in_band(static_cast<PointId>(i))) continue;

@@ -1,5 +1,6 @@
 #include "c2c/snap/snap.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,22 +9,28 @@
 #include <numbers>
 #include <numeric>
 
-#include <Eigen/Dense>
-
 #include "c2c/core/error.h"
 
 namespace c2c {
 
 std::string relation_name(RelationKind k) {
   switch (k) {
-    case RelationKind::kParallel: return "parallel";
-    case RelationKind::kPerpendicular: return "perpendicular";
-    case RelationKind::kCoplanar: return "coplanar";
-    case RelationKind::kCoaxial: return "coaxial";
-    case RelationKind::kConcentric: return "concentric";
-    case RelationKind::kEqualRadius: return "equal_radius";
-    case RelationKind::kTangent: return "tangent";
-    case RelationKind::kIntersectingAxes: return "intersecting_axes";
+    case RelationKind::kParallel:
+      return "parallel";
+    case RelationKind::kPerpendicular:
+      return "perpendicular";
+    case RelationKind::kCoplanar:
+      return "coplanar";
+    case RelationKind::kCoaxial:
+      return "coaxial";
+    case RelationKind::kConcentric:
+      return "concentric";
+    case RelationKind::kEqualRadius:
+      return "equal_radius";
+    case RelationKind::kTangent:
+      return "tangent";
+    case RelationKind::kIntersectingAxes:
+      return "intersecting_axes";
   }
   return "parallel";
 }
@@ -38,21 +45,30 @@ using Eigen::VectorXd;
 // length by a constraint; surfaces are made from normalised copies.
 int param_count(SurfaceKind k) {
   switch (k) {
-    case SurfaceKind::kPlane: return 4;
-    case SurfaceKind::kSphere: return 4;
-    case SurfaceKind::kCylinder: return 7;
-    case SurfaceKind::kCone: return 7;
-    case SurfaceKind::kTorus: return 8;
+    case SurfaceKind::kPlane:
+      return 4;
+    case SurfaceKind::kSphere:
+      return 4;
+    case SurfaceKind::kCylinder:
+      return 7;
+    case SurfaceKind::kCone:
+      return 7;
+    case SurfaceKind::kTorus:
+      return 8;
   }
   return 0;
 }
-int dir_at(SurfaceKind k) { return k == SurfaceKind::kPlane ? 0 : k == SurfaceKind::kSphere ? -1 : 3; }
+int dir_at(SurfaceKind k) {
+  return k == SurfaceKind::kPlane ? 0 : k == SurfaceKind::kSphere ? -1 : 3;
+}
 
 void pack(const Surface& s, double* x) {
   std::visit(
       [x](const auto& v) {
         using T = std::decay_t<decltype(v)>;
-        auto put = [x](int at, const Vec3& w) { x[at] = w.x(), x[at + 1] = w.y(), x[at + 2] = w.z(); };
+        auto put = [x](int at, const Vec3& w) {
+          x[at] = w.x(), x[at + 1] = w.y(), x[at + 2] = w.z();
+        };
         if constexpr (std::is_same_v<T, Plane>) {
           put(0, v.normal);
           x[3] = v.normal.dot(v.point);
@@ -84,10 +100,14 @@ Surface unpack(SurfaceKind k, const double* x, const Vec3& centroid) {
       const double d = x[3] / len;
       return Plane{centroid - (u.dot(centroid) - d) * u, u};
     }
-    case SurfaceKind::kSphere: return Sphere{at3(x, 0), x[3]};
-    case SurfaceKind::kCylinder: return Cylinder{at3(x, 0), at3(x, 3).normalized(), x[6]};
-    case SurfaceKind::kCone: return Cone{at3(x, 0), at3(x, 3).normalized(), x[6]};
-    case SurfaceKind::kTorus: return Torus{at3(x, 0), at3(x, 3).normalized(), x[6], x[7]};
+    case SurfaceKind::kSphere:
+      return Sphere{at3(x, 0), x[3]};
+    case SurfaceKind::kCylinder:
+      return Cylinder{at3(x, 0), at3(x, 3).normalized(), x[6]};
+    case SurfaceKind::kCone:
+      return Cone{at3(x, 0), at3(x, 3).normalized(), x[6]};
+    case SurfaceKind::kTorus:
+      return Torus{at3(x, 0), at3(x, 3).normalized(), x[6], x[7]};
   }
   return Sphere{Vec3::Zero(), 0.0};
 }
@@ -112,14 +132,18 @@ class Problem {
   std::vector<FaceVars> f;
   VectorXd x0;
 
-  Vec3 dir(const VectorXd& x, int i) const { return at3(x.data() + f[i].at + dir_at(f[i].kind), 0).normalized(); }
+  Vec3 dir(const VectorXd& x, int i) const {
+    return at3(x.data() + f[i].at + dir_at(f[i].kind), 0).normalized();
+  }
   Vec3 pos(const VectorXd& x, int i) const { return at3(x.data() + f[i].at, 0); }
   double scalar(const VectorXd& x, int i, int k) const { return x[f[i].at + k]; }
   // Plane offset along its unit normal.
   double offset(const VectorXd& x, int i) const {
     return x[f[i].at + 3] / at3(x.data() + f[i].at, 0).norm();
   }
-  Surface surface(const VectorXd& x, int i) const { return unpack(f[i].kind, x.data() + f[i].at, f[i].centroid); }
+  Surface surface(const VectorXd& x, int i) const {
+    return unpack(f[i].kind, x.data() + f[i].at, f[i].centroid);
+  }
 
   double rms(const VectorXd& x, int i) const {
     const Surface s = surface(x, i);
@@ -157,9 +181,11 @@ class Problem {
           const double step = 1e-6 * std::max(1.0, std::abs(x[fv.at + c]));
           xp[fv.at + c] += step;
           xm[fv.at + c] -= step;
-          const Surface sp = surface(xp, static_cast<int>(i)), sm = surface(xm, static_cast<int>(i));
+          const Surface sp = surface(xp, static_cast<int>(i)),
+                        sm = surface(xm, static_cast<int>(i));
           for (int k = 0; k < m; ++k)
-            jac(k, c) = (signed_distance(sp, fv.pts[k]) - signed_distance(sm, fv.pts[k])) / (2 * step);
+            jac(k, c) =
+                (signed_distance(sp, fv.pts[k]) - signed_distance(sm, fv.pts[k])) / (2 * step);
         }
         h.block(fv.at, fv.at, fv.n, fv.n) += fv.weight * jac.transpose() * jac;
         grad.segment(fv.at, fv.n) += fv.weight * jac.transpose() * r;
@@ -268,11 +294,17 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
     const int d = dir_at(pb.f[i].kind);
     if (d < 0) continue;
     const int at = pb.f[i].at + d;
-    base.push_back({[at](const VectorXd& x) { return VectorXd::Constant(1, at3(x.data(), at).squaredNorm() - 1); }, {i}});
+    base.push_back({[at](const VectorXd& x) {
+                      return VectorXd::Constant(1, at3(x.data(), at).squaredNorm() - 1);
+                    },
+                    {i}});
     if (pb.f[i].kind == SurfaceKind::kCylinder) {
       const Vec3 p0 = pb.pos(pb.x0, i), a0 = pb.dir(pb.x0, i);
       const int a = pb.f[i].at;
-      base.push_back({[a, p0, a0](const VectorXd& x) { return VectorXd::Constant(1, (at3(x.data(), a) - p0).dot(a0)); }, {i}});
+      base.push_back({[a, p0, a0](const VectorXd& x) {
+                        return VectorXd::Constant(1, (at3(x.data(), a) - p0).dot(a0));
+                      },
+                      {i}});
     }
   }
 
@@ -325,11 +357,13 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
   UnionFind par(nf);
   for (int a = 0; a < nf; ++a)
     for (int b = a + 1; b < nf; ++b)
-      if (has_dir(a) && has_dir(b) && pb.dir(x0, a).cross(pb.dir(x0, b)).norm() < sin_tol) par.join(a, b);
+      if (has_dir(a) && has_dir(b) && pb.dir(x0, a).cross(pb.dir(x0, b)).norm() < sin_tol)
+        par.join(a, b);
   const std::vector<int> root = par.largest(size_of, has_dir);
   auto class_root = [&](int i) { return root[i]; };
   for (int i = 0; i < nf; ++i)
-    if (has_dir(i) && class_root(i) != i) add(RelationKind::kParallel, class_root(i), i, parallel_g(class_root(i), i));
+    if (has_dir(i) && class_root(i) != i)
+      add(RelationKind::kParallel, class_root(i), i, parallel_g(class_root(i), i));
   std::vector<int> roots;
   for (int i = 0; i < nf; ++i)
     if (has_dir(i) && class_root(i) == i) roots.push_back(i);
@@ -346,7 +380,8 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
   for (int a = 0; a < nf; ++a)
     for (int b = a + 1; b < nf; ++b) {
       if (!has_dir(a) || class_root(a) != class_root(b)) continue;
-      if (is(a, SurfaceKind::kPlane) && is(b, SurfaceKind::kPlane) && pb.dir(x0, a).dot(pb.dir(x0, b)) > 0 &&
+      if (is(a, SurfaceKind::kPlane) && is(b, SurfaceKind::kPlane) &&
+          pb.dir(x0, a).dot(pb.dir(x0, b)) > 0 &&
           std::abs(pb.offset(x0, a) - pb.offset(x0, b)) < dtol)
         grp.join(a, b);
       if (axial(a) && axial(b)) {
@@ -377,8 +412,10 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
       if (is(a, SurfaceKind::kCylinder) && is(b, SurfaceKind::kCylinder) &&
           std::abs(pb.scalar(x0, a, 6) - pb.scalar(x0, b, 6)) < dtol)
         eq.join(a, b);
-      if (is(a, SurfaceKind::kSphere) && is(b, SurfaceKind::kSphere) && (pb.pos(x0, a) - pb.pos(x0, b)).norm() < dtol)
-        add(RelationKind::kConcentric, a, b, [&pb, a, b](const VectorXd& x) -> VectorXd { return pb.pos(x, a) - pb.pos(x, b); });
+      if (is(a, SurfaceKind::kSphere) && is(b, SurfaceKind::kSphere) &&
+          (pb.pos(x0, a) - pb.pos(x0, b)).norm() < dtol)
+        add(RelationKind::kConcentric, a, b,
+            [&pb, a, b](const VectorXd& x) -> VectorXd { return pb.pos(x, a) - pb.pos(x, b); });
     }
   const std::vector<int> eroot = eq.largest(size_of, any);
   for (int i = 0; i < nf; ++i) {
@@ -402,7 +439,8 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
     }
   // Tangency between touching faces.
   for (const auto& pair : opt.adjacent) {
-    int a = pair.first, b = pair.second;  // not a structured binding: clang 14's lambdas cannot capture one
+    int a = pair.first,
+        b = pair.second;  // not a structured binding: clang 14's lambdas cannot capture one
     if (a < 0 || b < 0 || a >= nf || b >= nf || a == b) continue;
     if (pb.f[a].kind > pb.f[b].kind) std::swap(a, b);  // a is the lower kind
     const SurfaceKind ka = pb.f[a].kind, kb = pb.f[b].kind;
@@ -418,11 +456,13 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
       if (align > sin_tol || std::abs(std::abs(h) - r) > dtol) continue;
       const double s = h >= 0 ? 1 : -1;
       add(RelationKind::kTangent, a, b, [&pb, a, b, rk, s](const VectorXd& x) {
-        return VectorXd::Constant(1, pb.dir(x, a).dot(pb.pos(x, b)) - pb.offset(x, a) - s * pb.scalar(x, b, rk));
+        return VectorXd::Constant(
+            1, pb.dir(x, a).dot(pb.pos(x, b)) - pb.offset(x, a) - s * pb.scalar(x, b, rk));
       });
     } else if (ka == SK::kCylinder && kb == SK::kCylinder) {
       if (pb.dir(x0, a).cross(pb.dir(x0, b)).norm() > sin_tol) continue;
-      const double dist = axis_line_distance(a, b), ra = pb.scalar(x0, a, 6), rb = pb.scalar(x0, b, 6);
+      const double dist = axis_line_distance(a, b), ra = pb.scalar(x0, a, 6),
+                   rb = pb.scalar(x0, b, 6);
       const double s = std::abs(dist - (ra + rb)) < std::abs(dist - std::abs(ra - rb)) ? 1 : -1;
       if (std::abs(dist - std::abs(ra + s * rb)) > dtol || dist < dtol) continue;
       const double sgn = ra >= rb ? 1 : -1;
@@ -434,7 +474,9 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
       });
     } else if (ka == SK::kSphere && kb == SK::kCylinder) {
       const Vec3 d = pb.dir(x0, b), w = pb.pos(x0, a) - pb.pos(x0, b);
-      if ((w - w.dot(d) * d).norm() > dtol || std::abs(pb.scalar(x0, a, 3) - pb.scalar(x0, b, 6)) > dtol) continue;
+      if ((w - w.dot(d) * d).norm() > dtol ||
+          std::abs(pb.scalar(x0, a, 3) - pb.scalar(x0, b, 6)) > dtol)
+        continue;
       auto on_axis = axis_distance_g(b, a);
       add(RelationKind::kTangent, a, b, [&pb, a, b, on_axis](const VectorXd& x) {
         VectorXd g(3);
@@ -442,7 +484,8 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
         return g;
       });
     } else if (ka == SK::kCylinder && kb == SK::kTorus) {
-      if (pb.dir(x0, a).cross(pb.dir(x0, b)).norm() > sin_tol || axis_line_distance(a, b) > dtol) continue;
+      if (pb.dir(x0, a).cross(pb.dir(x0, b)).norm() > sin_tol || axis_line_distance(a, b) > dtol)
+        continue;
       const double rc = pb.scalar(x0, a, 6), big = pb.scalar(x0, b, 6), small = pb.scalar(x0, b, 7);
       const double s = std::abs(big + small - rc) < std::abs(big - small - rc) ? 1 : -1;
       if (std::abs(big + s * small - rc) > dtol) continue;
@@ -456,7 +499,9 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
     } else if (ka == SK::kPlane && kb == SK::kCone) {
       const Vec3 n = pb.dir(x0, a), d = pb.dir(x0, b);
       const double h = n.dot(pb.pos(x0, b)) - pb.offset(x0, a);
-      if (std::abs(h) > dtol || std::abs(std::abs(n.dot(d)) - std::sin(pb.scalar(x0, b, 6))) > sin_tol) continue;
+      if (std::abs(h) > dtol ||
+          std::abs(std::abs(n.dot(d)) - std::sin(pb.scalar(x0, b, 6))) > sin_tol)
+        continue;
       const double s = n.dot(d) >= 0 ? 1 : -1;
       add(RelationKind::kTangent, a, b, [&pb, a, b, s](const VectorXd& x) {
         const Vec3 n = pb.dir(x, a), d = pb.dir(x, b);
@@ -473,7 +518,8 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
   const auto start = std::chrono::steady_clock::now();
   for (;;) {
     if (opt.time_limit_s > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > opt.time_limit_s) {
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+            opt.time_limit_s) {
       x = x0;  // out of time: the fits stay as they were, no relation is claimed
       std::fill(active.begin(), active.end(), false);
       break;
@@ -486,7 +532,8 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
     int worst = -1;
     double excess = 0;
     for (int i = 0; i < nf; ++i) {
-      const double bound = std::sqrt(std::pow(out.rms_before[i], 2) + std::pow(opt.growth_sigmas * opt.noise, 2));
+      const double bound =
+          std::sqrt(std::pow(out.rms_before[i], 2) + std::pow(opt.growth_sigmas * opt.noise, 2));
       const double r = pb.rms(x, i);
       if (r > bound && r / bound > excess) {
         excess = r / bound;
@@ -516,7 +563,8 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
     }
     active[drop] = false;
   }
-  for (std::size_t k = 0; k < rel.size(); ++k) (active[k] ? out.relations : out.dropped).push_back(rel[k]);
+  for (std::size_t k = 0; k < rel.size(); ++k)
+    (active[k] ? out.relations : out.dropped).push_back(rel[k]);
   for (int i = 0; i < nf; ++i) {
     out.surfaces.push_back(pb.surface(x, i));
     out.rms_after.push_back(pb.rms(x, i));

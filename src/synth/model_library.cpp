@@ -36,9 +36,15 @@ gp_Ax2 axis(double x, double y, double z, double dx, double dy, double dz) {
 TopoDS_Shape box(double x, double y, double z, double dx, double dy, double dz) {
   return BRepPrimAPI_MakeBox(gp_Pnt(x, y, z), dx, dy, dz).Shape();
 }
-TopoDS_Shape cyl(const gp_Ax2& a, double r, double h) { return BRepPrimAPI_MakeCylinder(a, r, h).Shape(); }
-TopoDS_Shape cut(const TopoDS_Shape& a, const TopoDS_Shape& b) { return BRepAlgoAPI_Cut(a, b).Shape(); }
-TopoDS_Shape fuse(const TopoDS_Shape& a, const TopoDS_Shape& b) { return BRepAlgoAPI_Fuse(a, b).Shape(); }
+TopoDS_Shape cyl(const gp_Ax2& a, double r, double h) {
+  return BRepPrimAPI_MakeCylinder(a, r, h).Shape();
+}
+TopoDS_Shape cut(const TopoDS_Shape& a, const TopoDS_Shape& b) {
+  return BRepAlgoAPI_Cut(a, b).Shape();
+}
+TopoDS_Shape fuse(const TopoDS_Shape& a, const TopoDS_Shape& b) {
+  return BRepAlgoAPI_Fuse(a, b).Shape();
+}
 
 // Merges faces that lie on one surface (left split by the booleans).
 TopoDS_Shape clean(const TopoDS_Shape& s) {
@@ -124,7 +130,8 @@ const std::vector<Entry>& entries() {
        }},
       {{"rounded_block", "block with every edge rounded (cylinders, sphere corners)"},
        [] { return fillet_all(box(0, 0, 0, 50, 40, 30), 5); }},
-      {{"sphere", "sphere of radius 25"}, [] { return BRepPrimAPI_MakeSphere(gp_Pnt(0, 0, 0), 25).Shape(); }},
+      {{"sphere", "sphere of radius 25"},
+       [] { return BRepPrimAPI_MakeSphere(gp_Pnt(0, 0, 0), 25).Shape(); }},
       {{"dome", "cylinder capped by a hemisphere"},
        [] {
          return clean(fuse(cyl(axis_z(0, 0, 0), 20, 25),
@@ -132,7 +139,8 @@ const std::vector<Entry>& entries() {
        }},
       {{"grooved_shaft", "shaft with a round (toroidal) groove"},
        [] {
-         return cut(cyl(axis_z(0, 0, 0), 10, 80), BRepPrimAPI_MakeTorus(axis_z(0, 0, 40), 11, 3).Shape());
+         return cut(cyl(axis_z(0, 0, 0), 10, 80),
+                    BRepPrimAPI_MakeTorus(axis_z(0, 0, 40), 11, 3).Shape());
        }},
       {{"stepped_shaft", "two-diameter shaft with a chamfered end (cone)"},
        [] {
@@ -150,7 +158,8 @@ const std::vector<Entry>& entries() {
        }},
       {{"doorknob", "revolved knob: stem, conical neck, spherical knob"},
        [] {
-         TopoDS_Shape s = fuse(cyl(axis_z(0, 0, 0), 8, 30), BRepPrimAPI_MakeCone(axis_z(0, 0, 30), 8, 14, 10).Shape());
+         TopoDS_Shape s = fuse(cyl(axis_z(0, 0, 0), 8, 30),
+                               BRepPrimAPI_MakeCone(axis_z(0, 0, 30), 8, 14, 10).Shape());
          return clean(fuse(s, BRepPrimAPI_MakeSphere(gp_Pnt(0, 0, 52), 16).Shape()));
        }},
       {{"wrench", "flat wrench-like plate: round ends, two holes, an open jaw"},
@@ -161,9 +170,12 @@ const std::vector<Entry>& entries() {
          s = cut(s, box(110, -6, -1, 30, 12, 8));
          return clean(cut(s, cyl(axis_z(60, 0, -1), 4, 8)));
        }},
-      {{"frustum", "truncated cone"}, [] { return BRepPrimAPI_MakeCone(axis_z(0, 0, 0), 30, 15, 40).Shape(); }},
+      {{"frustum", "truncated cone"},
+       [] { return BRepPrimAPI_MakeCone(axis_z(0, 0, 0), 30, 15, 40).Shape(); }},
       {{"near_tangent", "block with a cylinder rising 0.5 mm above its top face (near-tangent)"},
-       [] { return clean(fuse(box(0, 0, 0, 60, 40, 20), cyl(axis(0, 28, 8, 1, 0, 0), 12.5, 60))); }},
+       [] {
+         return clean(fuse(box(0, 0, 0, 60, 40, 20), cyl(axis(0, 28, 8, 1, 0, 0), 12.5, 60)));
+       }},
       {{"l_bracket", "L-bracket of two perpendicular plates, a hole in each"},
        [] {
          TopoDS_Shape s = fuse(box(0, 0, 0, 60, 40, 8), box(0, 0, 0, 8, 40, 50));
@@ -183,15 +195,22 @@ const std::vector<Entry>& entries() {
          return clean(s);
        }},
       {{"tee", "two perpendicular cylinders joined (pipe tee, solid)"},
-       [] { return clean(fuse(cyl(axis(-40, 0, 0, 1, 0, 0), 10, 80), cyl(axis_z(0, 0, 0), 10, 40))); }},
-      {{"torus_ring", "full torus"}, [] { return BRepPrimAPI_MakeTorus(axis_z(0, 0, 0), 30, 8).Shape(); }},
+       [] {
+         return clean(fuse(cyl(axis(-40, 0, 0, 1, 0, 0), 10, 80), cyl(axis_z(0, 0, 0), 10, 40)));
+       }},
+      {{"torus_ring", "full torus"},
+       [] { return BRepPrimAPI_MakeTorus(axis_z(0, 0, 0), 30, 8).Shape(); }},
       {{"capsule", "cylinder with hemispherical ends"},
        [] {
-         TopoDS_Shape s = fuse(cyl(axis_z(0, 0, 0), 12, 40), BRepPrimAPI_MakeSphere(gp_Pnt(0, 0, 40), 12).Shape());
+         TopoDS_Shape s = fuse(cyl(axis_z(0, 0, 0), 12, 40),
+                               BRepPrimAPI_MakeSphere(gp_Pnt(0, 0, 40), 12).Shape());
          return clean(fuse(s, BRepPrimAPI_MakeSphere(gp_Pnt(0, 0, 0), 12).Shape()));
        }},
       {{"cone_pocket", "block with a conical pocket"},
-       [] { return cut(box(0, 0, 0, 60, 60, 30), BRepPrimAPI_MakeCone(axis_z(30, 30, 10), 0.001, 18, 20.001).Shape()); }},
+       [] {
+         return cut(box(0, 0, 0, 60, 60, 30),
+                    BRepPrimAPI_MakeCone(axis_z(30, 30, 10), 0.001, 18, 20.001).Shape());
+       }},
       {{"cylinder", "plain cylinder"}, [] { return cyl(axis_z(0, 0, 0), 20, 50); }},
   };
   return all;
@@ -214,7 +233,8 @@ Shape build_model(const std::string& name) {
       try {
         return make_shape(e.build());
       } catch (const Standard_Failure& f) {
-        throw Error(ErrorCode::kInternal, "model " + name + ": OpenCASCADE failed: " + f.GetMessageString());
+        throw Error(ErrorCode::kInternal,
+                    "model " + name + ": OpenCASCADE failed: " + f.GetMessageString());
       }
     }
   throw Error(ErrorCode::kUsage, "no model named '" + name + "' in the library");

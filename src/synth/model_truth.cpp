@@ -18,7 +18,8 @@ GroundTruth model_truth(const Shape& model, Bnd_Box& box) {
   gt.faces = analyze_faces(model);
   if (gt.faces.empty()) throw Error(ErrorCode::kInput, "the model has no faces to scan");
   BRepTools::Clean(shape);  // a mesh made earlier would change the tessellation and the box
-  BRepBndLib::AddOptimal(shape, box, /*useTriangulation=*/Standard_False, /*useShapeTolerance=*/Standard_False);
+  BRepBndLib::AddOptimal(shape, box, /*useTriangulation=*/Standard_False,
+                         /*useShapeTolerance=*/Standard_False);
   gt.diagonal = std::sqrt(box.SquareExtent());
   GProp_GProps vol, area;
   BRepGProp::VolumeProperties(shape, vol);

@@ -3,21 +3,20 @@
 #include <BRepMesh_IncrementalMesh.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Tool.hxx>
-#include <ShapeAnalysis_Surface.hxx>
 #include <Bnd_Box.hxx>
+#include <Eigen/Geometry>
 #include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <GeomLProp_SLProps.hxx>
 #include <Poly_Triangulation.hxx>
+#include <ShapeAnalysis_Surface.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopLoc_Location.hxx>
-#include <TopoDS_Face.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Face.hxx>
 #include <algorithm>
 #include <random>
-
-#include <Eigen/Geometry>
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/draws.h"
@@ -51,7 +50,8 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> on_face(const FaceInfo& info, const 
       proj.LowerDistanceParameters(u, v);
       GeomLProp_SLProps props(s, u, v, 1, 1e-9);
       q = vec(proj.NearestPoint());
-      if (props.IsNormalDefined()) n = Eigen::Vector3d(props.Normal().X(), props.Normal().Y(), props.Normal().Z());
+      if (props.IsNormalDefined())
+        n = Eigen::Vector3d(props.Normal().X(), props.Normal().Y(), props.Normal().Z());
     }
   }
   if (n.dot(outward) < 0) n = -n;
@@ -100,9 +100,11 @@ ModelScan sample_model(const Shape& model, const ModelSampleOptions& options) {
 
     std::mt19937_64 rng(options.seed);
     std::uniform_real_distribution<double> u(0, 1);
-    std::normal_distribution<double> g(0, 1);  // scaled where drawn: a sigma of 0 is no distribution
+    std::normal_distribution<double> g(0,
+                                       1);  // scaled where drawn: a sigma of 0 is no distribution
     const double sigma = options.noise * gt.diagonal;
-    const std::size_t n_out = static_cast<std::size_t>(std::llround(options.outliers * options.points));
+    const std::size_t n_out =
+        static_cast<std::size_t>(std::llround(options.outliers * options.points));
     const std::size_t n_in = options.points - std::min(n_out, options.points);
     PointCloud& cloud = scan.cloud;
     cloud.positions.reserve(options.points);
@@ -121,7 +123,8 @@ ModelScan sample_model(const Shape& model, const ModelSampleOptions& options) {
     };
     for (std::size_t s = 0; s < n_in;) {
       const std::size_t k = std::min<std::size_t>(
-          std::upper_bound(cumulative.begin(), cumulative.end(), u(rng) * total) - cumulative.begin(),
+          std::upper_bound(cumulative.begin(), cumulative.end(), u(rng) * total) -
+              cumulative.begin(),
           tris.size() - 1);
       const Tri& t = tris[k];
       double r1 = u(rng), r2 = u(rng);
@@ -166,7 +169,8 @@ ModelScan sample_model(const Shape& model, const ModelSampleOptions& options) {
     gt.face = std::move(labels.face);
     gt.group = std::move(labels.group);
   } catch (const Standard_Failure& f) {
-    throw Error(ErrorCode::kInternal, std::string("sampling: OpenCASCADE failed: ") + f.GetMessageString());
+    throw Error(ErrorCode::kInternal,
+                std::string("sampling: OpenCASCADE failed: ") + f.GetMessageString());
   }
   return scan;
 }

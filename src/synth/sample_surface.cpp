@@ -20,10 +20,14 @@ Surface random_surface(SurfaceKind kind, double scale, std::mt19937_64& rng) {
   const Eigen::Vector3d t = scale * (draw_vector(u, rng) - Eigen::Vector3d::Constant(0.5)) * 4;
   const Eigen::Vector3d axis = rot.col(2);
   switch (kind) {
-    case SurfaceKind::kPlane: return Plane{t, axis};
-    case SurfaceKind::kSphere: return Sphere{t, scale * (0.5 + u(rng))};
-    case SurfaceKind::kCylinder: return Cylinder{t, axis, scale * (0.5 + u(rng))};
-    case SurfaceKind::kCone: return Cone{t, axis, (10 + 50 * u(rng)) * std::numbers::pi / 180};
+    case SurfaceKind::kPlane:
+      return Plane{t, axis};
+    case SurfaceKind::kSphere:
+      return Sphere{t, scale * (0.5 + u(rng))};
+    case SurfaceKind::kCylinder:
+      return Cylinder{t, axis, scale * (0.5 + u(rng))};
+    case SurfaceKind::kCone:
+      return Cone{t, axis, (10 + 50 * u(rng)) * std::numbers::pi / 180};
     case SurfaceKind::kTorus: {
       const double minor = scale * (0.2 + 0.2 * u(rng));
       return Torus{t, axis, minor * (2 + 2 * u(rng)), minor};
@@ -57,9 +61,10 @@ Sample sample_surface(const Surface& s, double coverage, int n, double sigma, st
             Eigen::Vector3d d;
             do d = draw_vector(g, rng).normalized();
             while ((1 - d.z()) / 2 > coverage);
-            const Eigen::Matrix3d r = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
-                                                                         Eigen::Vector3d(1, 2, 3).normalized())
-                                          .toRotationMatrix();
+            const Eigen::Matrix3d r =
+                Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
+                                                   Eigen::Vector3d(1, 2, 3).normalized())
+                    .toRotationMatrix();
             p = x.center + x.radius * r * d;
             out.size = 2 * x.radius;
           } else if constexpr (std::is_same_v<T, Cylinder>) {
@@ -76,7 +81,8 @@ Sample sample_surface(const Surface& s, double coverage, int n, double sigma, st
             while (u(rng) * t1 > t);  // area-uniform: density grows with t
             const double r = t * std::tan(x.half_angle);
             p = x.apex + t * x.axis_dir + r * (std::cos(a) * e1 + std::sin(a) * e2);
-            out.size = std::hypot(t1 - t0, (t1 - t0) * std::tan(x.half_angle)) + 2 * t1 * std::tan(x.half_angle);
+            out.size = std::hypot(t1 - t0, (t1 - t0) * std::tan(x.half_angle)) +
+                       2 * t1 * std::tan(x.half_angle);
           } else {
             frame(x.axis_dir, e1, e2);
             double a, b;
@@ -98,7 +104,6 @@ Sample sample_surface(const Surface& s, double coverage, int n, double sigma, st
   }
   return out;
 }
-
 
 double surface_size(const Surface& s, double scale) {
   std::mt19937_64 rng(0);

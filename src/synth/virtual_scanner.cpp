@@ -1,6 +1,7 @@
 #include "c2c/synth/virtual_scanner.h"
 
 #include <Bnd_Box.hxx>
+#include <Eigen/Geometry>
 #include <IntCurvesFace_ShapeIntersector.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -9,8 +10,6 @@
 #include <gp_Lin.hxx>
 #include <numbers>
 #include <random>
-
-#include <Eigen/Geometry>
 
 #include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
@@ -48,16 +47,20 @@ ModelScan scan_model(const Shape& model, const std::vector<ScanView>& views,
     IntCurvesFace_ShapeIntersector caster;
     caster.Load(shape, 1e-9 * gt.diagonal);
     std::mt19937_64 rng(options.seed);
-    std::normal_distribution<double> noise(0, 1);  // scaled where drawn: a sigma of 0 is no distribution
+    std::normal_distribution<double> noise(
+        0, 1);  // scaled where drawn: a sigma of 0 is no distribution
     const double cos_limit = std::cos(options.max_incidence_deg * std::numbers::pi / 180);
     PointCloud& cloud = scan.cloud;
     if (views.size() == 1) cloud.grid = GridShape{options.width, options.height, {}};
 
     for (const ScanView& view : views) {
-      const Eigen::Vector3d eye = view.is_position ? view.where : Eigen::Vector3d(centre + 2.5 * gt.diagonal * view.where.normalized());
+      const Eigen::Vector3d eye =
+          view.is_position ? view.where
+                           : Eigen::Vector3d(centre + 2.5 * gt.diagonal * view.where.normalized());
       const Eigen::Vector3d forward = (centre - eye).normalized();
       // Image axes: right and down, with "up" as close to +z as the view allows.
-      const Eigen::Vector3d up_hint = std::abs(forward.z()) > 0.99 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d up_hint =
+          std::abs(forward.z()) > 0.99 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
       const Eigen::Vector3d right = forward.cross(up_hint).normalized();
       const Eigen::Vector3d down = forward.cross(right);
       const double dist = (centre - eye).norm();
@@ -68,8 +71,9 @@ ModelScan scan_model(const Shape& model, const std::vector<ScanView>& views,
           const double sx = (2.0 * (col + 0.5) / options.width - 1) * half;
           const double sy = (2.0 * (row + 0.5) / options.height - 1) * half;
           const Eigen::Vector3d dir = (forward + sx * right + sy * down).normalized();
-          caster.PerformNearest(gp_Lin(gp_Pnt(eye.x(), eye.y(), eye.z()), gp_Dir(dir.x(), dir.y(), dir.z())),
-                                0, 10 * gt.diagonal);
+          caster.PerformNearest(
+              gp_Lin(gp_Pnt(eye.x(), eye.y(), eye.z()), gp_Dir(dir.x(), dir.y(), dir.z())), 0,
+              10 * gt.diagonal);
           if (!caster.IsDone() || caster.NbPnt() < 1) continue;
           const int face = faces.FindIndex(caster.Face(1)) - 1;
           if (face < 0) continue;
@@ -90,7 +94,8 @@ ModelScan scan_model(const Shape& model, const std::vector<ScanView>& views,
         }
     }
   } catch (const Standard_Failure& f) {
-    throw Error(ErrorCode::kInternal, std::string("virtual scanner: OpenCASCADE failed: ") + f.GetMessageString());
+    throw Error(ErrorCode::kInternal,
+                std::string("virtual scanner: OpenCASCADE failed: ") + f.GetMessageString());
   }
   if (scan.cloud.empty()) throw Error(ErrorCode::kInput, "virtual scanner: no ray hit the model");
   return scan;

@@ -2,16 +2,16 @@
 // reason, never as the caller's crash or hang; a result comes back whole, with its face history.
 #include "guarded_occt.h"
 
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
 #include <BRepGProp.hxx>
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <GProp_GProps.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
-#include <gtest/gtest.h>
-#include <signal.h>
-#include <unistd.h>
-
 #include <set>
 
 namespace c2c::occt {
@@ -37,7 +37,8 @@ TEST(GuardedOcct, ResultAndFaceHistoryComeBack) {
   const Box box;
   const Operation same = [](const TopoDS_Shape& s, const std::vector<TopoDS_Shape>& faces) {
     Images r{s, {}};
-    for (std::size_t k = 0; k < faces.size(); ++k) r.images.emplace_back(faces[k], static_cast<int>(k));
+    for (std::size_t k = 0; k < faces.size(); ++k)
+      r.images.emplace_back(faces[k], static_cast<int>(k));
     return r;
   };
   std::string why;

@@ -1,11 +1,12 @@
 // build_solid from the library parts' exact surfaces and their exact oriented samples: what the
 // B-rep stage does when segmentation and fitting are perfect.
+#include "c2c/brep/solid.h"
+
 #include <gtest/gtest.h>
 
 #include <map>
 
 #include "c2c/brep/face_analysis.h"
-#include "c2c/brep/solid.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
 

@@ -1,11 +1,12 @@
 // The display mesh: it covers the model (area), its triangles face out of the material (the
 // divergence theorem gives the volume back), every face has triangles, and the edges drawn are
 // the model's real edges (no seams).
+#include "c2c/brep/tessellation.h"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 
-#include "c2c/brep/tessellation.h"
 #include "c2c/synth/model_library.h"
 
 namespace c2c {
@@ -43,7 +44,8 @@ TEST(Tessellation, CoversTheModelWithOutwardTriangles) {
     // Vertex normals agree with the triangles' winding.
     int agree = 0;
     for (const auto& t : m.triangles) {
-      const Eigen::Vector3d n = (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
+      const Eigen::Vector3d n =
+          (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
       agree += n.dot(m.normals[t[0]] + m.normals[t[1]] + m.normals[t[2]]) > 0;
     }
     EXPECT_GT(agree, 0.98 * m.triangles.size());

@@ -8,8 +8,8 @@
 
 #include <array>
 #include <cstdio>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "c2c/brep/shape.h"
 #include "c2c/io/read_scan.h"
@@ -31,7 +31,8 @@ TEST(Cli, InfoJson) {
   test::TempDir dir;
   std::string xyz;
   for (int i = 0; i < 30; ++i)
-    for (int j = 0; j < 30; ++j) xyz += std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " 1\n";
+    for (int j = 0; j < 30; ++j)
+      xyz += std::to_string(0.1 * i) + " " + std::to_string(0.1 * j) + " 1\n";
   const auto f = test::write_file(dir / "plane.xyz", xyz);
   const CliRun r = run("info --json " + f.string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -58,7 +59,8 @@ TEST(Cli, ConvertFacetedClosedMeshToStepSolid) {
 
 TEST(Cli, ConvertFacetedOrganisedExampleKeepsTriangleCount) {
   test::TempDir dir;
-  const auto scan = std::filesystem::path(__FILE__).parent_path() / "../../examples/boxes_kinect.ply";
+  const auto scan =
+      std::filesystem::path(__FILE__).parent_path() / "../../examples/boxes_kinect.ply";
   const auto out = dir / "boxes.brep";
   const CliRun r = run("convert " + scan.string() + " --faceted -v -o " + out.string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -90,8 +92,9 @@ TEST(Cli, ErrorsHaveExitCodesAndLeaveNoOutput) {
   r = run("convert " + cloud.string() + " -o " + (dir / "o.dwg").string() + " --faceted", dir);
   EXPECT_EQ(r.code, 2) << r.err;
   // Every usage error is 2, as the README promises (CLI11's own codes are 105-109).
-  for (const std::string& args : {std::string("info"), "info --no-such-flag " + cloud.string(),
-                                  "--threads -1 info " + cloud.string(), std::string("no-such-command")}) {
+  for (const std::string& args :
+       {std::string("info"), "info --no-such-flag " + cloud.string(),
+        "--threads -1 info " + cloud.string(), std::string("no-such-command")}) {
     r = run(args, dir);
     EXPECT_EQ(r.code, 2) << args << ": " << r.err;
   }
@@ -107,7 +110,8 @@ TEST(Cli, TwoOutputsNamingOneFileAreRefusedBeforeAnyWork) {
   const auto in = test::write_file(dir / "cube.off", cube_off());
   const auto step = dir / "a.step";
   const auto same = dir.path() / "." / "a.step";  // the same file, spelt another way
-  const CliRun r = run("convert " + in.string() + " -o " + step.string() + " --report " + same.string(), dir);
+  const CliRun r =
+      run("convert " + in.string() + " -o " + step.string() + " --report " + same.string(), dir);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("named for two outputs"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(step));
@@ -135,8 +139,9 @@ TEST(Cli, OutputCutShortByTheFileSizeLimitLeavesNothing) {
   const auto in = test::write_file(dir / "cube.off", cube_off());
   for (const char* ext : {".step", ".brep"}) {
     const auto out = dir / (std::string("cube") + ext);
-    const std::string rc = shell_output("ulimit -f 2 && " + std::string(C2C_CLI) + " convert " + in.string() +
-                                        " --faceted --quiet -o " + out.string() + "; echo rc=$?");
+    const std::string rc =
+        shell_output("ulimit -f 2 && " + std::string(C2C_CLI) + " convert " + in.string() +
+                     " --faceted --quiet -o " + out.string() + "; echo rc=$?");
     EXPECT_NE(rc.find("rc=7"), std::string::npos) << ext << ": " << rc;
     EXPECT_FALSE(std::filesystem::exists(out)) << ext;
   }
@@ -149,15 +154,21 @@ TEST(Cli, OutputCutShortByTheFileSizeLimitLeavesNothing) {
 // `kill -9` while an output is being written: nothing is left under its final name (the writer
 // fills a temporary file beside it and renames it when complete), the outputs finished before it
 // are whole, and the scan is untouched. The conversion (at the lowest priority, so that the
-// watcher keeps up) is killed the moment inotify says the Nth temporary file appeared (the STEP first, then the
-// labels); a run is conclusive when that file is still a temporary one once the process is gone,
-// and is tried again (five times at most) when the rename came first.
+// watcher keeps up) is killed the moment inotify says the Nth temporary file appeared (the STEP
+// first, then the labels); a run is conclusive when that file is still a temporary one once the
+// process is gone, and is tried again (five times at most) when the rename came first.
 TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
   test::TempDir dir;
   const auto scan = dir / "cb.ply";
-  ASSERT_EQ(run("synth counterbore -o " + scan.string() + " --points 60000 --noise 0.002 --seed 3 --quiet", dir).code, 0);
+  ASSERT_EQ(run("synth counterbore -o " + scan.string() +
+                    " --points 60000 --noise 0.002 --seed 3 --quiet",
+                dir)
+                .code,
+            0);
   const auto scan_bytes = std::filesystem::file_size(scan);
-  const auto temporary = [](const std::string& name) { return name.find(".c2c-tmp-") != std::string::npos; };
+  const auto temporary = [](const std::string& name) {
+    return name.find(".c2c-tmp-") != std::string::npos;
+  };
   for (int nth = 1; nth <= 2; ++nth) {
     bool conclusive = false;
     for (int attempt = 0; attempt < 5 && !conclusive; ++attempt) {
@@ -170,8 +181,8 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
       ASSERT_GE(pid, 0);
       if (pid == 0) {
         if (nice(19) == -1) _exit(126);
-        execl(C2C_CLI, C2C_CLI, "convert", scan.c_str(), "-o", step.c_str(), "--labels", labels.c_str(),
-              "--report", report.c_str(), "--quiet", static_cast<char*>(nullptr));
+        execl(C2C_CLI, C2C_CLI, "convert", scan.c_str(), "-o", step.c_str(), "--labels",
+              labels.c_str(), "--report", report.c_str(), "--quiet", static_cast<char*>(nullptr));
         _exit(127);
       }
       std::set<std::string> seen;
@@ -185,7 +196,8 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
           for (ssize_t at = 0; at < n;) {
             const auto* e = reinterpret_cast<const inotify_event*>(buf + at);
             const std::string name = e->len ? e->name : "";
-            if (target.empty() && temporary(name) && seen.insert(name).second && static_cast<int>(seen.size()) == nth)
+            if (target.empty() && temporary(name) && seen.insert(name).second &&
+                static_cast<int>(seen.size()) == nth)
               target = out / name;
             at += static_cast<ssize_t>(sizeof(inotify_event) + e->len);
           }
@@ -195,7 +207,8 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
           waitpid(pid, &status, 0);
           break;
         }
-        if (waitpid(pid, &status, WNOHANG) == pid) break;  // finished before the Nth temporary file showed
+        if (waitpid(pid, &status, WNOHANG) == pid)
+          break;  // finished before the Nth temporary file showed
       }
       close(watch);
       if (target.empty()) {
@@ -211,7 +224,8 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
       EXPECT_FALSE(std::filesystem::exists(labels));
       EXPECT_FALSE(std::filesystem::exists(report));
     }
-    EXPECT_TRUE(conclusive) << "temporary file " << nth << " was never caught before its rename in five runs";
+    EXPECT_TRUE(conclusive) << "temporary file " << nth
+                            << " was never caught before its rename in five runs";
   }
   EXPECT_EQ(std::filesystem::file_size(scan), scan_bytes);
 }
@@ -221,14 +235,18 @@ TEST(Cli, KilledWhileWritingLeavesNoPartialOutputUnderItsName) {
 TEST(Cli, SameResultWithOneThreadOrTwo) {
   test::TempDir dir;
   const auto scan = dir / "cb.ply";
-  ASSERT_EQ(run("synth counterbore -o " + scan.string() + " --points 20000 --noise 0.002 --seed 3", dir).code, 0);
+  ASSERT_EQ(
+      run("synth counterbore -o " + scan.string() + " --points 20000 --noise 0.002 --seed 3", dir)
+          .code,
+      0);
   std::string labels[2];
   nlohmann::json faces[2];
   for (int t = 1; t <= 2; ++t) {
-    const auto l = dir / ("t" + std::to_string(t) + ".labels"), rep = dir / ("t" + std::to_string(t) + ".json");
+    const auto l = dir / ("t" + std::to_string(t) + ".labels"),
+               rep = dir / ("t" + std::to_string(t) + ".json");
     const CliRun r = run("--threads " + std::to_string(t) + " convert " + scan.string() + " -o " +
-                             (dir / ("t" + std::to_string(t) + ".step")).string() + " --labels " + l.string() +
-                             " --report " + rep.string() + " --quiet",
+                             (dir / ("t" + std::to_string(t) + ".step")).string() + " --labels " +
+                             l.string() + " --report " + rep.string() + " --quiet",
                          dir);
     ASSERT_EQ(r.code, 0) << r.err;
     std::ifstream in(l);
@@ -262,7 +280,8 @@ TEST(Cli, QuietIsQuietAndGlobalFlagsWorkAfterTheSubcommand) {
   test::TempDir dir;
   const auto in = test::write_file(dir / "cube.off", cube_off());
   const CliRun r = run("convert " + in.string() + " --faceted -o " + (dir / "c.stl").string() +
-                        " --quiet --threads 1", dir);
+                           " --quiet --threads 1",
+                       dir);
   EXPECT_EQ(r.code, 0);
   EXPECT_TRUE(r.err.empty()) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "c.stl"));
@@ -286,7 +305,8 @@ TEST(Cli, FitPrintsTheFaceInTheReportSchema) {
   EXPECT_NEAR(std::abs(axis[1].get<double>() * 0.6 + axis[2].get<double>() * 0.8), 1.0, 1e-4);
   EXPECT_EQ(j["points"], 3000);
   EXPECT_GT(j["std_errors"]["radius"].get<double>(), 0);
-  EXPECT_NEAR(j["rms"].get<double>(), 0.003, 0.0006);  // rms = sigma (0.003); 20% allows for the fit's bias
+  EXPECT_NEAR(j["rms"].get<double>(), 0.003,
+              0.0006);  // rms = sigma (0.003); 20% allows for the fit's bias
 
   r = run("fit --json --method seed-svd " + (dir / "cyl.ply").string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -310,7 +330,8 @@ TEST(Cli, FitPrintsTheFaceInTheReportSchema) {
 TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
   test::TempDir dir;
   const auto scan = dir / "cb.ply";
-  CliRun r = run("synth counterbore -o " + scan.string() + " --points 5000 --noise 0.001 --seed 4", dir);
+  CliRun r =
+      run("synth counterbore -o " + scan.string() + " --points 5000 --noise 0.001 --seed 4", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const PointCloud cloud = io::read_scan(scan);
   EXPECT_EQ(cloud.size(), 5000u);
@@ -318,7 +339,8 @@ TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
   std::ifstream gt_in(dir / "cb.gt.txt");
   const auto truth = nlohmann::json::parse(std::ifstream(dir / "cb.gt.json"));
   EXPECT_EQ(truth["faces"].size(), 9u);
-  EXPECT_NEAR(truth["volume"].get<double>(), 60 * 40 * 20 - M_PI * 36 * 20 - M_PI * (121 - 36) * 6, 1e-6);
+  EXPECT_NEAR(truth["volume"].get<double>(), 60 * 40 * 20 - M_PI * 36 * 20 - M_PI * (121 - 36) * 6,
+              1e-6);
   // A perfect prediction: the ground-truth groups as labels, their surfaces as the report.
   std::ofstream labels(dir / "pred.txt");
   int face = 0, group = 0, lines = 0;
@@ -335,9 +357,10 @@ TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
   // The library part itself as the "produced solid".
   r = run("models " + dir.path().string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run("eval --json --truth " + (dir / "cb.gt.txt").string() + " --labels " + (dir / "pred.txt").string() +
-              " --report " + (dir / "pred.json").string() + " --model counterbore --solid " +
-              (dir / "counterbore.step").string(), dir);
+  r = run("eval --json --truth " + (dir / "cb.gt.txt").string() + " --labels " +
+              (dir / "pred.txt").string() + " --report " + (dir / "pred.json").string() +
+              " --model counterbore --solid " + (dir / "counterbore.step").string(),
+          dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto m = nlohmann::json::parse(r.out);
   EXPECT_DOUBLE_EQ(m["mean_iou"].get<double>(), 1.0);
@@ -349,7 +372,9 @@ TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
   EXPECT_EQ(m["solid"]["face_ratio"].get<double>(), 1.0);
   // Labels of the wrong length are an error naming both counts.
   std::ofstream(dir / "short.txt") << "0\n1\n";
-  r = run("eval --truth " + (dir / "cb.gt.txt").string() + " --labels " + (dir / "short.txt").string(), dir);
+  r = run(
+      "eval --truth " + (dir / "cb.gt.txt").string() + " --labels " + (dir / "short.txt").string(),
+      dir);
   EXPECT_EQ(r.code, 5);
   EXPECT_NE(r.err.find("5000 ground-truth labels but 2 predicted"), std::string::npos) << r.err;
 }
@@ -359,13 +384,15 @@ TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
 TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
   test::TempDir dir;
   const auto scan = dir / "cb.ply";
-  CliRun r = run("synth counterbore -o " + scan.string() + " --points 40000 --noise 0.002 --seed 5", dir);
+  CliRun r =
+      run("synth counterbore -o " + scan.string() + " --points 40000 --noise 0.002 --seed 5", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto truth = nlohmann::json::parse(std::ifstream(dir / "cb.gt.json"));
   const double volume = truth["volume"].get<double>();
   const auto step = dir / "cb.step", report = dir / "cb.json", labels = dir / "cb.labels";
-  r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() + " --labels " +
-              labels.string() + " --reestimate-normals", dir);
+  r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() +
+              " --labels " + labels.string() + " --reestimate-normals",
+          dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rep = nlohmann::json::parse(std::ifstream(report));
   EXPECT_TRUE(rep["solid"]["closed"].get<bool>()) << rep["solid"].dump();
@@ -386,8 +413,8 @@ TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
   EXPECT_NE(text.find("'F0 "), std::string::npos);
   EXPECT_NE(text.find("COLOUR_RGB"), std::string::npos);
   // A real client: FreeCAD (Debian's freecad, installed by scripts/setup).
-  const std::string out = shell_output("C2C_STEP=" + step.string() + " freecadcmd " + C2C_SOURCE_DIR +
-                                       "/tests/cli/freecad_check.py");
+  const std::string out = shell_output("C2C_STEP=" + step.string() + " freecadcmd " +
+                                       C2C_SOURCE_DIR + "/tests/cli/freecad_check.py");
   const auto at = out.find("C2C_RESULT");
   ASSERT_NE(at, std::string::npos) << "freecadcmd printed: " << out;
   std::istringstream line(out.substr(at + 10));
@@ -409,11 +436,13 @@ TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
 TEST(Cli, ConvertWhoseRepairFailsSaysSoAndWritesWhatItHas) {
   test::TempDir dir;
   const auto scan = dir / "rb.ply";
-  CliRun r = run("synth rounded_block -o " + scan.string() + " --views 3 --resolution 288,288 --noise 0.002 --seed 10",
+  CliRun r = run("synth rounded_block -o " + scan.string() +
+                     " --views 3 --resolution 288,288 --noise 0.002 --seed 10",
                  dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto step = dir / "rb.step", report = dir / "rb.json";
-  r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string(), dir);
+  r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string(),
+          dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rep = nlohmann::json::parse(std::ifstream(report));
   EXPECT_GE(rep["faces"].size(), 20u) << rep["solid"].dump();  // 26 true faces
@@ -422,7 +451,8 @@ TEST(Cli, ConvertWhoseRepairFailsSaysSoAndWritesWhatItHas) {
   const ShapeSummary s = read_cad(step).summary();
   EXPECT_GT(s.faces, 0);
   EXPECT_EQ(s.valid, solid["valid"].get<bool>()) << solid.dump();
-  if (solid["closed"].get<bool>()) {  // (whether it closes depends on where the time budgets cut the solid stage)
+  if (solid["closed"].get<bool>()) {  // (whether it closes depends on where the time budgets cut
+                                      // the solid stage)
     EXPECT_EQ(s.solids, 1);
     // BRepGProp's default Gauss integration over the curved faces of the reread solid agrees with
     // the one over the solid in memory to about 1e-5, not to the digits of the file.

@@ -1,6 +1,6 @@
-// Every scan in ../shared/data (real sensors, and the CAD meshes and samples from elsewhere) and the
-// bundled example converts end to end as a user would run it: exit 0, a STEP file that reads back,
-// and a report whose solid is what the STEP holds.
+// Every scan in ../shared/data (real sensors, and the CAD meshes and samples from elsewhere) and
+// the bundled example converts end to end as a user would run it: exit 0, a STEP file that reads
+// back, and a report whose solid is what the STEP holds.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -13,13 +13,15 @@ namespace c2c {
 namespace {
 
 std::vector<std::filesystem::path> scans() {
-  std::vector<std::filesystem::path> out{std::filesystem::path(C2C_SOURCE_DIR) / "examples/boxes_kinect.ply"};
+  std::vector<std::filesystem::path> out{std::filesystem::path(C2C_SOURCE_DIR) /
+                                         "examples/boxes_kinect.ply"};
   const std::filesystem::path shared = test::shared_data();
   if (!std::filesystem::exists(shared)) return out;
   for (const auto& e : std::filesystem::recursive_directory_iterator(
            shared, std::filesystem::directory_options::skip_permission_denied)) {
     const std::string ext = e.path().extension().string();
-    if (e.is_regular_file() && (ext == ".pcd" || ext == ".ply" || ext == ".xyz" || ext == ".xyzc" || ext == ".stl"))
+    if (e.is_regular_file() &&
+        (ext == ".pcd" || ext == ".ply" || ext == ".xyz" || ext == ".xyzc" || ext == ".stl"))
       out.push_back(e.path());
   }
   std::sort(out.begin() + 1, out.end());
@@ -27,7 +29,8 @@ std::vector<std::filesystem::path> scans() {
 }
 
 std::string test_name(const std::filesystem::path& p) {
-  std::string s = p.parent_path().filename().string() + "_" + p.stem().string() + "_" + p.extension().string().substr(1);
+  std::string s = p.parent_path().filename().string() + "_" + p.stem().string() + "_" +
+                  p.extension().string().substr(1);
   for (char& c : s)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   return s;
@@ -40,9 +43,10 @@ TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
   test::TempDir dir;
   const auto step = dir / "out.step", report = dir / "out.json", labels = dir / "out.labels";
   // --skip-bad-lines: the gym ball's last line is cut off upstream (reported, then skipped).
-  const CliRun r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() +
-                           " --labels " + labels.string() + " --skip-bad-lines --quiet",
-                       dir);
+  const CliRun r =
+      run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() +
+              " --labels " + labels.string() + " --skip-bad-lines --quiet",
+          dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rep = nlohmann::json::parse(std::ifstream(report));
   EXPECT_FALSE(rep["faces"].empty());

@@ -12,11 +12,13 @@ namespace c2c {
 namespace {
 
 // Opens `page` in the browser; returns the checks' result, or fails the test.
-nlohmann::json open_in_browser(const std::filesystem::path& page, std::size_t faces, const std::string& shot) {
+nlohmann::json open_in_browser(const std::filesystem::path& page, std::size_t faces,
+                               const std::string& shot) {
   std::filesystem::create_directories(C2C_ARTIFACT_DIR);
-  const std::string out = shell_output(std::string("C2C_WEB_DIR=") + C2C_SOURCE_DIR + "/web node " + C2C_SOURCE_DIR +
-                                       "/tests/report/report_browser.mjs " + page.string() + " " +
-                                       std::to_string(faces) + " " + C2C_ARTIFACT_DIR + "/" + shot);
+  const std::string out =
+      shell_output(std::string("C2C_WEB_DIR=") + C2C_SOURCE_DIR + "/web node " + C2C_SOURCE_DIR +
+                   "/tests/report/report_browser.mjs " + page.string() + " " +
+                   std::to_string(faces) + " " + C2C_ARTIFACT_DIR + "/" + shot);
   const auto at = out.find("C2C_RESULT ");
   if (at == std::string::npos || out.find("C2C_FAIL") != std::string::npos) {
     ADD_FAILURE() << "the browser check failed: " << out;
@@ -28,11 +30,13 @@ nlohmann::json open_in_browser(const std::filesystem::path& page, std::size_t fa
 TEST(ReportCli, HtmlReportWorksInARealBrowser) {
   test::TempDir dir;
   const auto scan = dir / "cb.ply";
-  CliRun r = run("synth counterbore -o " + scan.string() + " --points 20000 --noise 0.002 --seed 5", dir);
+  CliRun r =
+      run("synth counterbore -o " + scan.string() + " --points 20000 --noise 0.002 --seed 5", dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  const auto step = dir / "cb.step", report = dir / "cb.json", labels = dir / "cb.labels", html = dir / "cb.html";
-  r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() + " --labels " +
-              labels.string() + " --html " + html.string(),
+  const auto step = dir / "cb.step", report = dir / "cb.json", labels = dir / "cb.labels",
+             html = dir / "cb.html";
+  r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() +
+              " --labels " + labels.string() + " --html " + html.string(),
           dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rep = nlohmann::json::parse(std::ifstream(report));
@@ -46,9 +50,10 @@ TEST(ReportCli, HtmlReportWorksInARealBrowser) {
   // The face clicked on screen is the one the panel describes, as report.json has it.
   const int clicked = first["clicked"].get<int>();
   ASSERT_LT(clicked, static_cast<int>(rep["faces"].size()));
-  EXPECT_NE(first["panel"].get<std::string>().find("Face " + std::to_string(clicked) + ": " +
-                                                    rep["faces"][clicked]["type"].get<std::string>()),
-            std::string::npos)
+  EXPECT_NE(
+      first["panel"].get<std::string>().find("Face " + std::to_string(clicked) + ": " +
+                                             rep["faces"][clicked]["type"].get<std::string>()),
+      std::string::npos)
       << first["panel"];
   EXPECT_GT(first["faceColours"].get<int>(), 8);
   EXPECT_LT(first["edgesOnlyColours"].get<int>(), first["faceColours"].get<int>());
@@ -71,8 +76,8 @@ TEST(ReportCli, RebuildNamesWhatIsMissingOrWrong) {
 
   const auto scan = test::write_file(dir / "s.xyz", "0 0 0\n1 0 0\n0 1 0\n");
   const auto labels = test::write_file(dir / "s.labels", "-1\n-1\n");
-  r = run("report " + bare.string() + " --scan " + scan.string() + " --labels " + labels.string() + " --html " +
-              (dir / "a.html").string(),
+  r = run("report " + bare.string() + " --scan " + scan.string() + " --labels " + labels.string() +
+              " --html " + (dir / "a.html").string(),
           dir);
   EXPECT_EQ(r.code, 4);
   EXPECT_NE(r.err.find("s.labels: 2 labels for the 3 points"), std::string::npos) << r.err;
@@ -85,8 +90,8 @@ TEST(ReportCli, RebuildNamesWhatIsMissingOrWrong) {
 
   const auto taken = test::write_file(dir / "taken.html", "keep me");
   const auto three = test::write_file(dir / "s3.labels", "-1\n-1\n-1\n");
-  r = run("report " + bare.string() + " --scan " + scan.string() + " --labels " + three.string() + " --html " +
-              taken.string(),
+  r = run("report " + bare.string() + " --scan " + scan.string() + " --labels " + three.string() +
+              " --html " + taken.string(),
           dir);
   EXPECT_EQ(r.code, 6);
   std::ifstream in(taken);

@@ -46,8 +46,8 @@ TEST(RetrieveCli, IndexesAFolderAndFindsTheScannedPart) {
 
   // The same from a saved conversion (its report.json and labels).
   const auto report = dir / "flange.json", labels = dir / "flange.labels";
-  r = run("convert " + scan.string() + " -o " + (dir / "flange.step").string() + " --no-solid --report " +
-              report.string() + " --labels " + labels.string(),
+  r = run("convert " + scan.string() + " -o " + (dir / "flange.step").string() +
+              " --no-solid --report " + report.string() + " --labels " + labels.string(),
           dir);
   ASSERT_EQ(r.code, 0) << r.err;
   r = run("search " + report.string() + " --library " + index.string(), dir);

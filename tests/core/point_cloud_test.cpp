@@ -1,11 +1,12 @@
 // PointCloud helpers: the Z-order and the permuted copy that the pipeline runs on.
+#include "c2c/core/point_cloud.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 
 #include "c2c/core/error.h"
-#include "c2c/core/point_cloud.h"
 
 namespace c2c {
 namespace {

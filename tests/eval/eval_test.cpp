@@ -30,7 +30,8 @@ TEST(Assignment, MatchesBruteForceOnSmallCases) {
     const int rows = 1 + trial % 5, cols = rows + (trial / 5) % 3;
     Eigen::MatrixXd c(rows, cols);
     for (int i = 0; i < rows; ++i)
-      for (int j = 0; j < cols; ++j) c(i, j) = trial % 2 ? u(rng) : std::round(3 * u(rng));  // ties too
+      for (int j = 0; j < cols; ++j)
+        c(i, j) = trial % 2 ? u(rng) : std::round(3 * u(rng));  // ties too
     const std::vector<int> a = eval::min_cost_assignment(c);
     double s = 0;
     std::vector<int> seen;

@@ -3,11 +3,11 @@
 #include <Eigen/Dense>
 
 #include "c2c/core/draws.h"
+#include "c2c/eval/param_error.h"
 #include "c2c/fit/fit_primitives.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/neigh/normals.h"
-#include "c2c/eval/param_error.h"
 #include "c2c/synth/sample_surface.h"
 
 namespace c2c {
@@ -78,8 +78,8 @@ struct NoiseCase {
 // Noise 0.1% of the object size, normals estimated from the noisy points; 20 seeded trials each.
 TEST(GeometricFit, NoiseFullAndHalfCoverage) {
   for (const NoiseCase c : {NoiseCase{1.0, 0.002, 0.2}, NoiseCase{0.5, 0.005, 0.5}}) {
-    for (SurfaceKind kind : {SurfaceKind::kSphere, SurfaceKind::kCylinder, SurfaceKind::kCone,
-                             SurfaceKind::kTorus}) {
+    for (SurfaceKind kind :
+         {SurfaceKind::kSphere, SurfaceKind::kCylinder, SurfaceKind::kCone, SurfaceKind::kTorus}) {
       std::mt19937_64 rng(77 + static_cast<int>(kind));
       for (int trial = 0; trial < 20; ++trial) {
         const Surface truth = synth::random_surface(kind, 1.0, rng);

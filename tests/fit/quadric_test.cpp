@@ -1,13 +1,15 @@
+#include "c2c/fit/quadric.h"
+
 #include <gtest/gtest.h>
 
-#include "c2c/fit/quadric.h"
 #include "c2c/eval/param_error.h"
 #include "c2c/synth/sample_surface.h"
 
 namespace c2c {
 namespace {
 
-std::optional<Surface> reading_of(const Quadric& q, SurfaceKind kind, std::span<const Eigen::Vector3d> pts) {
+std::optional<Surface> reading_of(const Quadric& q, SurfaceKind kind,
+                                  std::span<const Eigen::Vector3d> pts) {
   for (const Surface& s : quadric_surfaces(q, pts))
     if (kind_of(s) == kind) return s;
   return std::nullopt;

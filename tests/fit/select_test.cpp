@@ -2,11 +2,11 @@
 
 #include <iostream>
 
+#include "c2c/eval/param_error.h"
 #include "c2c/fit/select_surface.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/neigh/normals.h"
-#include "c2c/eval/param_error.h"
 #include "c2c/synth/sample_surface.h"
 
 namespace c2c {
@@ -27,16 +27,19 @@ TEST(SelectSurface, CorrectKindOnAMixedRandomSample) {
   for (int trial = 0; trial < 200; ++trial) {
     const auto kind = static_cast<SurfaceKind>(trial % 5);
     const Surface truth = synth::random_surface(kind, 1.0, rng);
-    const double coverage = kind == SurfaceKind::kPlane ? 1.0 : 30.0 / 360 + (1 - 30.0 / 360) * u(rng);
+    const double coverage =
+        kind == SurfaceKind::kPlane ? 1.0 : 30.0 / 360 + (1 - 30.0 / 360) * u(rng);
     const double size = synth::surface_size(truth);
     const double noise = 0.005 * u(rng) * size;
     const synth::Sample s = synth::sample_surface(truth, coverage, 1500, noise, rng);
     const auto sel = select_surface({s.points, pca_normals(s.points)});
     ASSERT_TRUE(sel);
     ++total;
-    if (kind_of(sel->best.surface) == kind) ++correct;
-    else misses += kind_name(kind) + "->" + kind_name(kind_of(sel->best.surface)) + " (coverage " +
-                   std::to_string(coverage) + ", noise " + std::to_string(noise / size) + ")\n";
+    if (kind_of(sel->best.surface) == kind)
+      ++correct;
+    else
+      misses += kind_name(kind) + "->" + kind_name(kind_of(sel->best.surface)) + " (coverage " +
+                std::to_string(coverage) + ", noise " + std::to_string(noise / size) + ")\n";
   }
   EXPECT_GE(correct, 0.98 * total) << misses;
   std::cout << "correct kind: " << correct << " of " << total << "\n" << misses;
@@ -139,8 +142,8 @@ TEST(SelectSurface, DegenerateSurfacesForTheirExtent) {
 TEST(SelectSurface, AlgebraicMethodsChooseTooOnCleanData) {
   std::mt19937_64 rng(12);
   for (FitMethod m : {FitMethod::kSeedSvd, FitMethod::kSeedSvdSimple, FitMethod::kTaubin}) {
-    for (SurfaceKind kind : {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder,
-                             SurfaceKind::kCone}) {
+    for (SurfaceKind kind :
+         {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder, SurfaceKind::kCone}) {
       const Surface truth = synth::random_surface(kind, 1.0, rng);
       const synth::Sample s = synth::sample_surface(truth, 0.7, 800, 0.0, rng);
       SelectOptions opt;

@@ -1,6 +1,7 @@
+#include "c2c/fit/surface.h"
+
 #include <gtest/gtest.h>
 
-#include "c2c/fit/surface.h"
 #include "c2c/eval/param_error.h"
 #include "c2c/synth/sample_surface.h"
 

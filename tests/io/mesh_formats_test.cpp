@@ -14,9 +14,10 @@ const std::vector<Triangle> kQuad{{0, 1, 2}, {0, 2, 3}};
 
 TEST(OffReader, ReadsPolygonsAndVertexColours) {
   TempDir dir;
-  const PointCloud c = io::read_scan(write_file(
-      dir / "q.off", "COFF\n# a quad\n4 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n"
-                     "1 1 0 0 0 255 255\n0 1 0 9 9 9 255\n4 0 1 2 3\n"));
+  const PointCloud c =
+      io::read_scan(write_file(dir / "q.off",
+                               "COFF\n# a quad\n4 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n"
+                               "1 1 0 0 0 255 255\n0 1 0 9 9 9 255\n4 0 1 2 3\n"));
   EXPECT_EQ(c.size(), 4u);
   EXPECT_EQ(c.triangles, kQuad);
   EXPECT_EQ(c.colors[1], (Rgb{0, 255, 0}));
@@ -32,8 +33,8 @@ TEST(ObjReader, EverySlashFormAndNegativeIndices) {
   EXPECT_EQ(c.triangles, (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}, {0, 2, 3}}));
   // Vertex 4 is referenced without a normal, so per-vertex normals are incomplete: dropped.
   EXPECT_FALSE(c.has_normals());
-  const PointCloud n = io::read_scan(write_file(dir / "n.obj",
-                                                "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 -1//-1\n"));
+  const PointCloud n = io::read_scan(
+      write_file(dir / "n.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 -1//-1\n"));
   ASSERT_TRUE(n.has_normals());
   EXPECT_EQ(n.normals[2], Eigen::Vector3d(0, 0, 1));
 }
@@ -73,7 +74,8 @@ TEST(StlReader, BinaryEvenWhenHeaderSaysSolid) {
     FAIL() << "a truncated binary STL was read";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kFormat);
-    EXPECT_NE(std::string(e.what()).find("2 facets need 184 (truncated file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("2 facets need 184 (truncated file"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -22,13 +22,14 @@ struct Pt {
 };
 std::vector<Pt> points() {
   const float nan = std::nanf("");
-  return {{0, 0, 1, 0x00ff0000u, 1}, {nan, nan, nan, 0, 0}, {2, 0, 1, 0x0000ff00u, 21},
+  return {{0, 0, 1, 0x00ff0000u, 1},  {nan, nan, nan, 0, 0},      {2, 0, 1, 0x0000ff00u, 21},
           {0, 1, 1, 0x000000ffu, 21}, {1, 1, 1, 0x00102030u, 31}, {2, 1, 1, 0, 2}};
 }
 std::string header(const std::string& data) {
   return "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z rgb label\n"
          "SIZE 4 4 4 4 4\nTYPE F F F F U\nCOUNT 1 1 1 1 1\nWIDTH 3\nHEIGHT 2\n"
-         "VIEWPOINT 0.5 0 0 1 0 0 0\nPOINTS 6\nDATA " + data + "\n";
+         "VIEWPOINT 0.5 0 0 1 0 0 0\nPOINTS 6\nDATA " +
+         data + "\n";
 }
 
 void expect_cloud(const PointCloud& c) {
@@ -75,8 +76,8 @@ TEST(PcdReader, BinaryCompressedLzf) {
   const unsigned n = lzf_compress(soa.data(), soa.size(), packed.data(), packed.size());
   ASSERT_GT(n, 0u);
   packed.resize(n);
-  const std::string body = test::bytes_of(std::uint32_t(n)) +
-                           test::bytes_of(std::uint32_t(soa.size())) + packed;
+  const std::string body =
+      test::bytes_of(std::uint32_t(n)) + test::bytes_of(std::uint32_t(soa.size())) + packed;
   const auto f = write_file(dir / "c.pcd", header("binary_compressed") + body);
   expect_cloud(io::read_scan(f));
   // Corrupt LZF data is reported, not read as garbage: the first control byte made a back
@@ -96,10 +97,13 @@ TEST(PcdReader, AnRgbFieldOfOtherThanFourBytesIsAnAttributeNotAColour) {
   TempDir dir;
   std::string body;
   for (float v : {1.f, 2.f, 3.f}) body += test::bytes_of(v);
-  body += test::bytes_of(std::uint16_t{7});  // the last point's rgb: two bytes, at the end of the file
+  body +=
+      test::bytes_of(std::uint16_t{7});  // the last point's rgb: two bytes, at the end of the file
   const PointCloud c = io::read_scan(write_file(
-      dir / "rgb2.pcd", "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\n"
-                        "HEIGHT 1\nPOINTS 1\nDATA binary\n" + body));
+      dir / "rgb2.pcd",
+      "VERSION 0.7\nFIELDS x y z rgb\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 1\n"
+      "HEIGHT 1\nPOINTS 1\nDATA binary\n" +
+          body));
   ASSERT_EQ(c.size(), 1u);
   EXPECT_FALSE(c.has_colors());
   EXPECT_EQ(c.attributes.at("rgb"), std::vector<double>{7});

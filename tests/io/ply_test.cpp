@@ -100,7 +100,8 @@ TEST(PlyReader, FloatColoursAndUnknownPropertiesOfEveryType) {
       "property short weird\nproperty float x\nproperty float y\n"
       "property list uchar int skipme\nproperty float z\n"
       "property float red\nproperty float green\nproperty float blue\nproperty double quality\n"
-      "end_header\n" + body;
+      "end_header\n" +
+      body;
   const PointCloud c = io::read_scan(write_file(dir / "a.ply", ply));
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c.positions[1], Eigen::Vector3d(1, 2, 3));
@@ -148,9 +149,10 @@ TEST(PlyWriter, FailedWriteLeavesNoFile) {
 TEST(PlyReader, APropertyNamedTwiceKeepsBothValues) {
   TempDir dir;
   const PointCloud c = io::read_scan(write_file(
-      dir / "twice.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-                         "property float z\nproperty float a\nproperty float a\nproperty float nx\nproperty float nx\n"
-                         "property float nx\nend_header\n0 0 0 1 2 7 8 9\n1 1 1 3 4 10 11 12\n"));
+      dir / "twice.ply",
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nproperty float a\nproperty float a\nproperty float nx\nproperty float nx\n"
+      "property float nx\nend_header\n0 0 0 1 2 7 8 9\n1 1 1 3 4 10 11 12\n"));
   c.check_consistent();
   EXPECT_EQ(c.attributes.at("a"), (std::vector<double>{1, 3}));
   EXPECT_EQ(c.attributes.at("a_2"), (std::vector<double>{2, 4}));
@@ -163,10 +165,11 @@ TEST(PlyReader, APropertyNamedTwiceKeepsBothValues) {
 // Found by fuzz_ply: a nan colour was cast to a byte (undefined); it reads as 0.
 TEST(PlyReader, ANanColourIsZero) {
   TempDir dir;
-  const PointCloud c = io::read_scan(write_file(
-      dir / "nan.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                       "property float z\nproperty float red\nproperty float green\nproperty float blue\n"
-                       "end_header\n0 0 0 nan 1 0.5\n"));
+  const PointCloud c = io::read_scan(
+      write_file(dir / "nan.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                 "property float z\nproperty float red\nproperty float green\nproperty float blue\n"
+                 "end_header\n0 0 0 nan 1 0.5\n"));
   ASSERT_TRUE(c.has_colors());
   EXPECT_EQ(c.colors[0], (Rgb{0, 255, 128}));
 }

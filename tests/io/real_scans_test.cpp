@@ -107,7 +107,8 @@ TEST(RealScans, AbcMeshAndPoint2CadClouds) {
   EXPECT_EQ(c.size(), 10000u);
   const PointCloud xyz = io::read_scan(shared_file.parent_path() / "abc_00470.xyz");
   EXPECT_EQ(xyz.size(), 10000u);
-  const auto stl = test::shared_data() / "cad/abc-00000050/00000050_80d90bfdd2e74e709956122a_trimesh_000.stl";
+  const auto stl =
+      test::shared_data() / "cad/abc-00000050/00000050_80d90bfdd2e74e709956122a_trimesh_000.stl";
   const PointCloud mesh = io::read_scan(stl);
   EXPECT_GT(mesh.triangles.size(), 1000u);
   EXPECT_LT(mesh.size(), mesh.triangles.size() * 3);  // corners welded

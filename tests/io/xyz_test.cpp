@@ -12,8 +12,8 @@ using test::write_file;
 
 TEST(XyzReader, ThreeColumnsWithCommentsAndBlankLines) {
   TempDir dir;
-  const PointCloud c =
-      io::read_scan(write_file(dir / "a.xyz", "# scan\n\n1 2 3\n// note\n4\t5\t6\r\n-7e-1 +8 9.5\n"));
+  const PointCloud c = io::read_scan(
+      write_file(dir / "a.xyz", "# scan\n\n1 2 3\n// note\n4\t5\t6\r\n-7e-1 +8 9.5\n"));
   ASSERT_EQ(c.size(), 3u);
   EXPECT_EQ(c.positions[2], Eigen::Vector3d(-0.7, 8, 9.5));
   EXPECT_FALSE(c.has_normals());
@@ -21,7 +21,8 @@ TEST(XyzReader, ThreeColumnsWithCommentsAndBlankLines) {
 
 TEST(XyzReader, CsvSavedByExcelWithAByteOrderMark) {
   TempDir dir;
-  const PointCloud c = io::read_scan(write_file(dir / "excel.csv", "\xEF\xBB\xBFx,y,z\r\n1,2,3\r\n4,5,6\r\n"));
+  const PointCloud c =
+      io::read_scan(write_file(dir / "excel.csv", "\xEF\xBB\xBFx,y,z\r\n1,2,3\r\n4,5,6\r\n"));
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c.positions[1], Eigen::Vector3d(4, 5, 6));
 }
@@ -60,7 +61,8 @@ TEST(XyzReader, FourColumnsCarryIntensity) {
 
 TEST(XyzReader, SevenColumnsRgbThenIntensity) {
   TempDir dir;
-  const PointCloud c = io::read_scan(write_file(dir / "s.xyz", "0 0 0 10 20 30 -0.5\n1 1 1 1 2 3 0.5\n"));
+  const PointCloud c =
+      io::read_scan(write_file(dir / "s.xyz", "0 0 0 10 20 30 -0.5\n1 1 1 1 2 3 0.5\n"));
   ASSERT_TRUE(c.has_colors() && c.has_intensities());
   EXPECT_EQ(c.colors[0], (Rgb{10, 20, 30}));
   EXPECT_FLOAT_EQ(c.intensities[0], -0.5f);

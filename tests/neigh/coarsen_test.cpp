@@ -38,7 +38,8 @@ TEST(Coarsen, CellsPartitionThePointsAroundEveryKthAndTouchWhereEdgesJoinThem) {
     for (std::size_t h = 0; h < reached.size(); ++h)
       for (PointId q : g.of(reached[h]))
         if (c.cell[q] == static_cast<PointId>(k) && seen.insert(q).second) reached.push_back(q);
-    EXPECT_EQ(std::count(c.cell.begin(), c.cell.end(), static_cast<PointId>(k)), static_cast<long>(reached.size()));
+    EXPECT_EQ(std::count(c.cell.begin(), c.cell.end(), static_cast<PointId>(k)),
+              static_cast<long>(reached.size()));
   }
   // Adjacent exactly when an edge joins the two cells; both ways, sorted, without itself.
   std::set<std::pair<PointId, PointId>> joined;

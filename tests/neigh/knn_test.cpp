@@ -43,8 +43,9 @@ TEST(KnnIndex, MatchesBruteForce) {
     }
     const double r = 0.08;
     const auto within = index.within(q, r);
-    const auto n_expect = std::count_if(expect.begin(), expect.end(),
-                                        [r](const Neighbor& x) { return x.squared_distance <= r * r; });
+    const auto n_expect = std::count_if(expect.begin(), expect.end(), [r](const Neighbor& x) {
+      return x.squared_distance <= r * r;
+    });
     ASSERT_EQ(static_cast<long>(within.size()), n_expect);
     for (std::size_t j = 0; j < within.size(); ++j) EXPECT_EQ(within[j].id, expect[j].id);
   }

@@ -1,3 +1,5 @@
+#include "c2c/neigh/normals.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 #include "c2c/core/draws.h"
 #include "c2c/core/error.h"
 #include "c2c/neigh/knn_index.h"
-#include "c2c/neigh/normals.h"
 #include "test_util.h"
 
 namespace c2c {

@@ -1,8 +1,9 @@
+#include "c2c/neigh/scan_stats.h"
+
 #include <gtest/gtest.h>
 
 #include "c2c/core/draws.h"
 #include "c2c/neigh/knn_index.h"
-#include "c2c/neigh/scan_stats.h"
 #include "test_util.h"
 
 namespace c2c {

@@ -1,12 +1,13 @@
 // The conversion pipeline on scans that do and do not surround the part: closed solids with
 // inferred faces from a turntable, open faces with approximate edges from one range image.
+#include "c2c/pipeline/convert.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "c2c/core/draws.h"
 #include "c2c/eval/solid_metrics.h"
-#include "c2c/pipeline/convert.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
 #include "c2c/synth/virtual_scanner.h"
@@ -25,7 +26,9 @@ PointCloud positions_only(const synth::ModelScan& scan) {
 // Three turntable views never see the bottom: the solid closes with an inferred bottom plane.
 TEST(Convert, TurntableScanClosesWithTheUnseenBottomInferred) {
   const Shape model = synth::build_model("block_through_hole");
-  const auto scan = synth::scan_model(model, synth::turntable_views(3), {.width = 160, .height = 160, .range_noise = 0.002, .seed = 2});
+  const auto scan =
+      synth::scan_model(model, synth::turntable_views(3),
+                        {.width = 160, .height = 160, .range_noise = 0.002, .seed = 2});
   const ConvertResult r = convert_scan(positions_only(scan));
   ASSERT_TRUE(r.note.empty()) << r.note;
   EXPECT_TRUE(r.solid.valid && r.solid.closed);
@@ -47,7 +50,9 @@ TEST(Convert, TurntableScanClosesWithTheUnseenBottomInferred) {
 // the report says why.
 TEST(Convert, SingleViewGivesOpenFacesWithApproximateEdges) {
   const Shape model = synth::build_model("block");
-  const auto scan = synth::scan_model(model, synth::turntable_views(1), {.width = 200, .height = 200, .range_noise = 0.002, .seed = 3});
+  const auto scan =
+      synth::scan_model(model, synth::turntable_views(1),
+                        {.width = 200, .height = 200, .range_noise = 0.002, .seed = 3});
   ASSERT_TRUE(scan.cloud.grid.has_value());
   const ConvertResult r = convert_scan(positions_only(scan));
   EXPECT_FALSE(r.note.empty());
@@ -83,8 +88,10 @@ TEST(Convert, RandomWalkIsNoPart) {
 
 // Same input, same output.
 TEST(Convert, IsDeterministic) {
-  const auto scan = synth::sample_model(synth::build_model("filleted_block"), {.points = 20000, .noise = 0.002, .seed = 9});
-  const ConvertResult a = convert_scan(positions_only(scan)), b = convert_scan(positions_only(scan));
+  const auto scan = synth::sample_model(synth::build_model("filleted_block"),
+                                        {.points = 20000, .noise = 0.002, .seed = 9});
+  const ConvertResult a = convert_scan(positions_only(scan)),
+                      b = convert_scan(positions_only(scan));
   EXPECT_EQ(a.segmentation.labels, b.segmentation.labels);
   EXPECT_EQ(a.snap.relations.size(), b.snap.relations.size());
   EXPECT_EQ(a.solid.mass.volume, b.solid.mass.volume);

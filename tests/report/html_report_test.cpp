@@ -1,6 +1,8 @@
 // The HTML page: self-contained (the viewer inlined, no address to fetch), the report embedded
 // unchanged even when it holds "</script>", the points and mesh recoverable from the page
 // exactly as given (relative to the page's origin), edges sorted by kind, big scans subsampled.
+#include "c2c/report/html_report.h"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -8,7 +10,6 @@
 
 #include "c2c/core/base64.h"
 #include "c2c/core/error.h"
-#include "c2c/report/html_report.h"
 
 namespace c2c::report {
 namespace {
@@ -47,7 +48,7 @@ struct Fixture {
     mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
     mesh.triangle_face = {0, 1};
     mesh.faces = 2;
-    mesh.edges = {{0, 1, {{1000, 2000, 0}, {1000, 2010, 0}}},       // between faces 4 and 7
+    mesh.edges = {{0, 1, {{1000, 2000, 0}, {1000, 2010, 0}}},  // between faces 4 and 7
                   {0, -1, {{1000, 2000, 0}, {1010, 2000, 0}, {1005, 2005, 0}}},  // free boundary
                   {1, 0, {{1000, 2010, 0}, {1000, 2000, 10}}}};  // listed as tangent below
     report = {{"points", 1000},
@@ -55,7 +56,9 @@ struct Fixture {
               {"edges", {{{"faces", {7, 4}}, {"kind", "tangent"}}}},
               {"solid", {{"closed", false}, {"note", "a note with </script><!-- in it"}}}};
   }
-  HtmlScene scene() const { return {"part.ply", "MM", positions, labels, residuals, &mesh, model_faces, {}}; }
+  HtmlScene scene() const {
+    return {"part.ply", "MM", positions, labels, residuals, &mesh, model_faces, {}};
+  }
 };
 
 TEST(HtmlReport, IsSelfContainedAndEmbedsTheReportUnchanged) {
@@ -63,9 +66,13 @@ TEST(HtmlReport, IsSelfContainedAndEmbedsTheReportUnchanged) {
   const std::string page = html_report(f.report, f.scene());
   EXPECT_EQ(page.find("<!--C2C-DATA-->"), std::string::npos);
   EXPECT_EQ(page.find("<!--C2C-VIEWER-->"), std::string::npos);
-  EXPECT_NE(page.find("Copyright 2010-2026 Three.js Authors"), std::string::npos) << "three.js and its licence inlined";
+  EXPECT_NE(page.find("Copyright 2010-2026 Three.js Authors"), std::string::npos)
+      << "three.js and its licence inlined";
   // Nothing to fetch: no external script, stylesheet or URL the browser would load.
-  EXPECT_FALSE(std::regex_search(page, std::regex(R"(<script[^>]*\ssrc=|<link[^>]*href=|https?://[a-z0-9.-]+/[^\s"']*\.(js|css|json))")));
+  EXPECT_FALSE(std::regex_search(
+      page,
+      std::regex(
+          R"(<script[^>]*\ssrc=|<link[^>]*href=|https?://[a-z0-9.-]+/[^\s"']*\.(js|css|json))")));
   EXPECT_EQ(embedded(page, "c2c-report"), f.report);
 }
 
@@ -84,9 +91,11 @@ TEST(HtmlReport, PointsAndMeshComeBackAsGiven) {
     EXPECT_EQ(labels[i], f.labels[i]);
     EXPECT_FLOAT_EQ(res[i], static_cast<float>(f.residuals[i]));
   }
-  EXPECT_EQ(decode<std::uint32_t>(scene["mesh"]["indices"]), (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
+  EXPECT_EQ(decode<std::uint32_t>(scene["mesh"]["indices"]),
+            (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
   // Vertex 3 is only in mesh face 1 (report face 7); vertices 0 and 2 last in face 1 too.
-  EXPECT_EQ(decode<std::int32_t>(scene["mesh"]["vertex_face"]), (std::vector<std::int32_t>{7, 4, 7, 7}));
+  EXPECT_EQ(decode<std::int32_t>(scene["mesh"]["vertex_face"]),
+            (std::vector<std::int32_t>{7, 4, 7, 7}));
   // Edges by kind, as segments (2 points each): the 4-7 edge the report calls tangent (both
   // orders), the free boundary approximate (2 segments).
   EXPECT_EQ(decode<float>(scene["edges"]["tangent"]).size(), 2u * 2 * 3);

@@ -1,11 +1,11 @@
 // Where more scanning would help: a dent no face follows, a blob no surface explains, a face far
 // sparser than the rest and a face no point saw are each found, where they are; plain noise
 // raises nothing.
+#include "c2c/report/scan_hints.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
-
-#include "c2c/report/scan_hints.h"
 
 namespace c2c::report {
 namespace {

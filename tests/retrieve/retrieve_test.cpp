@@ -32,12 +32,12 @@ TEST(RetrieveFeatures, AnglesAndAnchorDistances) {
   EXPECT_NEAR(*angle_between(floor, wall), 90, 1e-9);
   EXPECT_NEAR(*angle_between(Cylinder{{0, 0, 0}, {0, 0, -1}, 1}, up), 0, 1e-9);  // axes do not
   EXPECT_FALSE(angle_between(ball, floor));
-  EXPECT_NEAR(anchor_distance(floor, roof), 5, 1e-12);      // parallel planes
-  EXPECT_NEAR(anchor_distance(floor, wall), 0, 1e-12);      // planes that meet
-  EXPECT_NEAR(anchor_distance(up, wall), 3, 1e-12);         // axis parallel to a plane
-  EXPECT_NEAR(anchor_distance(up, across), 5, 1e-12);       // skew axes
-  EXPECT_NEAR(anchor_distance(ball, up), 3, 1e-12);         // centre to axis
-  EXPECT_NEAR(anchor_distance(ball, roof), 5, 1e-12);       // centre to plane
+  EXPECT_NEAR(anchor_distance(floor, roof), 5, 1e-12);  // parallel planes
+  EXPECT_NEAR(anchor_distance(floor, wall), 0, 1e-12);  // planes that meet
+  EXPECT_NEAR(anchor_distance(up, wall), 3, 1e-12);     // axis parallel to a plane
+  EXPECT_NEAR(anchor_distance(up, across), 5, 1e-12);   // skew axes
+  EXPECT_NEAR(anchor_distance(ball, up), 3, 1e-12);     // centre to axis
+  EXPECT_NEAR(anchor_distance(ball, roof), 5, 1e-12);   // centre to plane
   EXPECT_TRUE(same_size(up, Cylinder{{9, 9, 9}, {1, 0, 0}, 2.01}, 0.02, 1));
   EXPECT_FALSE(same_size(up, Cylinder{{9, 9, 9}, {1, 0, 0}, 2.5}, 0.02, 1));
   // A pose moves a surface rigidly: invariants survive it.
@@ -72,7 +72,8 @@ TEST(RetrieveIndex, DescribesAPartBySurfacesRelationsAndSymmetry) {
   for (std::size_t i = 0; i < cb.samples.size(); ++i) {
     const int f = cb.sample_feature[i];
     ASSERT_GE(f, 0);
-    EXPECT_LT(std::abs(signed_distance(cb.features[f].surface, cb.samples[i].cast<double>())), 1e-4);
+    EXPECT_LT(std::abs(signed_distance(cb.features[f].surface, cb.samples[i].cast<double>())),
+              1e-4);
   }
   EXPECT_TRUE(describe_model(synth::build_model("stepped_shaft")).axisymmetric);
   const IndexedModel ball = describe_model(synth::build_model("sphere"));
@@ -138,15 +139,23 @@ TEST(RetrieveIndex, DamagedIndexIsAFormatErrorNamingTheField) {
   };
   const std::vector<Case> cases = {
       // Feature indices that search would follow out of the model's features.
-      {[n](nlohmann::json& j) { j["models"][0]["relations"][0][1] = n; }, "i.json.models[0].relations[0][1]"},
-      {[](nlohmann::json& j) { j["models"][0]["relations"][0][0] = -1; }, "i.json.models[0].relations[0][0]: -1"},
-      {[](nlohmann::json& j) { j["models"][0]["relations"][0][1] = j["models"][0]["relations"][0][0]; },
+      {[n](nlohmann::json& j) { j["models"][0]["relations"][0][1] = n; },
+       "i.json.models[0].relations[0][1]"},
+      {[](nlohmann::json& j) { j["models"][0]["relations"][0][0] = -1; },
+       "i.json.models[0].relations[0][0]: -1"},
+      {[](nlohmann::json& j) {
+         j["models"][0]["relations"][0][1] = j["models"][0]["relations"][0][0];
+       },
        "relates a feature to itself"},
-      {[](nlohmann::json& j) { j["models"][0]["features"][0]["faces"][0] = 10000; }, "features[0].faces[0]: 10000"},
-      {[](nlohmann::json& j) { j["models"][0]["samples"] = "AAAA"; }, "i.json.models[0]: has a malformed surface sample"},
-      {[](nlohmann::json& j) { j["models"][0]["features"][0]["params"] = 1; }, "i.json.models[0].features[0]: bad face"},
+      {[](nlohmann::json& j) { j["models"][0]["features"][0]["faces"][0] = 10000; },
+       "features[0].faces[0]: 10000"},
+      {[](nlohmann::json& j) { j["models"][0]["samples"] = "AAAA"; },
+       "i.json.models[0]: has a malformed surface sample"},
+      {[](nlohmann::json& j) { j["models"][0]["features"][0]["params"] = 1; },
+       "i.json.models[0].features[0]: bad face"},
       {[](nlohmann::json& j) { j["models"][0]["size"] = -4; }, "i.json.models[0].size: -4"},
-      {[](nlohmann::json& j) { j["options"]["sliver_fraction"] = "x"; }, "i.json.options.sliver_fraction: is not a number"},
+      {[](nlohmann::json& j) { j["options"]["sliver_fraction"] = "x"; },
+       "i.json.options.sliver_fraction: is not a number"},
       {[](nlohmann::json& j) { j["models"] = {1}; }, "i.json.models[0]: is not an object"},
   };
   for (const Case& c : cases) {
@@ -173,7 +182,8 @@ TEST(RetrieveIndex, RefusesFilesThatAreNotIndexes) {
     EXPECT_EQ(e.code(), ErrorCode::kFormat);
     EXPECT_NE(std::string(e.what()).find("not a cloud2cad model index"), std::string::npos);
   }
-  test::write_file(dir / "old.json", R"({"format": "cloud2cad model index", "version": 0, "models": []})");
+  test::write_file(dir / "old.json",
+                   R"({"format": "cloud2cad model index", "version": 0, "models": []})");
   try {
     load_index(dir / "old.json");
     FAIL();
@@ -198,8 +208,8 @@ Query scan_query(const Shape& shape, const Eigen::Isometry3d& truth, int view, s
   std::size_t k = 0;
   for (std::size_t f = 0; f < surfaces.size(); ++f)
     if (r.segmentation.faces[f].surface) surfaces[f] = r.snap.surfaces[k++];
-  return make_query(scan.cloud.positions, r.normals, r.segmentation.labels, surfaces, r.stats.spacing, r.stats.noise,
-                    scan.cloud.sensor_origin);
+  return make_query(scan.cloud.positions, r.normals, r.segmentation.labels, surfaces,
+                    r.stats.spacing, r.stats.noise, scan.cloud.sensor_origin);
 }
 
 // The mean distance from each posed sample to the surface truly posed (to the tangent plane of
@@ -222,9 +232,15 @@ class SearchFixture : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new test::TempDir;
-    for (const auto& [name, scale] : std::vector<std::pair<std::string, double>>{
-             {"counterbore", 1}, {"counterbore", 0.8}, {"block", 1}, {"l_bracket", 1}, {"sphere", 1}, {"cylinder", 1}})
-      write_shape(*dir_ / (name + "@" + std::to_string(scale) + ".step"), scaled_shape(synth::build_model(name), scale));
+    for (const auto& [name, scale] :
+         std::vector<std::pair<std::string, double>>{{"counterbore", 1},
+                                                     {"counterbore", 0.8},
+                                                     {"block", 1},
+                                                     {"l_bracket", 1},
+                                                     {"sphere", 1},
+                                                     {"cylinder", 1}})
+      write_shape(*dir_ / (name + "@" + std::to_string(scale) + ".step"),
+                  scaled_shape(synth::build_model(name), scale));
     index_ = new ModelIndex;
     update_index(*index_, dir_->path());
   }
@@ -254,7 +270,8 @@ Eigen::Isometry3d some_pose(std::uint64_t seed) {
 }
 
 TEST_F(SearchFixture, FindsThePartAndItsPoseAmongOtherSizes) {
-  for (const auto& [file, scale] : {std::pair{"counterbore@1.000000.step", 1.0}, {"counterbore@0.800000.step", 0.8}}) {
+  for (const auto& [file, scale] :
+       {std::pair{"counterbore@1.000000.step", 1.0}, {"counterbore@0.800000.step", 0.8}}) {
     SCOPED_TRACE(file);
     const Eigen::Isometry3d truth = some_pose(static_cast<std::uint64_t>(scale * 10));
     const Query q = scan_query(scaled_shape(synth::build_model("counterbore"), scale), truth, 0, 3);
@@ -275,8 +292,11 @@ TEST_F(SearchFixture, SaysWhenThePoseIsAmbiguous) {
   ASSERT_FALSE(ball.results.empty());
   EXPECT_EQ(std::filesystem::path(ball.results[0].path).filename(), "sphere@1.000000.step");
   EXPECT_TRUE(ball.results[0].ambiguous);
-  EXPECT_NE(ball.results[0].ambiguity.find("sphere"), std::string::npos) << ball.results[0].ambiguity;
-  EXPECT_LT((ball.results[0].pose * model("sphere@1.000000.step").axis_point - truth * model("sphere@1.000000.step").axis_point).norm(),
+  EXPECT_NE(ball.results[0].ambiguity.find("sphere"), std::string::npos)
+      << ball.results[0].ambiguity;
+  EXPECT_LT((ball.results[0].pose * model("sphere@1.000000.step").axis_point -
+             truth * model("sphere@1.000000.step").axis_point)
+                .norm(),
             0.005 * model("sphere@1.000000.step").diagonal);
 
   const SearchResult l = search(*index_, scan_query(synth::build_model("l_bracket"), truth, 0, 5));
@@ -295,7 +315,8 @@ TEST(Search, TellsDetailsApartByEvidenceAndSaysWhenTheViewCannot) {
   ModelIndex index;
   update_index(index, dir.path());
   const auto top = [&](const std::string& name, int view) {
-    const SearchResult r = search(index, scan_query(synth::build_model(name), some_pose(7), view, 11));
+    const SearchResult r =
+        search(index, scan_query(synth::build_model(name), some_pose(7), view, 11));
     if (r.results.empty()) throw std::runtime_error("no result for " + name);
     return r.results[0];
   };
@@ -304,9 +325,11 @@ TEST(Search, TellsDetailsApartByEvidenceAndSaysWhenTheViewCannot) {
   EXPECT_EQ(bump.ambiguity.find("another model"), std::string::npos) << bump.ambiguity;
   const Match plain = top("block", 2);
   EXPECT_EQ(std::filesystem::path(plain.path).filename(), "block.step") << plain.ambiguity;
-  const Match blind = top("block_blind_hole", 0);  // a 16 mm hole seen from 35 degrees: 11 of its 12 mm
+  const Match blind =
+      top("block_blind_hole", 0);  // a 16 mm hole seen from 35 degrees: 11 of its 12 mm
   EXPECT_EQ(std::filesystem::path(blind.path).filename(), "block_through_hole.step");
-  EXPECT_NE(blind.ambiguity.find("another model explains the view as well: " + (dir / "block_blind_hole.step").string()),
+  EXPECT_NE(blind.ambiguity.find("another model explains the view as well: " +
+                                 (dir / "block_blind_hole.step").string()),
             std::string::npos)
       << blind.ambiguity;
 }

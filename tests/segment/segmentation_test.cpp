@@ -2,6 +2,8 @@
 // thresholds are regression floors a little under what the segmentation reaches on these inputs
 // (BENCHMARKS.md has the measured figures); the tolerances on points and parameters come from the
 // scan's noise, as each test says.
+#include "c2c/segment/segmentation.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +14,6 @@
 #include "c2c/eval/segmentation_metrics.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/normals.h"
-#include "c2c/segment/segmentation.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
 
@@ -27,22 +28,28 @@ struct SegRun {
 
 // Positions only, as a scan would come: normals estimated here, over as many neighbours as
 // `convert` takes at this noise.
-SegRun segment_model(const std::string& model, std::size_t points, double noise, SegmentOptions opt = {}) {
-  SegRun r{synth::sample_model(synth::build_model(model), {.points = points, .noise = noise, .seed = 5}), {}, {}};
+SegRun segment_model(const std::string& model, std::size_t points, double noise,
+                     SegmentOptions opt = {}) {
+  SegRun r{
+      synth::sample_model(synth::build_model(model), {.points = points, .noise = noise, .seed = 5}),
+      {},
+      {}};
   PointCloud cloud;
   cloud.positions = r.scan.cloud.positions;
   const KnnIndex index(cloud.positions);
   const ScanStats stats = compute_scan_stats(cloud.positions, index);
   const Neighborhoods graph = knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
   const int kn = normal_neighbours(stats);
-  const auto normals = kn <= 12 ? estimate_normals(cloud.positions, graph) : estimate_normals(cloud.positions, index, kn);
+  const auto normals = kn <= 12 ? estimate_normals(cloud.positions, graph)
+                                : estimate_normals(cloud.positions, index, kn);
   if (kn > 12) opt.normal_neighbours = kn;  // as convert_scan does
   r.seg = segment_by_fitting(cloud, graph, normals, stats, opt);
   eval::Labelled truth, pred;
   truth.labels = r.scan.truth.group;
   for (const auto& f : r.scan.truth.faces) truth.surfaces[f.group] = f.surface;
   pred.labels = r.seg.labels;
-  for (std::size_t f = 0; f < r.seg.faces.size(); ++f) pred.surfaces[int(f)] = r.seg.faces[f].surface;
+  for (std::size_t f = 0; f < r.seg.faces.size(); ++f)
+    pred.surfaces[int(f)] = r.seg.faces[f].surface;
   r.metrics = eval::evaluate_segmentation(truth, pred, r.scan.truth.diagonal);
   return r;
 }
@@ -83,7 +90,8 @@ TEST(Segmentation, LargeScansSegmentOnASubsampleWithTheWholeScansQuality) {
     const int l = r.seg.labels[i];
     if (l < 0 || !r.seg.faces[l].surface) continue;
     ASSERT_LE(std::abs(r.seg.residuals[i]), tolerance) << "point " << i;
-    ASSERT_NEAR(r.seg.residuals[i], signed_distance(*r.seg.faces[l].surface, r.scan.cloud.positions[i]), 1e-9);
+    ASSERT_NEAR(r.seg.residuals[i],
+                signed_distance(*r.seg.faces[l].surface, r.scan.cloud.positions[i]), 1e-9);
   }
 }
 
@@ -130,7 +138,8 @@ TEST(Segmentation, EveryPointHasItsFaceAndResidual) {
     }
     ++count[l];
     ASSERT_TRUE(r.seg.faces[l].surface) << "face " << l << " has points but no surface";
-    EXPECT_DOUBLE_EQ(r.seg.residuals[i], signed_distance(*r.seg.faces[l].surface, r.scan.cloud.positions[i]));
+    EXPECT_DOUBLE_EQ(r.seg.residuals[i],
+                     signed_distance(*r.seg.faces[l].surface, r.scan.cloud.positions[i]));
   }
   for (std::size_t f = 0; f < r.seg.faces.size(); ++f) {
     EXPECT_EQ(count[f], static_cast<int>(r.seg.faces[f].points.size()));
@@ -138,7 +147,8 @@ TEST(Segmentation, EveryPointHasItsFaceAndResidual) {
   }
   // The cone of the chamfer is found as a cone.
   bool cone = false;
-  for (const auto& f : r.seg.faces) cone = cone || (f.surface && kind_of(*f.surface) == SurfaceKind::kCone);
+  for (const auto& f : r.seg.faces)
+    cone = cone || (f.surface && kind_of(*f.surface) == SurfaceKind::kCone);
   EXPECT_TRUE(cone);
 }
 
@@ -188,7 +198,9 @@ TEST(Segmentation, ColourEdgesStopGrowthWhenAsked) {
     for (int j = 0; j < 120; ++j) {
       const double x = 0.5 * i + 0.1 * noise(rng), y = 0.5 * j + 0.1 * noise(rng);
       cloud.positions.emplace_back(x, y, noise(rng));
-      const auto c = [&](int v) { return static_cast<std::uint8_t>(std::clamp(v + shade(rng), 0, 255)); };
+      const auto c = [&](int v) {
+        return static_cast<std::uint8_t>(std::clamp(v + shade(rng), 0, 255));
+      };
       cloud.colors.push_back(x < 50 ? Rgb{c(200), c(40), c(40)} : Rgb{c(40), c(40), c(200)});
     }
   const KnnIndex index(cloud.positions);
@@ -229,7 +241,8 @@ TEST(Segmentation, RandomWalkHasNoSurfacesAndEndsInItsTimeLimit) {
   SegmentOptions opt;
   opt.time_limit_s = 5;
   const auto t0 = std::chrono::steady_clock::now();
-  const Segmentation s = segment_by_fitting(c, graph, estimate_normals(c.positions, graph), stats, opt);
+  const Segmentation s =
+      segment_by_fitting(c, graph, estimate_normals(c.positions, graph), stats, opt);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
   // Hardly any point on an engineering surface; most of the walk in unknown regions.
   std::size_t on_surface = 0, unknown = 0;
@@ -258,7 +271,8 @@ TEST(Segmentation, CoarseRouteKeepsUnknownRegionsBesideFaces) {
   const Neighborhoods graph = knn_graph(c.positions, index, {.k = 12, .symmetric = true});
   SegmentOptions opt;
   opt.coarse_points = 4000;  // 22,400 points: the coarse route
-  const Segmentation s = segment_by_fitting(c, graph, estimate_normals(c.positions, graph), stats, opt);
+  const Segmentation s =
+      segment_by_fitting(c, graph, estimate_normals(c.positions, graph), stats, opt);
   std::map<int, std::size_t> plane_faces;
   std::size_t unknown = 0;
   for (std::size_t i = 0; i < c.size(); ++i) {
@@ -268,8 +282,9 @@ TEST(Segmentation, CoarseRouteKeepsUnknownRegionsBesideFaces) {
     if (i >= plane && !s.faces[l].surface) ++unknown;
   }
   ASSERT_FALSE(plane_faces.empty());
-  const auto largest = std::max_element(plane_faces.begin(), plane_faces.end(),
-                                        [](const auto& a, const auto& b) { return a.second < b.second; });
+  const auto largest =
+      std::max_element(plane_faces.begin(), plane_faces.end(),
+                       [](const auto& a, const auto& b) { return a.second < b.second; });
   EXPECT_EQ(kind_of(*s.faces[largest->first].surface), SurfaceKind::kPlane);
   EXPECT_GT(largest->second, plane * 9 / 10);  // the plane but the points under the box's edge
   EXPECT_GT(unknown, (c.size() - plane) / 2);

@@ -1,13 +1,13 @@
 // Relation snapping on the library's exact surfaces, perturbed as a noisy fit would leave them.
+#include "c2c/snap/snap.h"
+
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <map>
 #include <random>
 
-#include <Eigen/Geometry>
-
 #include "c2c/core/draws.h"
-#include "c2c/snap/snap.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
 
@@ -31,8 +31,10 @@ Vec3 tilt(const Vec3& d, std::mt19937& rng, double deg) {
 
 // The model's surfaces (one per group) and noisy samples; every surface's direction tilted by
 // `deg` and positions moved by `shift` noise sigmas.
-Case make_case(const std::string& model, double noise_frac, double deg, double shift, unsigned seed) {
-  const synth::ModelScan scan = synth::sample_model(synth::build_model(model), {.points = 30000, .noise = noise_frac, .seed = seed});
+Case make_case(const std::string& model, double noise_frac, double deg, double shift,
+               unsigned seed) {
+  const synth::ModelScan scan = synth::sample_model(
+      synth::build_model(model), {.points = 30000, .noise = noise_frac, .seed = seed});
   Case c;
   c.noise = noise_frac * scan.truth.diagonal;
   std::map<int, int> of_group;
@@ -102,7 +104,8 @@ Vec3 direction(const Surface& s) {
 }
 
 int count(const SnapResult& r, RelationKind k) {
-  return static_cast<int>(std::count_if(r.relations.begin(), r.relations.end(), [k](const Relation& x) { return x.kind == k; }));
+  return static_cast<int>(std::count_if(r.relations.begin(), r.relations.end(),
+                                        [k](const Relation& x) { return x.kind == k; }));
 }
 
 TEST(Snap, BlockBecomesExactlyRectangular) {
@@ -117,7 +120,8 @@ TEST(Snap, BlockBecomesExactlyRectangular) {
       EXPECT_TRUE(dot < 1e-9 || dot > 1 - 1e-12) << a << " " << b << " " << dot;
     }
   for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
-    // The input was moved by a normal of half the noise's sigma: snapping back costs no more in rms.
+    // The input was moved by a normal of half the noise's sigma: snapping back costs no more in
+    // rms.
     EXPECT_LT(r.rms_after[i], std::sqrt(std::pow(r.rms_before[i], 2) + std::pow(0.5 * c.noise, 2)));
     // Closer to the truth than the perturbed input: the directions are the true ones.
     EXPECT_GT(std::abs(direction(r.surfaces[i]).dot(direction(c.truth[i]))), 1 - 1e-5);
@@ -155,8 +159,8 @@ TEST(Snap, TeeAxesCrossExactly) {
   ASSERT_EQ(cyl.size(), 2u);
   const Vec3 n = cyl[0].axis_dir.cross(cyl[1].axis_dir).normalized();
   EXPECT_LT(std::abs((cyl[1].axis_point - cyl[0].axis_point).dot(n)), 1e-9);
-  EXPECT_NEAR(cyl[0].radius, cyl[1].radius, 1e-9);                 // equal radius kept as well
-  EXPECT_NEAR(cyl[0].axis_dir.dot(cyl[1].axis_dir), 0, 1e-9);       // and perpendicular
+  EXPECT_NEAR(cyl[0].radius, cyl[1].radius, 1e-9);             // equal radius kept as well
+  EXPECT_NEAR(cyl[0].axis_dir.dot(cyl[1].axis_dir), 0, 1e-9);  // and perpendicular
   EXPECT_NEAR(cyl[0].radius, 10, 0.05);
 }
 

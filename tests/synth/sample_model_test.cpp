@@ -1,3 +1,5 @@
+#include "c2c/synth/sample_model.h"
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -7,7 +9,6 @@
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/synth/model_library.h"
-#include "c2c/synth/sample_model.h"
 #include "test_util.h"
 
 namespace c2c {
@@ -81,7 +82,8 @@ TEST(SampleModel, PointsLieOnTheirFacesWithOutwardNormals) {
     ++per_face[f];
     const Surface& s = *gt.faces[f].surface;
     EXPECT_LT(std::abs(signed_distance(s, scan.cloud.positions[i])), 1e-9);
-    // Outward: a small step along the normal leaves the solid (the block's inside is x in (0, 60)...).
+    // Outward: a small step along the normal leaves the solid (the block's inside is x in (0,
+    // 60)...).
     const Eigen::Vector3d out = scan.cloud.positions[i] + 0.01 * scan.cloud.normals[i];
     const Eigen::Vector3d in = scan.cloud.positions[i] - 0.01 * scan.cloud.normals[i];
     auto inside = [](const Eigen::Vector3d& p) {
@@ -122,7 +124,8 @@ TEST(SampleModel, NoiseOutliersAndDeterminism) {
   // An rms over n normal samples scatters by 1/sqrt(2n) of itself (under 1% here): 5% is a floor.
   EXPECT_NEAR(std::sqrt(sum / n), 0.01 * a.truth.diagonal, 0.05 * 0.01 * a.truth.diagonal);
   // Shuffled: the labels are not in face order.
-  const synth::ModelScan c = synth::sample_model(synth::build_model("block"), {.points = 1000, .seed = 1});
+  const synth::ModelScan c =
+      synth::sample_model(synth::build_model("block"), {.points = 1000, .seed = 1});
   EXPECT_FALSE(std::is_sorted(c.truth.face.begin(), c.truth.face.end()));
 }
 
@@ -165,13 +168,15 @@ TEST(VirtualScanner, FirstHitsOnExactSurfacesFacingTheScanner) {
 
 TEST(VirtualScanner, ViewsMergeAndRangeNoiseIsAlongTheRay) {
   const Shape model = synth::build_model("sphere");
-  const synth::ModelScan one = synth::scan_model(model, synth::turntable_views(1), {.width = 64, .height = 64});
-  const synth::ModelScan three = synth::scan_model(model, synth::turntable_views(3), {.width = 64, .height = 64});
+  const synth::ModelScan one =
+      synth::scan_model(model, synth::turntable_views(1), {.width = 64, .height = 64});
+  const synth::ModelScan three =
+      synth::scan_model(model, synth::turntable_views(3), {.width = 64, .height = 64});
   EXPECT_FALSE(three.cloud.grid);  // merged views have no single grid
   // A sphere looks the same from every turntable view: only pixel aliasing differs.
   EXPECT_NEAR(double(three.cloud.size()), 3.0 * one.cloud.size(), 0.01 * one.cloud.size());
-  const synth::ModelScan noisy =
-      synth::scan_model(model, synth::turntable_views(1), {.width = 64, .height = 64, .range_noise = 0.001});
+  const synth::ModelScan noisy = synth::scan_model(
+      model, synth::turntable_views(1), {.width = 64, .height = 64, .range_noise = 0.001});
   double sum = 0;
   for (const auto& p : noisy.cloud.positions) sum += std::abs(p.norm() - 25);
   // Noise along the ray: E|N(0, sigma)| = 0.8 sigma, times the cosine between the ray and the

@@ -16,7 +16,7 @@ struct FaceInfo {
   int id = 0;                      // index in TopExp::MapShapes order (stable for a given shape)
   std::optional<Surface> surface;  // none for B-spline and other free-form faces
   double area = 0;
-  int group = 0;                   // faces with the same group lie on one geometric surface
+  int group = 0;  // faces with the same group lie on one geometric surface
 };
 
 // `tolerance` (in the model's units) decides when two faces lie on the same surface.

@@ -10,9 +10,9 @@ namespace c2c {
 
 struct FacetedResult {
   Shape shape;
-  std::size_t faces = 0;                // triangles that became faces
-  std::size_t skipped_degenerate = 0;   // zero-area triangles that could not be faces
-  bool solid = false;                   // the mesh was closed and oriented: shape is a solid
+  std::size_t faces = 0;               // triangles that became faces
+  std::size_t skipped_degenerate = 0;  // zero-area triangles that could not be faces
+  bool solid = false;                  // the mesh was closed and oriented: shape is a solid
 };
 
 // Throws c2c::Error(kInput) when the cloud has no triangles.

@@ -17,7 +17,7 @@ struct ShapeSummary {
   bool closed = false;  // every shell is closed
   bool valid = false;   // BRepCheck_Analyzer accepts it
   double area = 0;
-  double volume = 0;    // of the solids (0 for open shells)
+  double volume = 0;  // of the solids (0 for open shells)
 };
 
 class Shape {

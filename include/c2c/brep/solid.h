@@ -5,10 +5,9 @@
 // boundary of the inside cells, unified by ShapeUpgrade_UnifySameDomain, is the solid. Exact edges
 // and vertices (tangent contacts included) come out of the boolean.
 #pragma once
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "c2c/brep/shape.h"
 #include "c2c/fit/surface.h"
@@ -24,24 +23,25 @@ struct SolidFace {
 };
 
 struct SolidOptions {
-  double density = 0;        // scan points per unit area (required)
-  double margin = 0;         // extension of each surface beyond its points; default 15% of the diagonal
-  bool span_box = false;     // extend every surface over the scan's whole bounding box too
-  double time_limit_s = 60;  // the boolean gives up past it (0: none)
+  double density = 0;  // scan points per unit area (required)
+  double margin = 0;   // extension of each surface beyond its points; default 15% of the diagonal
+  bool span_box = false;          // extend every surface over the scan's whole bounding box too
+  double time_limit_s = 60;       // the boolean gives up past it (0: none)
   double unify_time_limit_s = 8;  // merging the faces of one surface gives up past it (0: not run)
   double fix_time_limit_s = 30;   // ShapeFix's repair of an invalid construction gives up past it
   std::size_t max_points_per_face = 1500;  // evidence is gathered on an even subsample
-  double min_support = 0.2;  // a face piece with fewer points than this fraction of its expected count is unsupported
+  double min_support = 0.2;  // a face piece with fewer points than this fraction of its expected
+                             // count is unsupported
 };
 
 enum class EdgeKind { kExact, kTangent, kApproximate };
 std::string edge_kind_name(EdgeKind k);  // "exact", "tangent", "approximate"
 
 struct SolidResultFace {
-  int source = -1;       // index of the SolidFace it lies on
+  int source = -1;  // index of the SolidFace it lies on
   double area = 0;
-  double support = 0;    // points found on it / points its area would hold
-  bool inferred = false; // no point evidence: the solid needs it, the scan did not see it
+  double support = 0;     // points found on it / points its area would hold
+  bool inferred = false;  // no point evidence: the solid needs it, the scan did not see it
 };
 
 struct SolidEdge {
@@ -53,20 +53,21 @@ struct SolidEdge {
 struct MassProperties {
   double volume = 0, area = 0;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  Eigen::Vector3d principal_moments = Eigen::Vector3d::Zero();  // about the centroid, unit density
+  Eigen::Vector3d principal_moments = Eigen::Vector3d::Zero();   // about the centroid, unit density
   Eigen::Matrix3d principal_axes = Eigen::Matrix3d::Identity();  // columns, in the moments' order
 };
 
 struct SolidResult {
-  Shape shape;             // the solid (a compound when the inside cells form several), or null
+  Shape shape;  // the solid (a compound when the inside cells form several), or null
   bool closed = false;
-  bool valid = false;      // BRepCheck_Analyzer accepts it
-  std::string repair;      // what ShapeFix changed after the exact construction; empty when nothing
-  std::string note;        // why no solid was made, when none was
+  bool valid = false;  // BRepCheck_Analyzer accepts it
+  std::string repair;  // what ShapeFix changed after the exact construction; empty when nothing
+  std::string note;    // why no solid was made, when none was
   int cells = 0, inside_cells = 0;
-  double explained = 0;    // fraction of the faces' points that lie on the solid's boundary
-  int flipped_faces = 0;   // faces whose normals the labelling read reversed
-  bool unify_failed = false;  // UnifySameDomain ran out of time or failed: a retry on these surfaces skips it
+  double explained = 0;   // fraction of the faces' points that lie on the solid's boundary
+  int flipped_faces = 0;  // faces whose normals the labelling read reversed
+  bool unify_failed =
+      false;  // UnifySameDomain ran out of time or failed: a retry on these surfaces skips it
   std::vector<SolidResultFace> faces;
   std::vector<SolidEdge> edges;
   MassProperties mass;

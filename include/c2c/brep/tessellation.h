@@ -11,13 +11,13 @@
 namespace c2c {
 
 struct MeshEdge {
-  int face_a = -1, face_b = -1;  // faces the edge bounds; face_b -1: a free (open) boundary
+  int face_a = -1, face_b = -1;         // faces the edge bounds; face_b -1: a free (open) boundary
   std::vector<Eigen::Vector3d> points;  // the polyline, in order
 };
 
 struct ShapeMesh {
   std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3d> normals;  // per vertex, out of the material
+  std::vector<Eigen::Vector3d> normals;       // per vertex, out of the material
   std::vector<std::array<int, 3>> triangles;  // counter-clockwise seen from outside
   std::vector<int> triangle_face;             // face index of each triangle
   std::vector<MeshEdge> edges;                // seams and degenerated edges left out

@@ -40,7 +40,8 @@ class JsonField {
   std::string where_;
 };
 
-// A JSON file parsed: c2c::Error kFileNotFound, kIo, or kFormat naming the file when it is not JSON.
+// A JSON file parsed: c2c::Error kFileNotFound, kIo, or kFormat naming the file when it is not
+// JSON.
 nlohmann::json read_json_file(const std::filesystem::path& path);
 
 // Counts a double holds exactly: the largest count a reader accepts.

@@ -1,5 +1,6 @@
-// PointCloud: scan points in input order with optional normals, colours, intensities, extra per-point
-// attributes, the scanner's organised grid (when the scan has one) and triangles (scan meshes).
+// PointCloud: scan points in input order with optional normals, colours, intensities, extra
+// per-point attributes, the scanner's organised grid (when the scan has one) and triangles (scan
+// meshes).
 #pragma once
 
 #include <Eigen/Core>
@@ -27,12 +28,12 @@ struct GridShape {
 
 struct PointCloud {
   std::vector<Eigen::Vector3d> positions;
-  std::vector<Eigen::Vector3d> normals;   // empty or one per point
-  std::vector<Rgb> colors;                // empty or one per point
-  std::vector<float> intensities;         // empty or one per point
+  std::vector<Eigen::Vector3d> normals;                   // empty or one per point
+  std::vector<Rgb> colors;                                // empty or one per point
+  std::vector<float> intensities;                         // empty or one per point
   std::map<std::string, std::vector<double>> attributes;  // e.g. "label"; each one per point
   std::optional<GridShape> grid;
-  std::vector<Triangle> triangles;        // scan mesh faces, empty for a bare cloud
+  std::vector<Triangle> triangles;               // scan mesh faces, empty for a bare cloud
   std::optional<Eigen::Vector3d> sensor_origin;  // where the scanner stood, when the file says
 
   std::size_t size() const { return positions.size(); }

@@ -14,7 +14,7 @@
 namespace c2c::eval {
 
 struct Labelled {
-  std::vector<int> labels;                  // one per point; -1: unassigned / outlier
+  std::vector<int> labels;                         // one per point; -1: unassigned / outlier
   std::map<int, std::optional<Surface>> surfaces;  // per label; nullopt: unknown kind
 };
 
@@ -25,10 +25,10 @@ struct SegmentationMetrics {
   double mean_iou = 0;
   double weighted_iou = 0;
   double type_accuracy = 0;
-  double coverage = 0;             // labelled fraction of the ground truth's non-outlier points
-  double segments_per_group = 0;   // significant segments / significant groups
-  int groups = 0;                  // significant ground-truth groups
-  int segments = 0;                // significant predicted segments
+  double coverage = 0;            // labelled fraction of the ground truth's non-outlier points
+  double segments_per_group = 0;  // significant segments / significant groups
+  int groups = 0;                 // significant ground-truth groups
+  int segments = 0;               // significant predicted segments
   int matched = 0;
   std::array<std::array<int, kKindSlots>, kKindSlots> confusion{};  // [truth kind][predicted kind]
   // Medians over matched same-kind pairs: relative radius error, axis angle (radians), position

@@ -1,5 +1,6 @@
-// Writes a Shape as STEP AP214 (.step/.stp, through XDE: faces named and coloured by kind), IGES (.iges/.igs), BREP (.brep) or STL (.stl),
-// chosen by the extension, through a temporary file so that no partial file is ever left.
+// Writes a Shape as STEP AP214 (.step/.stp, through XDE: faces named and coloured by kind), IGES
+// (.iges/.igs), BREP (.brep) or STL (.stl), chosen by the extension, through a temporary file so
+// that no partial file is ever left.
 #pragma once
 
 #include <filesystem>

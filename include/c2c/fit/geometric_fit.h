@@ -31,7 +31,7 @@ Eigen::MatrixXd residual_jacobian(const Surface& s, std::span<const Eigen::Vecto
 
 // Standard errors of the CAD parameters at a least-squares solution: sigma^2 (J^T J)^-1 with
 // sigma^2 = RSS / (N - p). Empty when the problem is singular.
-std::vector<std::pair<std::string, double>> standard_errors(const FitResult& r,
-                                                            std::span<const Eigen::Vector3d> points);
+std::vector<std::pair<std::string, double>> standard_errors(
+    const FitResult& r, std::span<const Eigen::Vector3d> points);
 
 }  // namespace c2c

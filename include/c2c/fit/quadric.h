@@ -29,7 +29,8 @@ struct Quadric {
 
 enum class QuadricBasis { kSimple, kPratt };
 
-std::optional<Quadric> fit_quadric_seed(std::span<const Eigen::Vector3d> points, QuadricBasis basis);
+std::optional<Quadric> fit_quadric_seed(std::span<const Eigen::Vector3d> points,
+                                        QuadricBasis basis);
 std::optional<Quadric> fit_quadric_taubin(std::span<const Eigen::Vector3d> points);
 
 // The sphere, cylinder and cone the quadric stands for, each only when its parameters are

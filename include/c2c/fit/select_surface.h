@@ -21,16 +21,17 @@
 namespace c2c {
 
 enum class FitMethod {
-  kGeometric,  // type-specific initial estimates + geometric refinement (the default)
-  kSeedSvd,    // the seed's reduced-basis SVD quadric (Pratt basis) + TLS plane, no refinement
+  kGeometric,      // type-specific initial estimates + geometric refinement (the default)
+  kSeedSvd,        // the seed's reduced-basis SVD quadric (Pratt basis) + TLS plane, no refinement
   kSeedSvdSimple,  // the same with the simple basis
-  kTaubin,     // Taubin's quadric + TLS plane, no refinement
+  kTaubin,         // Taubin's quadric + TLS plane, no refinement
 };
 
 struct SelectOptions {
   FitMethod method = FitMethod::kGeometric;
-  std::vector<SurfaceKind> kinds = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder,
-                                    SurfaceKind::kCone, SurfaceKind::kTorus};
+  std::vector<SurfaceKind> kinds = {SurfaceKind::kPlane, SurfaceKind::kSphere,
+                                    SurfaceKind::kCylinder, SurfaceKind::kCone,
+                                    SurfaceKind::kTorus};
   std::optional<double> noise;  // sigma of the points about the surface, when known (ScanStats)
   GeometricFitOptions geometric;
   // Kinds are compared on an evenly strided subset of at most this many points; the winner is
@@ -52,7 +53,8 @@ struct Selection {
   FitResult best;                     // over all the points
   std::vector<FitResult> candidates;  // every kind that could be fitted (on the selection subset)
   std::vector<double> scores;         // one per candidate
-  // Per candidate: why it could not win (empty: it could): a simpler kind in disguise, or degenerate.
+  // Per candidate: why it could not win (empty: it could): a simpler kind in disguise, or
+  // degenerate.
   std::vector<std::string> vetoes;
 };
 

@@ -57,7 +57,7 @@ SurfaceKind kind_of(const Surface& s);
 // for points whose foot lies on the nappe, the region fitting uses).
 double signed_distance(const Surface& s, const Eigen::Vector3d& p);
 Eigen::Vector3d surface_normal(const Surface& s, const Eigen::Vector3d& p);  // unit, outward
-Eigen::Vector3d project(const Surface& s, const Eigen::Vector3d& p);        // foot point
+Eigen::Vector3d project(const Surface& s, const Eigen::Vector3d& p);         // foot point
 
 // The canonical form of s for these points: plane point at the centroid's foot, cylinder axis
 // point nearest the centroid, plane / cylinder / torus directions with their largest component

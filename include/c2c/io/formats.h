@@ -1,5 +1,6 @@
 // The individual readers behind read_scan, each parsing an in-memory file body. `path` is used in
-// error messages only. Each throws c2c::Error naming the file, the line or element, and the problem.
+// error messages only. Each throws c2c::Error naming the file, the line or element, and the
+// problem.
 #pragma once
 
 #include <filesystem>

@@ -20,8 +20,8 @@ struct ScanStats {
 };
 
 struct ScanStatsOptions {
-  int k = 24;                        // neighbours of each local fit
-  std::size_t max_samples = 20000;   // points sampled for the estimates (evenly by index)
+  int k = 24;                       // neighbours of each local fit
+  std::size_t max_samples = 20000;  // points sampled for the estimates (evenly by index)
 };
 
 // Throws c2c::Error(kInput) when there are too few points or they are all identical.

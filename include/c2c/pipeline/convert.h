@@ -40,17 +40,17 @@ struct ConvertResult {
   ScanStats stats;
   std::vector<Eigen::Vector3d> normals;  // per point, oriented out of the material where known
   Segmentation segmentation;
-  SnapResult snap;                       // surfaces after snapping (input order = faces)
-  SolidResult solid;                     // shape null when no solid was made
-  Shape model;                           // the solid, or the open set of trimmed faces
-  std::vector<Surface> inferred_faces;   // closing planes the solid uses (no points saw them)
+  SnapResult snap;                      // surfaces after snapping (input order = faces)
+  SolidResult solid;                    // shape null when no solid was made
+  Shape model;                          // the solid, or the open set of trimmed faces
+  std::vector<Surface> inferred_faces;  // closing planes the solid uses (no points saw them)
   // Per segmentation face, then per inferred face: area in the model, and whether no point
   // supports it there.
   std::vector<double> face_area;
   std::vector<bool> face_inferred;
-  std::vector<SolidEdge> edges;          // of the model
-  std::vector<int> model_face_ids;       // report face id of each model face (TopExp order)
-  std::string note;                      // why the model is not a closed solid, when it is not
+  std::vector<SolidEdge> edges;     // of the model
+  std::vector<int> model_face_ids;  // report face id of each model face (TopExp order)
+  std::string note;                 // why the model is not a closed solid, when it is not
   std::vector<std::pair<std::string, double>> timings;  // seconds per stage
 };
 

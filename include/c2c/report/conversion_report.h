@@ -34,7 +34,8 @@ struct SolidReport {
   std::string note;    // why there is no closed solid, when there is none
 };
 struct ReportRelation {
-  std::string kind;  // parallel, perpendicular, coplanar, coaxial, concentric, equal_radius, tangent
+  std::string
+      kind;  // parallel, perpendicular, coplanar, coaxial, concentric, equal_radius, tangent
   int a = -1, b = -1;
   double rms_change = 0;  // largest growth of the two faces' rms the snap caused
 };

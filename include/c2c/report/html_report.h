@@ -18,10 +18,10 @@ struct HtmlScene {
   std::string title;  // shown as the page's heading (usually the scan's file name)
   std::string unit = "MM";
   std::span<const Eigen::Vector3d> positions;
-  std::span<const int> labels;       // face id per point, -1 unassigned
-  std::span<const double> residuals;  // signed distance to the face per point
-  const ShapeMesh* mesh = nullptr;   // the model, or null for none
-  std::span<const int> model_faces;  // report face id of each mesh face
+  std::span<const int> labels;               // face id per point, -1 unassigned
+  std::span<const double> residuals;         // signed distance to the face per point
+  const ShapeMesh* mesh = nullptr;           // the model, or null for none
+  std::span<const int> model_faces;          // report face id of each mesh face
   std::optional<Eigen::Vector3d> view_from;  // where the scanner stood, when known: the first view
 };
 
@@ -32,6 +32,7 @@ struct HtmlOptions {
 };
 
 // `report` is report.json's content (report_json()); edge kinds come from its "edges".
-std::string html_report(const nlohmann::json& report, const HtmlScene& scene, const HtmlOptions& options = {});
+std::string html_report(const nlohmann::json& report, const HtmlScene& scene,
+                        const HtmlOptions& options = {});
 
 }  // namespace c2c::report

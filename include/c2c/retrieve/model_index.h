@@ -19,10 +19,10 @@
 namespace c2c::retrieve {
 
 struct Relation {
-  int a = 0, b = 0;          // feature indices, a < b
-  double angle_deg = -1;     // between directions; -1 when either has none
-  double distance = 0;       // between anchors
-  bool adjacent = false;     // the surfaces share a CAD edge
+  int a = 0, b = 0;       // feature indices, a < b
+  double angle_deg = -1;  // between directions; -1 when either has none
+  double distance = 0;    // between anchors
+  bool adjacent = false;  // the surfaces share a CAD edge
 };
 
 struct IndexedModel {
@@ -65,7 +65,8 @@ struct IndexUpdate {
 
 // Brings `index` up to date with every .step/.stp/.iges/.igs/.brep file under `dir` (symbolic
 // links followed, loops skipped). Throws c2c::Error(kFileNotFound) when dir is not a folder.
-IndexUpdate update_index(ModelIndex& index, const std::filesystem::path& dir, const ProgressFn& progress = {});
+IndexUpdate update_index(ModelIndex& index, const std::filesystem::path& dir,
+                         const ProgressFn& progress = {});
 
 void save_index(const ModelIndex& index, const std::filesystem::path& path);
 // Throws c2c::Error(kFormat) naming the file when it is not an index of this version, or naming

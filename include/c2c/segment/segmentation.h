@@ -33,7 +33,7 @@ struct Segmentation {
 struct SegmentOptions {
   // Distance tolerance; default max(3 noise, 0.2 spacing) from ScanStats.
   std::optional<double> tolerance;
-  double max_angle_deg = 25;       // normal deviation allowed while growing
+  double max_angle_deg = 25;  // normal deviation allowed while growing
   // Points each PCA normal was estimated over, which sets how far the noise tilts the normals
   // (and so the angle tolerance, at least 3 times that tilt); default the graph's neighbours.
   std::optional<int> normal_neighbours;
@@ -42,7 +42,7 @@ struct SegmentOptions {
   // Smallest face kept; default max(30, 0.05% of the points): a 4-mm chamfer's corner triangle
   // on a 50-mm block holds 0.16% of a scan of the whole part.
   std::optional<std::size_t> min_face_points;
-  double time_limit_s = 0;         // 0: none; past it, remaining points stay unassigned
+  double time_limit_s = 0;  // 0: none; past it, remaining points stay unassigned
   // Scans of more than twice this many points are segmented on an even subsample of about this
   // many (every k-th point, each standing for its cell of the adjacency graph), the labels then
   // carried to every point and the faces' boundaries settled at full resolution (0: never).
@@ -57,6 +57,7 @@ struct SegmentOptions {
 
 Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
                                 const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
-                                const SegmentOptions& options = {}, const ProgressFn& progress = {});
+                                const SegmentOptions& options = {},
+                                const ProgressFn& progress = {});
 
 }  // namespace c2c

@@ -6,12 +6,11 @@
 // system). A relation that would push a face's points out of tolerance is dropped and the fit
 // repeated, so every kept relation costs at most a small, reported growth of the residual.
 #pragma once
+#include <Eigen/Core>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "c2c/fit/surface.h"
 
@@ -25,7 +24,8 @@ enum class RelationKind {
   kConcentric,
   kEqualRadius,
   kTangent,
-  kIntersectingAxes,  // two non-parallel axes (cylinders, cones, tori) through one point: a tee, a cross bore
+  kIntersectingAxes,  // two non-parallel axes (cylinders, cones, tori) through one point: a tee, a
+                      // cross bore
 };
 std::string relation_name(RelationKind k);  // "parallel", "perpendicular", ..., "intersecting_axes"
 
@@ -40,21 +40,23 @@ struct SnapFace {
 };
 
 struct SnapOptions {
-  double noise = 0;            // scan noise (sigma); required
-  double angle_deg = 3;        // parallel / perpendicular / tangent-direction threshold
-  double distance_sigmas = 4;  // coplanar, coaxial, concentric, equal radius, tangent: in noise units
+  double noise = 0;      // scan noise (sigma); required
+  double angle_deg = 3;  // parallel / perpendicular / tangent-direction threshold
+  double distance_sigmas =
+      4;  // coplanar, coaxial, concentric, equal radius, tangent: in noise units
   // A face's rms may grow to sqrt(rms^2 + (growth_sigmas noise)^2) at most.
   double growth_sigmas = 0.5;
   std::size_t max_points_per_face = 800;  // the fit uses an even subsample
-  std::vector<std::pair<int, int>> adjacent;  // face pairs that touch: tangency is only sought there
+  std::vector<std::pair<int, int>>
+      adjacent;  // face pairs that touch: tangency is only sought there
   // Past this many seconds of re-fitting, no relation is snapped and the fits stay as they were.
   double time_limit_s = 20;
 };
 
 struct SnapResult {
-  std::vector<Surface> surfaces;        // snapped, in input order
-  std::vector<Relation> relations;      // kept
-  std::vector<Relation> dropped;        // detected but not honoured
+  std::vector<Surface> surfaces;              // snapped, in input order
+  std::vector<Relation> relations;            // kept
+  std::vector<Relation> dropped;              // detected but not honoured
   std::vector<double> rms_before, rms_after;  // per face, on the subsample
 };
 

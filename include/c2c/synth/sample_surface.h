@@ -13,7 +13,7 @@ namespace c2c::synth {
 struct Sample {
   std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Vector3d> normals;  // exact normals at the noise-free points
-  double size = 1;                       // characteristic size of the surface (noise is relative to it)
+  double size = 1;  // characteristic size of the surface (noise is relative to it)
 };
 
 Eigen::Matrix3d random_rotation(std::mt19937_64& rng);

@@ -19,10 +19,10 @@ struct ScanView {
 };
 
 struct ScannerOptions {
-  int width = 256;               // rays per view, horizontally and vertically
+  int width = 256;  // rays per view, horizontally and vertically
   int height = 256;
-  double range_noise = 0;        // sigma along the ray, as a fraction of the bbox diagonal
-  double max_incidence_deg = 80; // returns hitting more obliquely than this are dropped
+  double range_noise = 0;         // sigma along the ray, as a fraction of the bbox diagonal
+  double max_incidence_deg = 80;  // returns hitting more obliquely than this are dropped
   std::uint64_t seed = 1;
 };
 
