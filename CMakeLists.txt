@@ -12,7 +12,6 @@ endif()
 option(C2C_BUILD_TESTS "Build the unit and integration tests" ON)
 option(C2C_BUILD_BENCH "Build the benchmarks" ON)
 option(C2C_BUILD_FUZZ "Build the libFuzzer targets of the readers (clang; the fuzz preset)" OFF)
-option(C2C_ASSERTS "Keep C2C_ASSERT checks in optimised builds" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)

@@ -259,14 +259,9 @@ int main(int argc, char** argv) {
       c2c::ConvertOptions co;
       co.solid = false;
       const c2c::ConvertResult r = c2c::convert_scan(scan.cloud, co);
-      std::vector<std::optional<c2c::Surface>> surfaces(r.segmentation.faces.size());
-      std::size_t k = 0;
-      for (std::size_t f = 0; f < surfaces.size(); ++f)
-        if (r.segmentation.faces[f].surface && k < r.snap.surfaces.size())
-          surfaces[f] = r.snap.surfaces[k++];
       const c2c::retrieve::Query q = c2c::retrieve::make_query(
-          scan.cloud.positions, r.normals, r.segmentation.labels, surfaces, r.stats.spacing,
-          r.stats.noise, scan.cloud.sensor_origin);
+          scan.cloud.positions, r.normals, r.segmentation.labels, r.label_surfaces(),
+          r.stats.spacing, r.stats.noise, scan.cloud.scanner_position());
       seg_s.push_back(since(t0));
       t0 = std::chrono::steady_clock::now();
       const c2c::retrieve::SearchResult found = c2c::retrieve::search(index, q);

@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       const c2c::eval::SolidMetrics sm = c2c::eval::compare_solids(model, r.model);
       int n_approx = 0, n_inferred = 0;
       for (const auto& e : r.edges) n_approx += e.kind == c2c::EdgeKind::kApproximate;
-      for (bool b : r.face_inferred) n_inferred += b;
+      for (const c2c::ConvertFace& f : r.faces) n_inferred += f.inferred;
       approx += n_approx;
       inferred += n_inferred;
       const bool solid = r.note.empty() && sm.valid && sm.closed;
@@ -128,28 +128,32 @@ int main(int argc, char** argv) {
                 << (solid ? " closed" : " open") << (sm.valid ? " valid" : " INVALID") << ", faces "
                 << sm.faces << "/" << sm.model_faces << ", volume error " << sm.volume_error
                 << ", p95 " << sm.distance.p95 << ", approximate edges " << n_approx
-                << ", inferred " << n_inferred << ", relations " << r.snap.relations.size() << ", "
+                << ", inferred " << n_inferred << ", relations " << r.relations.size() << ", "
                 << secs.back() << " s" << (r.note.empty() ? "" : " (" + r.note + ")") << "\n";
       if (detail) {
-        for (const auto& x : r.snap.relations)
+        for (const auto& x : r.relations)
           std::cerr << "  kept " << c2c::relation_name(x.kind) << " " << x.a << " " << x.b << "\n";
-        for (const auto& x : r.snap.dropped)
+        for (const auto& x : r.dropped)
           std::cerr << "  dropped " << c2c::relation_name(x.kind) << " " << x.a << " " << x.b
                     << "\n";
-        for (std::size_t i = 0; i < r.snap.surfaces.size(); ++i) {
-          // The true face most of its points lie on.
-          std::map<int, int> votes;
-          for (c2c::PointId p : r.segmentation.faces[i].points) ++votes[scan.truth.face[p]];
-          const auto top = std::max_element(votes.begin(), votes.end(),
-                                            [](auto& a, auto& b) { return a.second < b.second; });
-          std::cerr << "  face " << i << " " << c2c::kind_name(c2c::kind_of(r.snap.surfaces[i]))
-                    << " points " << r.segmentation.faces[i].points.size() << " (true face "
-                    << top->first << ": " << top->second << ") area " << r.face_area[i] << " rms "
-                    << r.snap.rms_before[i] << " -> " << r.snap.rms_after[i] << "\n";
+        for (std::size_t i = 0; i < r.faces.size(); ++i) {
+          const c2c::ConvertFace& f = r.faces[i];
+          std::cerr << "  face " << i << " "
+                    << (f.surface ? c2c::kind_name(c2c::kind_of(*f.surface)) : "unknown");
+          if (i < r.segmentation.faces.size()) {  // the true face most of its points lie on
+            std::map<int, int> votes;
+            for (c2c::PointId p : r.segmentation.faces[i].points) ++votes[scan.truth.face[p]];
+            const auto top = std::max_element(votes.begin(), votes.end(),
+                                              [](auto& a, auto& b) { return a.second < b.second; });
+            std::cerr << " points " << r.segmentation.faces[i].points.size() << " (true face "
+                      << top->first << ": " << top->second << ")";
+          }
+          std::cerr << " area " << f.area << " rms " << f.rms_before << " -> " << f.rms_after
+                    << (f.inferred ? " inferred" : "") << "\n";
         }
         std::cerr << "  cells " << r.solid.cells << ", inside " << r.solid.inside_cells
                   << ", explained " << r.solid.explained << ", inferred planes "
-                  << r.inferred_faces.size() << "; timings:";
+                  << r.faces.size() - r.segmentation.faces.size() << "; timings:";
         for (const auto& [k, v] : r.timings) std::cerr << " " << k << " " << v;
         std::cerr << "\n";
       }

@@ -1,6 +1,6 @@
 # c2c_module(NAME SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 # Declares the library target c2c_<NAME> with alias c2c::<NAME>, the project's include directory,
-# warnings, and C2C_ASSERT switched on in Debug (or everywhere with C2C_ASSERTS=ON).
+# and warnings.
 function(c2c_module name)
   cmake_parse_arguments(M "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(c2c_${name} ${M_SOURCES})
@@ -12,9 +12,4 @@ endfunction()
 
 function(c2c_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-unused-parameter)
-  if(C2C_ASSERTS)
-    target_compile_definitions(${target} PUBLIC C2C_ENABLE_ASSERTS)
-  else()
-    target_compile_definitions(${target} PUBLIC $<$<CONFIG:Debug>:C2C_ENABLE_ASSERTS>)
-  endif()
 endfunction()

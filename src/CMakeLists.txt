@@ -1,5 +1,5 @@
 c2c_module(core
-  SOURCES core/error.cpp core/point_cloud.cpp core/base64.cpp core/json_field.cpp
+  SOURCES core/error.cpp core/point_cloud.cpp core/base64.cpp core/json_field.cpp core/palette.cpp
   PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 c2c_module(io
@@ -20,15 +20,23 @@ set(C2C_OCCT_LIBS TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKPrim TKBO T
 
 c2c_module(brep
   SOURCES brep/shape.cpp brep/faceted.cpp brep/face_analysis.cpp brep/patches.cpp
-          brep/occt_geometry.cpp brep/solid.cpp brep/tessellation.cpp brep/guarded_occt.cpp
+          brep/occt_geometry.cpp brep/arrangement.cpp brep/solid.cpp brep/closure.cpp
+          brep/tessellation.cpp brep/guarded_occt.cpp
   PUBLIC_DEPS c2c::core c2c::fit
   PRIVATE_DEPS ${C2C_OCCT_LIBS})
-target_include_directories(c2c_brep SYSTEM PUBLIC ${OpenCASCADE_INCLUDE_DIR})
+# OpenCASCADE stays inside the modules that use it: its headers and the inside of c2c::Shape
+# (src/brep/occt_shape.h) are private to brep, export and synth.
+function(c2c_uses_occt target)
+  target_include_directories(${target} SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/brep)
+endfunction()
+c2c_uses_occt(c2c_brep)
 
 c2c_module(export
   SOURCES export/write_shape.cpp
   PUBLIC_DEPS c2c::brep
   PRIVATE_DEPS c2c::io ${C2C_OCCT_LIBS})
+c2c_uses_occt(c2c_export)
 
 c2c_module(fit
   SOURCES fit/surface.cpp fit/fit_result.cpp fit/geometric_fit.cpp fit/quadric.cpp
@@ -41,6 +49,7 @@ c2c_module(synth
           synth/virtual_scanner.cpp synth/model_truth.cpp synth/truth_files.cpp
   PUBLIC_DEPS c2c::fit c2c::brep
   PRIVATE_DEPS c2c::export c2c::io ${C2C_OCCT_LIBS})
+c2c_uses_occt(c2c_synth)
 
 c2c_module(eval
   SOURCES eval/param_error.cpp eval/assignment.cpp eval/segmentation_metrics.cpp
@@ -62,13 +71,14 @@ c2c_module(segment
   PRIVATE_DEPS TBB::tbb)
 
 c2c_module(snap
-  SOURCES snap/snap.cpp
+  SOURCES snap/snap.cpp snap/problem.cpp snap/relations.cpp
   PUBLIC_DEPS c2c::fit)
 
 c2c_module(retrieve
   SOURCES retrieve/features.cpp retrieve/model_index.cpp retrieve/search.cpp
+          retrieve/hypotheses.cpp retrieve/verify.cpp
   PUBLIC_DEPS c2c::fit c2c::brep
-  PRIVATE_DEPS c2c::neigh c2c::io c2c::report nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS c2c::neigh c2c::io nlohmann_json::nlohmann_json)
 
 c2c_module(pipeline
   SOURCES pipeline/convert.cpp

@@ -3,7 +3,7 @@ include(GoogleTest)
 # `unit_tests` builds every test of the unit label (what the debug preset builds and runs).
 add_custom_target(unit_tests)
 
-# c2c_test(NAME SOURCES ... LIBS ... [LABEL unit|integration|long])
+# c2c_test(NAME SOURCES ... LIBS ... [LABEL unit|integration])
 function(c2c_test name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT T_LABEL)
@@ -20,9 +20,8 @@ function(c2c_test name)
   # Every test has a time limit: a hang fails, it never stalls the suite.
   set(timeout_unit 300)
   set(timeout_integration 900)
-  set(timeout_long 3600)
   if(NOT DEFINED timeout_${T_LABEL})
-    message(FATAL_ERROR "c2c_test(${name}): unknown LABEL ${T_LABEL} (unit, integration or long)")
+    message(FATAL_ERROR "c2c_test(${name}): unknown LABEL ${T_LABEL} (unit or integration)")
   endif()
   gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} TIMEOUT ${timeout_${T_LABEL}} DISCOVERY_TIMEOUT 60)
   if(T_LABEL STREQUAL "unit")
@@ -31,7 +30,8 @@ function(c2c_test name)
 endfunction()
 
 c2c_test(core_test
-  SOURCES core/base64_test.cpp core/point_cloud_test.cpp
+  SOURCES core/base64_test.cpp core/point_cloud_test.cpp core/palette_test.cpp
+          core/deadline_test.cpp
   LIBS c2c::core)
 c2c_test(io_test
   SOURCES io/ply_test.cpp io/xyz_test.cpp io/pcd_test.cpp io/mesh_formats_test.cpp
@@ -43,9 +43,14 @@ c2c_test(neigh_test
   LIBS c2c::neigh c2c::io)
 c2c_test(brep_test
   SOURCES brep/faceted_test.cpp brep/solid_test.cpp brep/tessellation_test.cpp brep/read_cad_test.cpp
-          brep/guarded_occt_test.cpp
+          brep/guarded_occt_test.cpp brep/face_analysis_test.cpp
   LIBS c2c::brep c2c::export c2c::neigh c2c::synth)
-target_include_directories(brep_test PRIVATE ${PROJECT_SOURCE_DIR}/src/brep)  # the guard of OCCT's calls
+# The guard of OCCT's calls is private to brep: its test reaches in.
+target_include_directories(brep_test SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+target_include_directories(brep_test PRIVATE ${PROJECT_SOURCE_DIR}/src/brep)
+c2c_test(export_test
+  SOURCES export/write_shape_test.cpp
+  LIBS c2c::export c2c::brep)
 c2c_test(cli_test
   SOURCES cli/cli_test.cpp cli/report_cli_test.cpp cli/retrieve_cli_test.cpp cli/real_scans_cli_test.cpp
   LIBS c2c::brep c2c::io c2c::synth nlohmann_json::nlohmann_json
@@ -76,3 +81,16 @@ c2c_test(report_test
 c2c_test(retrieve_test
   SOURCES retrieve/retrieve_test.cpp
   LIBS c2c::retrieve c2c::pipeline c2c::synth c2c::export c2c::neigh)
+
+# The house rules of ARCHITECTURE.md that a script checks (tests/rules/house_rules.sh), as unit
+# tests: CI keeps them.
+find_program(C2C_CLANG_FORMAT NAMES clang-format-14 clang-format)
+find_program(C2C_CTAGS NAMES ctags-universal universal-ctags ctags)
+set(rule_tool_format ${C2C_CLANG_FORMAT})
+set(rule_tool_function-length ${C2C_CTAGS})
+foreach(rule format file-length function-length occt-includes)
+  add_test(NAME rules.${rule}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/rules/house_rules.sh ${rule} ${PROJECT_SOURCE_DIR}
+                   ${rule_tool_${rule}})
+  set_tests_properties(rules.${rule} PROPERTIES LABELS unit TIMEOUT 300)
+endforeach()

@@ -119,12 +119,6 @@ void check_outputs(const std::vector<std::filesystem::path>& outs,
     if (!out.empty()) check_output(out, inputs, force);
 }
 
-std::optional<Eigen::Vector3d> scanner_position(const PointCloud& cloud) {
-  if (cloud.sensor_origin) return cloud.sensor_origin;
-  if (cloud.grid) return Eigen::Vector3d::Zero();
-  return std::nullopt;
-}
-
 void write_text(const std::filesystem::path& path, const std::string& text) {
   io::AtomicFile out(path);
   out.stream() << text;

@@ -42,10 +42,6 @@ void verbose(const Globals& g, const std::string& message);  // shown with --ver
 void check_outputs(const std::vector<std::filesystem::path>& outs,
                    const std::vector<std::filesystem::path>& inputs, bool force);
 
-// Where the scanner stood: the file's sensor origin, else the origin for a range grid (the
-// convention the readers follow), else unknown.
-std::optional<Eigen::Vector3d> scanner_position(const PointCloud& cloud);
-
 // Writes `text` to `path` through a temporary file (no partial file on failure).
 void write_text(const std::filesystem::path& path, const std::string& text);
 

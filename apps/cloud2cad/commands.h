@@ -11,6 +11,7 @@ void add_info_command(CLI::App& app, const Globals& g);
 void add_convert_command(CLI::App& app, const Globals& g);
 void add_fit_command(CLI::App& app, const Globals& g);
 void add_synth_command(CLI::App& app, const Globals& g);
+void add_models_command(CLI::App& app, const Globals& g);
 void add_eval_command(CLI::App& app, const Globals& g);
 void add_report_command(CLI::App& app, const Globals& g);
 void add_index_command(CLI::App& app, const Globals& g);

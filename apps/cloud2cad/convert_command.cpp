@@ -11,6 +11,7 @@
 #include "c2c/brep/faceted.h"
 #include "c2c/brep/tessellation.h"
 #include "c2c/core/error.h"
+#include "c2c/core/palette.h"
 #include "c2c/core/stopwatch.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/io/labels_file.h"
@@ -60,50 +61,6 @@ void run_faceted(const Globals& g, const ConvertArgs& a, PointCloud cloud,
                                          : ""));
 }
 
-// Colours that tell neighbouring faces apart in a viewer: golden-angle hues.
-Rgb face_colour(int face) {
-  if (face < 0) return Rgb{128, 128, 128};
-  const double h = std::fmod(face * 0.618033988749895, 1.0) * 6;
-  const int i = static_cast<int>(h);
-  const double f = h - i;
-  const double v = 230, s = 0.75, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  double r = v, gg = t, b = p;
-  switch (i % 6) {
-    case 0:
-      r = v;
-      gg = t;
-      b = p;
-      break;
-    case 1:
-      r = q;
-      gg = v;
-      b = p;
-      break;
-    case 2:
-      r = p;
-      gg = v;
-      b = t;
-      break;
-    case 3:
-      r = p;
-      gg = q;
-      b = v;
-      break;
-    case 4:
-      r = t;
-      gg = p;
-      b = v;
-      break;
-    default:
-      r = v;
-      gg = p;
-      b = q;
-      break;
-  }
-  return Rgb{static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(gg),
-             static_cast<std::uint8_t>(b)};
-}
-
 void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cloud,
                     const ProgressFn& progress, double read_s) {
   ConvertOptions opt;
@@ -142,7 +99,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
     auto& face = s.attributes["face"];
     for (int l : seg.labels) {
       face.push_back(l);
-      s.colors.push_back(face_colour(l));
+      s.colors.push_back(to_rgb(face_colour(l)));
     }
     s.attributes["residual"] = seg.residuals;
     io::write_ply(a.segments_ply, s);
@@ -167,7 +124,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
                                     seg.residuals,
                                     &mesh,
                                     r.model_face_ids,
-                                    scanner_position(cloud)};
+                                    cloud.scanner_position()};
       write_text(a.html, report::html_report(json, scene, {a.html_points}));
     }
   }
@@ -185,7 +142,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
       << " points (" << percent(assigned) << "% assigned";
   if (unknown_faces > 0)
     msg << ", " << percent(unknown) << "% in " << unknown_faces << " unknown regions";
-  msg << "), " << r.snap.relations.size() << " relations snapped, ";
+  msg << "), " << r.relations.size() << " relations snapped, ";
   if (rep.solid.closed)
     msg << "closed solid, volume " << rep.solid.volume;
   else

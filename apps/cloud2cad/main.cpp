@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   c2c::cli::add_convert_command(app, g);
   c2c::cli::add_fit_command(app, g);
   c2c::cli::add_synth_command(app, g);
+  c2c::cli::add_models_command(app, g);
   c2c::cli::add_eval_command(app, g);
   c2c::cli::add_report_command(app, g);
   c2c::cli::add_index_command(app, g);

@@ -68,7 +68,7 @@ void run_report(const Globals& g, const ReportArgs& args) {
   }
   const report::HtmlScene scene{
       a.scan.path.filename().string(), unit, cloud.positions, labels, residuals, &mesh, model_faces,
-      scanner_position(cloud)};
+      cloud.scanner_position()};
   write_text(a.html, report::html_report(report::report_json(rep), scene, {a.html_points}));
   info(g, "wrote " + a.html.string());
 }

@@ -30,13 +30,8 @@ retrieve::Query query_from_scan(const Globals& g, const PointCloud& cloud) {
   ConvertOptions opt;
   opt.solid = false;
   const ConvertResult r = convert_scan(cloud, opt, progress_bar(g));
-  std::vector<std::optional<Surface>> surfaces(r.segmentation.faces.size());
-  std::size_t k = 0;
-  for (std::size_t f = 0; f < surfaces.size(); ++f)
-    if (r.segmentation.faces[f].surface && k < r.snap.surfaces.size())
-      surfaces[f] = r.snap.surfaces[k++];
-  return retrieve::make_query(cloud.positions, r.normals, r.segmentation.labels, surfaces,
-                              r.stats.spacing, r.stats.noise, scanner_position(cloud));
+  return retrieve::make_query(cloud.positions, r.normals, r.segmentation.labels, r.label_surfaces(),
+                              r.stats.spacing, r.stats.noise, cloud.scanner_position());
 }
 
 // The query from report.json: its faces, and the scan and labels it records.
@@ -56,7 +51,7 @@ retrieve::Query query_from_report(const Globals& g, const std::filesystem::path&
   std::vector<std::optional<Surface>> surfaces;
   for (const report::ReportFace& f : rep.faces) surfaces.push_back(f.surface);
   return retrieve::make_query(cloud.positions, cloud.normals, labels, surfaces, rep.spacing,
-                              rep.noise, scanner_position(cloud));
+                              rep.noise, cloud.scanner_position());
 }
 
 nlohmann::json pose_json(const Eigen::Isometry3d& T) {

@@ -1,8 +1,7 @@
 // cloud2cad synth MODEL -o SCAN.ply: a synthetic scan of a CAD model (a STEP / IGES / BREP file,
 // or the name of a part of the built-in library) with its ground truth beside it:
 // SCAN.gt.txt ("face group" per point, -1 for outliers) and SCAN.gt.json (every face's kind,
-// exact parameters and area, the model's volume). cloud2cad models DIR writes the library.
-#include <iostream>
+// exact parameters and area, the model's volume).
 #include <sstream>
 
 #include "c2c/brep/shape.h"
@@ -134,27 +133,6 @@ void add_synth_command(CLI::App& app, const Globals& g) {
   cmd->add_option("--seed", a->seed, "Random seed")->default_val(1);
   cmd->add_flag("-f,--force", a->force, "Overwrite existing outputs");
   cmd->callback([&g, a] { run_synth(g, *a); });
-
-  auto* models = app.add_subcommand("models", "Write the built-in test-part library as STEP files");
-  auto dir = std::make_shared<std::filesystem::path>();
-  auto list = std::make_shared<bool>(false);
-  auto force = std::make_shared<bool>(false);
-  models->add_option("dir", *dir, "Folder to write NAME.step into");
-  models->add_flag("--list", *list, "List the parts instead");
-  models->add_flag("-f,--force", *force, "Overwrite existing files");
-  models->callback([&g, dir, list, force] {
-    if (*list || dir->empty()) {
-      for (const auto& m : synth::model_library())
-        std::cout << m.name << "  " << m.description << '\n';
-      return;
-    }
-    std::filesystem::create_directories(*dir);
-    std::vector<std::filesystem::path> outs;
-    for (const auto& m : synth::model_library()) outs.push_back(*dir / (m.name + ".step"));
-    check_outputs(outs, {}, *force);
-    const auto written = synth::write_model_library(*dir);
-    info(g, "wrote " + std::to_string(written.size()) + " models into " + dir->string());
-  });
 }
 
 }  // namespace c2c::cli

@@ -14,10 +14,10 @@
 #include <gp_Pln.hxx>
 #include <gp_Sphere.hxx>
 #include <gp_Torus.hxx>
-#include <numeric>
 #include <set>
 
-#include "c2c/brep/occt_shape.h"
+#include "c2c/core/union_find.h"
+#include "occt_shape.h"
 
 namespace c2c {
 
@@ -118,18 +118,13 @@ std::vector<FaceInfo> analyze_faces(const Shape& shape, double tolerance) {
     info.area = props.Mass();
   }
   // Groups: union of faces on the same surface; a group is named by its smallest face id.
-  std::vector<int> parent(out.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&parent](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
+  UnionFind groups(out.size());
   for (std::size_t i = 0; i < out.size(); ++i)
     for (std::size_t j = i + 1; j < out.size(); ++j)
       if (out[i].surface && out[j].surface &&
           same_surface(*out[i].surface, *out[j].surface, tolerance))
-        parent[find(static_cast<int>(j))] = find(static_cast<int>(i));
-  for (FaceInfo& f : out) f.group = find(f.id);
+        groups.join(static_cast<int>(j), static_cast<int>(i));
+  for (FaceInfo& f : out) f.group = groups.find(f.id);
   return out;
 }
 

@@ -17,8 +17,8 @@
 #include <gp_Pnt.hxx>
 #include <unordered_map>
 
-#include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
+#include "occt_shape.h"
 
 namespace c2c {
 

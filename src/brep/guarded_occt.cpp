@@ -17,9 +17,10 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
 #include <sstream>
+
+#include "c2c/core/deadline.h"
 
 namespace c2c::occt {
 
@@ -149,12 +150,11 @@ std::optional<std::string> run_in_child(const std::string& what,
   }
   close(fds[1]);
   std::string text;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  const Deadline deadline = Deadline::after(seconds);
   bool timed_out = false;
   char buf[1 << 16];
   for (;;) {
-    const double left =
-        std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    const double left = deadline.seconds_left();
     if (left <= 0) {
       timed_out = true;
       break;

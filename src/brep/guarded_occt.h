@@ -16,8 +16,8 @@ namespace c2c::occt {
 
 struct Images {
   TopoDS_Shape shape;
-  std::vector<std::pair<TopoDS_Shape, int>>
-      images;  // result face, index of the input face it came from
+  // Result face, index of the input face it came from
+  std::vector<std::pair<TopoDS_Shape, int>> images;
 };
 
 using Operation = std::function<Images(const TopoDS_Shape&, const std::vector<TopoDS_Shape>&)>;

@@ -15,8 +15,8 @@
 #include <gp_Pln.hxx>
 #include <numbers>
 
-#include "c2c/brep/occt_shape.h"
 #include "occt_geometry.h"
+#include "occt_shape.h"
 
 namespace c2c {
 

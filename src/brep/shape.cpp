@@ -20,9 +20,9 @@
 #include <gp_Trsf.hxx>
 #include <mutex>
 
-#include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
 #include "guarded_occt.h"
+#include "occt_shape.h"
 
 namespace c2c {
 

@@ -18,8 +18,8 @@
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Face.hxx>
 
-#include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
+#include "occt_shape.h"
 
 namespace c2c {
 

@@ -33,7 +33,13 @@ void PointCloud::check_consistent() const {
   }
 }
 
-BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& points) {
+std::optional<Eigen::Vector3d> PointCloud::scanner_position() const {
+  if (sensor_origin) return sensor_origin;
+  if (grid) return Eigen::Vector3d::Zero();
+  return std::nullopt;
+}
+
+BoundingBox bounding_box(std::span<const Eigen::Vector3d> points) {
   BoundingBox box;
   if (points.empty()) return box;
   box.min = box.max = points.front();

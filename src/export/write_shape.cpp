@@ -30,9 +30,10 @@
 #include <cmath>
 #include <gp_Trsf.hxx>
 
-#include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
+#include "c2c/core/palette.h"
 #include "c2c/io/atomic_file.h"
+#include "occt_shape.h"
 
 namespace c2c {
 
@@ -61,22 +62,29 @@ class ProgressBridge : public Message_ProgressIndicator {
   ProgressFn fn_;
 };
 
-// A face's surface kind and the colour STEP gives it (the HTML report's palette).
-std::pair<std::string, Quantity_Color> kind_style(const TopoDS_Face& f) {
+// A face's surface kind, as report.json names it.
+std::string kind_of_face(const TopoDS_Face& f) {
   switch (BRepAdaptor_Surface(f, Standard_False).GetType()) {
     case GeomAbs_Plane:
-      return {"plane", Quantity_Color(0.62, 0.70, 0.80, Quantity_TOC_RGB)};
+      return "plane";
     case GeomAbs_Cylinder:
-      return {"cylinder", Quantity_Color(0.90, 0.62, 0.25, Quantity_TOC_RGB)};
+      return "cylinder";
     case GeomAbs_Cone:
-      return {"cone", Quantity_Color(0.55, 0.80, 0.45, Quantity_TOC_RGB)};
+      return "cone";
     case GeomAbs_Sphere:
-      return {"sphere", Quantity_Color(0.85, 0.45, 0.55, Quantity_TOC_RGB)};
+      return "sphere";
     case GeomAbs_Torus:
-      return {"torus", Quantity_Color(0.65, 0.50, 0.85, Quantity_TOC_RGB)};
+      return "torus";
     default:
-      return {"bspline", Quantity_Color(0.60, 0.60, 0.60, Quantity_TOC_RGB)};
+      return "bspline";
   }
+}
+
+// The colour STEP gives a face: its kind's in the palette (as the HTML report shows it).
+std::pair<std::string, Quantity_Color> kind_style(const TopoDS_Face& f) {
+  std::string kind = kind_of_face(f);
+  const Colour c = kind_colour(kind);
+  return {std::move(kind), Quantity_Color(c[0], c[1], c[2], Quantity_TOC_RGB)};
 }
 
 }  // namespace

@@ -110,8 +110,8 @@ double row(const Surface& s, const Frame& c, const Vec3& p, double* j) {
           double rho, h;
           axial(p - x.center, x.axis_dir, rho, h, n);
           const double dr = rho - x.major_radius;
-          double s2 =
-              std::sqrt(dr * dr + h * h);  // (std::hypot guards a range we never reach, slowly)
+          // (std::hypot guards a range we never reach, slowly)
+          double s2 = std::sqrt(dr * dr + h * h);
           if (s2 == 0) s2 = 1e-300;
           const double k = h * x.major_radius / s2;
           j[0] = k * n.dot(u);

@@ -43,8 +43,8 @@ struct Header {
 constexpr std::int64_t kMaxFieldCount = 1 << 16;
 constexpr std::uint64_t kMaxSide = (std::uint64_t(1) << 31) - 1;
 constexpr std::size_t kMaxPointBytes = std::size_t(1) << 24;  // what one point's fields may take
-constexpr std::uint64_t kLzfMaxRatio =
-    88;  // LZF expands at most about 88 times (a 3-byte back reference copies 264)
+// LZF expands at most about 88 times (a 3-byte back reference copies 264)
+constexpr std::uint64_t kLzfMaxRatio = 88;
 
 std::optional<Scalar> pcd_scalar(char type, std::size_t size) {
   if (type == 'F' && size == 4) return Scalar::kF32;
@@ -170,6 +170,76 @@ int find_field(const Header& h, std::initializer_list<const char*> names) {
   return -1;
 }
 
+// An ascii body: every point's values as doubles, point after point.
+std::vector<double> read_ascii_body(const std::filesystem::path& path, std::string_view body,
+                                    const Header& h, std::size_t n) {
+  std::vector<double> ascii_values;
+  ascii_values.reserve(detail::safe_reserve(std::uint64_t(n) * h.values_per_point, body.size(), 2));
+  detail::LineCursor lines(body);
+  std::size_t read = 0;
+  while (read < n) {
+    auto line = lines.next();
+    const std::int64_t line_no = h.body_line + lines.line() - 1;
+    if (!line)
+      throw_format_error(path, 0,
+                         "body ends after " + std::to_string(read) + " of " + std::to_string(n) +
+                             " points (truncated file, or a "
+                             "POINTS count larger than the body)");
+    std::string_view rest = *line;
+    if (std::string_view probe = rest; detail::next_token(probe).empty()) continue;
+    for (std::size_t k = 0; k < h.values_per_point; ++k) {
+      const std::string_view tok = detail::next_token(rest);
+      if (tok.empty())
+        throw_format_error(path, line_no,
+                           "expected " + std::to_string(h.values_per_point) + " values, found " +
+                               std::to_string(k));
+      auto v = detail::parse_double(tok);
+      if (!v) {
+        const std::string t = detail::lower(tok);
+        if (t == "nan" || t == "-nan")
+          v = std::numeric_limits<double>::quiet_NaN();
+        else
+          throw_format_error(path, line_no, "non-numeric value '" + std::string(tok) + "'");
+      }
+      ascii_values.push_back(*v);
+    }
+    ++read;
+  }
+  return ascii_values;
+}
+
+// A binary_compressed body (LZF), decompressed: the fields one after another (structure of
+// arrays), sizes checked against the header and the file before anything is allocated.
+std::string decompress_body(const std::filesystem::path& path, std::string_view body,
+                            const Header& h, std::size_t n) {
+  std::string decompressed;
+  if (body.size() < 8) throw_format_error(path, 0, "binary_compressed body is truncated");
+  const auto csize =
+      detail::load<std::uint32_t>(body.data(), std::endian::native == std::endian::big);
+  const auto usize =
+      detail::load<std::uint32_t>(body.data() + 4, std::endian::native == std::endian::big);
+  if (std::uint64_t(usize) != std::uint64_t(n) * h.point_step)
+    throw_format_error(path, 0,
+                       "binary_compressed: uncompressed size " + std::to_string(usize) +
+                           " does not match " + std::to_string(n) + " points of " +
+                           std::to_string(h.point_step) + " bytes");
+  if (csize > body.size() - 8)
+    throw_format_error(path, 0,
+                       "binary_compressed: compressed size " + std::to_string(csize) +
+                           " exceeds the file (truncated file?)");
+  if (usize > kLzfMaxRatio * std::uint64_t(csize) + 64)
+    throw_format_error(path, 0,
+                       "binary_compressed: " + std::to_string(csize) +
+                           " compressed bytes cannot hold " + std::to_string(usize) +
+                           " (LZF expands at most " + std::to_string(kLzfMaxRatio) + " times)");
+  decompressed.resize(usize);
+  if (usize > 0) {
+    const unsigned got = lzf_decompress(body.data() + 8, csize, decompressed.data(), usize);
+    if (got != usize) throw_format_error(path, 0, "binary_compressed: LZF data is corrupt");
+  }
+  return decompressed;
+}
+
 }  // namespace
 
 PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
@@ -200,38 +270,7 @@ PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
   Layout layout{nullptr, false, n, h.point_step};
   const std::string_view body = data.substr(std::min(h.body_offset, data.size()));
   if (h.data == "ascii") {
-    ascii_values.reserve(
-        detail::safe_reserve(std::uint64_t(n) * h.values_per_point, body.size(), 2));
-    detail::LineCursor lines(body);
-    std::size_t read = 0;
-    while (read < n) {
-      auto line = lines.next();
-      const std::int64_t line_no = h.body_line + lines.line() - 1;
-      if (!line)
-        throw_format_error(path, 0,
-                           "body ends after " + std::to_string(read) + " of " + std::to_string(n) +
-                               " points (truncated file, or a "
-                               "POINTS count larger than the body)");
-      std::string_view rest = *line;
-      if (std::string_view probe = rest; detail::next_token(probe).empty()) continue;
-      for (std::size_t k = 0; k < h.values_per_point; ++k) {
-        const std::string_view tok = detail::next_token(rest);
-        if (tok.empty())
-          throw_format_error(path, line_no,
-                             "expected " + std::to_string(h.values_per_point) + " values, found " +
-                                 std::to_string(k));
-        auto v = detail::parse_double(tok);
-        if (!v) {
-          const std::string t = detail::lower(tok);
-          if (t == "nan" || t == "-nan")
-            v = std::numeric_limits<double>::quiet_NaN();
-          else
-            throw_format_error(path, line_no, "non-numeric value '" + std::string(tok) + "'");
-        }
-        ascii_values.push_back(*v);
-      }
-      ++read;
-    }
+    ascii_values = read_ascii_body(path, body, h, n);
   } else if (h.data == "binary") {
     if (body.size() < n * h.point_step)
       throw_format_error(path, 0,
@@ -241,30 +280,7 @@ PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
                              " (truncated file, or a POINTS count larger than the body)");
     layout.base = body.data();
   } else {
-    if (body.size() < 8) throw_format_error(path, 0, "binary_compressed body is truncated");
-    const auto csize =
-        detail::load<std::uint32_t>(body.data(), std::endian::native == std::endian::big);
-    const auto usize =
-        detail::load<std::uint32_t>(body.data() + 4, std::endian::native == std::endian::big);
-    if (std::uint64_t(usize) != std::uint64_t(n) * h.point_step)
-      throw_format_error(path, 0,
-                         "binary_compressed: uncompressed size " + std::to_string(usize) +
-                             " does not match " + std::to_string(n) + " points of " +
-                             std::to_string(h.point_step) + " bytes");
-    if (csize > body.size() - 8)
-      throw_format_error(path, 0,
-                         "binary_compressed: compressed size " + std::to_string(csize) +
-                             " exceeds the file (truncated file?)");
-    if (usize > kLzfMaxRatio * std::uint64_t(csize) + 64)
-      throw_format_error(path, 0,
-                         "binary_compressed: " + std::to_string(csize) +
-                             " compressed bytes cannot hold " + std::to_string(usize) +
-                             " (LZF expands at most " + std::to_string(kLzfMaxRatio) + " times)");
-    decompressed.resize(usize);
-    if (usize > 0) {
-      const unsigned got = lzf_decompress(body.data() + 8, csize, decompressed.data(), usize);
-      if (got != usize) throw_format_error(path, 0, "binary_compressed: LZF data is corrupt");
-    }
+    decompressed = decompress_body(path, body, h, n);
     layout.base = decompressed.data();
     layout.soa = true;
   }

@@ -116,18 +116,11 @@ std::vector<Column> columns_by_content(const std::vector<double>& v, std::size_t
   return out;
 }
 
-}  // namespace
-
-PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
-                     const ReadOptions& options, ReadReport& report) {
-  report.format = "xyz";
-  const bool pts = detail::lower(path.extension().string()) == ".pts";
-  if (data.starts_with("\xEF\xBB\xBF"))
-    data.remove_prefix(3);  // the UTF-8 byte order mark Excel writes
-  // Columns split by ';' mean the commas are decimal commas (a spreadsheet's CSV in a locale that
-  // writes 1,5); otherwise ',' and ';' both split columns.
-  // The first three lines that are not comments decide (the first may name the columns): a line
-  // of at least three ';' columns, each a number once its comma is a point, one with a comma.
+// Columns split by ';' mean the commas are decimal commas (a spreadsheet's CSV in a locale that
+// writes 1,5); otherwise ',' and ';' both split columns. The first three lines that are not
+// comments decide (the first may name the columns): a line of at least three ';' columns, each a
+// number once its comma is a point, one with a comma.
+bool uses_decimal_commas(std::string_view data) {
   auto decimal_comma_line = [](std::string_view line) {
     std::size_t columns = 0;
     bool comma = false;
@@ -145,12 +138,27 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
     decimal_commas |= decimal_comma_line(*line);
     if (++looked == 3) break;
   }
-  detail::LineCursor lines(data);
+  return decimal_commas;
+}
+
+// The file's numbers: ncols per point, row after row, with the header's column names and a PTS
+// count line when there are.
+struct Table {
   std::vector<std::string> names;
   std::optional<std::uint64_t> count_line;
   std::size_t ncols = 0;
-  std::int64_t first_data_line = 0;
   std::vector<double> values;
+};
+
+Table read_table(const std::filesystem::path& path, std::string_view data,
+                 const ReadOptions& options, ReadReport& report) {
+  const bool decimal_commas = uses_decimal_commas(data);
+  detail::LineCursor lines(data);
+  Table t;
+  std::vector<std::string>& names = t.names;
+  std::size_t& ncols = t.ncols;
+  std::int64_t first_data_line = 0;
+  std::vector<double>& values = t.values;
   values.reserve(detail::safe_reserve(data.size() / 8, data.size(), 1));
   std::vector<double> row;
   const bool allow_missing = options.grid.has_value();
@@ -164,17 +172,18 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
     std::string bad;
     std::size_t tokens = 0;
     std::vector<std::string_view> toks;
-    for (auto t = detail::next_token(rest, separators); !t.empty();
-         t = detail::next_token(rest, separators)) {
+    for (auto tok = detail::next_token(rest, separators); !tok.empty();
+         tok = detail::next_token(rest, separators)) {
       if (++tokens > kMaxColumns)
         throw_format_error(path, lines.line(),
                            "more than " + std::to_string(kMaxColumns) +
                                " values on one line (not a point per line)");
-      toks.push_back(t);
-      auto v = decimal_commas ? parse_decimal_comma(t) : detail::parse_double(t);
+      toks.push_back(tok);
+      auto v = decimal_commas ? parse_decimal_comma(tok) : detail::parse_double(tok);
       if (!v) {
         if (bad.empty())
-          bad = "column " + std::to_string(tokens) + ": non-numeric value '" + std::string(t) + "'";
+          bad =
+              "column " + std::to_string(tokens) + ": non-numeric value '" + std::string(tok) + "'";
         continue;
       }
       row.push_back(*v);
@@ -183,9 +192,9 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
     seen_content = true;
     if (first && !bad.empty()) {
       bool header = true;
-      for (auto t : toks) header = header && looks_like_name(t);
+      for (auto tok : toks) header = header && looks_like_name(tok);
       if (header && toks.size() >= 3) {
-        for (auto t : toks) names.emplace_back(t);
+        for (auto tok : toks) names.emplace_back(tok);
         seen_content = false;  // the next line is still the first data line
         continue;
       }
@@ -199,7 +208,7 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
     if (first && names.empty() && bad.empty() && row.size() == 1) {
       // A PTS point count: a whole number a file could hold.
       if (row[0] >= 0 && row[0] <= 1e15 && row[0] == std::floor(row[0]))
-        count_line = static_cast<std::uint64_t>(row[0]);
+        t.count_line = static_cast<std::uint64_t>(row[0]);
       else
         reject("the count line '" + std::string(toks[0]) +
                "' is not a point count (a whole number of points)");
@@ -240,16 +249,19 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
   }
   if (ncols == 0) throw_format_error(path, 0, "no points in the file");
   const std::size_t n = values.size() / ncols;
-  if (count_line && *count_line != n)
+  if (t.count_line && *t.count_line != n)
     throw_format_error(path, 1,
-                       "the count line says " + std::to_string(*count_line) +
+                       "the count line says " + std::to_string(*t.count_line) +
                            " points, the file has " + std::to_string(n));
+  return t;
+}
 
-  std::vector<Column> cols =
-      names.empty() ? columns_by_content(values, ncols, pts) : columns_from_names(names);
+// The points of the table, each column where `cols` says.
+PointCloud cloud_from_table(const Table& t, const std::vector<Column>& cols) {
+  const std::size_t ncols = t.ncols, n = t.values.size() / ncols;
+  const std::vector<std::string>& names = t.names;
+  const std::vector<double>& values = t.values;
   auto has = [&](Column c) { return std::find(cols.begin(), cols.end(), c) != cols.end(); };
-  if (!has(Column::kX) || !has(Column::kY) || !has(Column::kZ))
-    throw_format_error(path, 1, "the header names no x, y and z columns");
   PointCloud cloud;
   cloud.positions.resize(n);
   const bool normals = has(Column::kNx) && has(Column::kNy) && has(Column::kNz);
@@ -305,6 +317,24 @@ PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
       }
     }
   }
+  return cloud;
+}
+
+}  // namespace
+
+PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,
+                     const ReadOptions& options, ReadReport& report) {
+  report.format = "xyz";
+  const bool pts = detail::lower(path.extension().string()) == ".pts";
+  if (data.starts_with("\xEF\xBB\xBF"))
+    data.remove_prefix(3);  // the UTF-8 byte order mark Excel writes
+  const Table t = read_table(path, data, options, report);
+  const std::vector<Column> cols =
+      t.names.empty() ? columns_by_content(t.values, t.ncols, pts) : columns_from_names(t.names);
+  auto has = [&](Column c) { return std::find(cols.begin(), cols.end(), c) != cols.end(); };
+  if (!has(Column::kX) || !has(Column::kY) || !has(Column::kZ))
+    throw_format_error(path, 1, "the header names no x, y and z columns");
+  PointCloud cloud = cloud_from_table(t, cols);
   if (options.grid) detail::apply_grid(cloud, *options.grid, path, report);
   return cloud;
 }

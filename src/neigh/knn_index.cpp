@@ -35,6 +35,57 @@ constexpr auto closer = [](const Neighbor& a, const Neighbor& b) {
 
 void sort_neighbors(std::vector<Neighbor>& v) { std::sort(v.begin(), v.end(), closer); }
 
+// The points of a 3 x 3 x 3 block of cells around a query cell, coordinates apart.
+struct BlockPoints {
+  std::vector<PointId> ids;
+  std::vector<double> x, y, z;
+};
+
+// The `want` nearest of p among the block's points into `list` (sorted), looked for within
+// sqrt(r2) first; false when they are not provably p's nearest: the k-th is farther than the
+// block's border [lo, hi].
+bool nearest_in_block(const Eigen::Vector3d& p, std::size_t want, double r2, const BlockPoints& b,
+                      const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::vector<double>& d2,
+                      std::vector<Neighbor>& list) {
+  const std::size_t m = b.ids.size();
+  d2.resize(m);
+  // (x^2 + y^2) + z^2, as the tree sums them, so that ties break the same way.
+  for (std::size_t j = 0; j < m; ++j) {
+    const double dx = p.x() - b.x[j], dy = p.y() - b.y[j], dz = p.z() - b.z[j];
+    d2[j] = dx * dx + dy * dy + dz * dz;
+  }
+  list.resize(m);
+  std::size_t w = 0;
+  for (std::size_t j = 0; j < m; ++j) {  // (branch-free: about a fifth pass)
+    list[w] = {b.ids[j], d2[j]};
+    w += d2[j] <= r2;
+  }
+  if (w < want) {  // a sparse neighbourhood: all the block's points
+    for (std::size_t j = 0; j < m; ++j) list[j] = {b.ids[j], d2[j]};
+    w = m;
+  }
+  list.resize(w);
+  std::nth_element(list.begin(), list.begin() + (want - 1), list.end(), closer);
+  list.resize(want);
+  std::sort(list.begin(), list.end(), closer);
+  // Every point nearer than the k-th lies in the block when the block's border is farther.
+  const double border = std::min((p - lo).minCoeff(), (hi - p).minCoeff());
+  return list.back().squared_distance < border * border;
+}
+
+// Cell width for all_nearest: a little over the median k-th neighbour distance of a sample.
+double cell_width(const KnnIndex& index, const std::vector<Eigen::Vector3d>& pts, std::size_t k) {
+  const std::size_t n = pts.size();
+  std::vector<double> kth;
+  std::vector<Neighbor> nb;
+  for (std::size_t s = 0; s < 256 && s < n; ++s) {
+    index.nearest(pts[s * n / std::min<std::size_t>(n, 256)], static_cast<int>(k), nb);
+    kth.push_back(std::sqrt(nb.back().squared_distance));
+  }
+  std::nth_element(kth.begin(), kth.begin() + kth.size() / 2, kth.end());
+  return 1.25 * kth[kth.size() / 2];
+}
+
 }  // namespace
 
 struct KnnIndex::Impl {
@@ -84,15 +135,7 @@ void KnnIndex::all_nearest(int k,
     const std::size_t d = done.fetch_add(m) + m;
     if (progress && (d * 20 / n) != ((d - m) * 20 / n)) progress(stage, double(d) / n);
   };
-  // Cell width: a little over the median k-th neighbour distance of a sample.
-  std::vector<double> kth;
-  std::vector<Neighbor> nb;
-  for (std::size_t s = 0; s < 256 && s < n; ++s) {
-    nearest(pts[s * n / std::min<std::size_t>(n, 256)], static_cast<int>(want), nb);
-    kth.push_back(std::sqrt(nb.back().squared_distance));
-  }
-  std::nth_element(kth.begin(), kth.begin() + kth.size() / 2, kth.end());
-  const double h = 1.25 * kth[kth.size() / 2];
+  const double h = cell_width(*this, pts, want);
   // Cells keyed by their integer coordinates (21 bits each); too fine a grid (all points
   // coincide, or a bounding box over 2^21 cells wide) leaves every point to the tree.
   const BoundingBox box = bounding_box(pts);
@@ -124,13 +167,13 @@ void KnnIndex::all_nearest(int k,
   constexpr std::size_t kCrowded = 8192;  // candidates beyond which the tree is faster
   const double r2 = h * h;                // the nearest are looked for within h first
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cell_count, 16), [&](const auto& r) {
-    std::vector<PointId> cand;
-    std::vector<double> cx, cy, cz, d2;
+    BlockPoints block;
+    std::vector<double> d2;
     std::vector<Neighbor> list;
     for (std::size_t c = r.begin(); c != r.end(); ++c) {
       const std::size_t b = starts[c], e = starts[c + 1];
       const auto cc = cell_of(pts[keyed[b].second]);
-      cand.clear();
+      block.ids.clear();
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy) {
           const std::array<std::int64_t, 3> q{cc[0] + dx, cc[1] + dy,
@@ -139,17 +182,16 @@ void KnnIndex::all_nearest(int k,
           const std::uint64_t last = key_of({q[0], q[1], cc[2] + 1});
           for (auto it = runs_from(key_of(q)); it != starts.end() - 1 && keyed[*it].first <= last;
                ++it)
-            for (std::size_t j = *it; j < *(it + 1); ++j) cand.push_back(keyed[j].second);
+            for (std::size_t j = *it; j < *(it + 1); ++j) block.ids.push_back(keyed[j].second);
         }
-      const std::size_t m = cand.size();
-      cx.resize(m);
-      cy.resize(m);
-      cz.resize(m);
-      d2.resize(m);
+      const std::size_t m = block.ids.size();
+      block.x.resize(m);
+      block.y.resize(m);
+      block.z.resize(m);
       for (std::size_t j = 0; j < m; ++j) {
-        cx[j] = pts[cand[j]].x();
-        cy[j] = pts[cand[j]].y();
-        cz[j] = pts[cand[j]].z();
+        block.x[j] = pts[block.ids[j]].x();
+        block.y[j] = pts[block.ids[j]].y();
+        block.z[j] = pts[block.ids[j]].z();
       }
       const Eigen::Vector3d block_lo =
           lo + h * Eigen::Vector3d(double(cc[0] - 1), double(cc[1] - 1), double(cc[2] - 1));
@@ -157,31 +199,8 @@ void KnnIndex::all_nearest(int k,
       for (std::size_t s = b; s < e; ++s) {
         const std::size_t i = static_cast<std::size_t>(keyed[s].second);
         const Eigen::Vector3d& p = pts[i];
-        bool exact = m >= want && m <= kCrowded;
-        if (exact) {
-          // (x^2 + y^2) + z^2, as the tree sums them, so that ties break the same way.
-          for (std::size_t j = 0; j < m; ++j) {
-            const double dx = p.x() - cx[j], dy = p.y() - cy[j], dz = p.z() - cz[j];
-            d2[j] = dx * dx + dy * dy + dz * dz;
-          }
-          list.resize(m);
-          std::size_t w = 0;
-          for (std::size_t j = 0; j < m; ++j) {  // (branch-free: about a fifth pass)
-            list[w] = {cand[j], d2[j]};
-            w += d2[j] <= r2;
-          }
-          if (w < want) {  // a sparse neighbourhood: all the block's points
-            for (std::size_t j = 0; j < m; ++j) list[j] = {cand[j], d2[j]};
-            w = m;
-          }
-          list.resize(w);
-          std::nth_element(list.begin(), list.begin() + (want - 1), list.end(), closer);
-          list.resize(want);
-          std::sort(list.begin(), list.end(), closer);
-          // Every point nearer than the k-th lies in the block when the block's border is farther.
-          const double border = std::min((p - block_lo).minCoeff(), (block_hi - p).minCoeff());
-          exact = list.back().squared_distance < border * border;
-        }
+        const bool exact = m >= want && m <= kCrowded &&
+                           nearest_in_block(p, want, r2, block, block_lo, block_hi, d2, list);
         if (!exact) nearest(p, static_cast<int>(want), list);
         visit(i, list);
       }

@@ -2,10 +2,13 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <chrono>
+#include <cmath>
 #include <map>
+#include <numbers>
 
+#include "c2c/brep/closure.h"
 #include "c2c/brep/patches.h"
+#include "c2c/core/deadline.h"
 #include "c2c/core/stopwatch.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
@@ -63,73 +66,6 @@ std::vector<Eigen::Vector3d> oriented_normals(const PointCloud& cloud, const Nei
   return n;
 }
 
-std::string too_partial(double inferred, double allowed) {
-  return "the scan covers too little of the part: " + std::to_string(std::lround(100 * inferred)) +
-         "% of a closed solid's area would be inferred (at most " +
-         std::to_string(std::lround(100 * allowed)) + "% allowed)";
-}
-
-bool usable(const SolidResult& s) { return !s.shape.is_null() && s.closed && s.valid; }
-
-double inferred_fraction(const SolidResult& s) {
-  double all = 0, inferred = 0;
-  for (const SolidResultFace& f : s.faces) {
-    all += f.area;
-    if (f.inferred) inferred += f.area;
-  }
-  return all > 0 ? inferred / all : 1;
-}
-
-// Candidate faces for what the scan did not see: the six planes that bound the points in the
-// part's own frame (its largest plane's normal, the direction most perpendicular to it among
-// the other planes and axes, and their cross product), where no fitted plane already bounds.
-std::vector<Plane> closing_planes(const std::vector<Surface>& surfaces,
-                                  const std::vector<std::size_t>& sizes,
-                                  const std::vector<Eigen::Vector3d>& points, double diagonal) {
-  // Plane normals and cylinder axes; the first direction is the largest plane's normal (the
-  // largest cylinder's axis when there is no plane).
-  std::vector<Eigen::Vector3d> dirs;
-  std::size_t most_plane = 0, most_cylinder = 0;
-  Eigen::Vector3d plane_dir = Eigen::Vector3d::Zero(), cylinder_dir = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < surfaces.size(); ++i)
-    if (const auto* p = std::get_if<Plane>(&surfaces[i])) {
-      dirs.push_back(p->normal);
-      if (sizes[i] > most_plane) most_plane = sizes[i], plane_dir = p->normal;
-    } else if (const auto* c = std::get_if<Cylinder>(&surfaces[i])) {
-      dirs.push_back(c->axis_dir);
-      if (sizes[i] > most_cylinder) most_cylinder = sizes[i], cylinder_dir = c->axis_dir;
-    }
-  const Eigen::Vector3d d1 = plane_dir.isZero() ? cylinder_dir : plane_dir;
-  if (d1.isZero()) return {};
-  const double near_square = std::sin(5 * 3.14159265358979 / 180);
-  Eigen::Vector3d d2, d3;
-  orthonormal_frame(d1, d2, d3);
-  double best = near_square;
-  for (const Eigen::Vector3d& d : dirs)
-    if (std::abs(d.dot(d1)) < best) {
-      best = std::abs(d.dot(d1));
-      d2 = (d - d.dot(d1) * d1).normalized();
-    }
-  d3 = d1.cross(d2);
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : points) c += p;
-  c /= static_cast<double>(points.size());
-  std::vector<Plane> out;
-  for (const Eigen::Vector3d& axis : {d1, d2, d3})
-    for (double sense : {1.0, -1.0}) {
-      const Eigen::Vector3d n = sense * axis;
-      double far = -1e300;
-      for (const auto& p : points) far = std::max(far, n.dot(p));
-      bool bounded = false;
-      for (const Surface& s : surfaces)
-        if (const auto* p = std::get_if<Plane>(&s))
-          bounded = bounded || (std::abs(p->normal.dot(n)) > std::cos(5 * 3.14159265358979 / 180) &&
-                                std::abs(n.dot(p->point) - far) < 0.02 * diagonal);
-      if (!bounded) out.push_back({c + (far - n.dot(c)) * n, n});
-    }
-  return out;
-}
-
 // Per-point results of a conversion of the points in `order` back to the input's order.
 void restore_order(ConvertResult& r, const std::vector<PointId>& order) {
   auto restore = [&order](auto& v) {
@@ -147,7 +83,117 @@ void restore_order(ConvertResult& r, const std::vector<PointId>& order) {
   }
 }
 
+// The faces with a surface (segmentation ids in `known`) snapped to exact relations, into r's
+// faces and relations; `snap` false keeps the fits as they are.
+void snap_faces(ConvertResult& r, const std::vector<int>& known,
+                const std::vector<std::vector<Eigen::Vector3d>>& pts, const Neighborhoods& graph,
+                bool snap, double time_limit_s) {
+  const Segmentation& seg = r.segmentation;
+  std::vector<SnapFace> in;
+  for (int f : known) in.push_back({*seg.faces[f].surface, pts[f]});
+  std::vector<int> local(seg.faces.size(), -1);
+  for (std::size_t k = 0; k < known.size(); ++k) local[known[k]] = static_cast<int>(k);
+  SnapOptions so;
+  so.noise = std::max(r.stats.noise, 1e-6 * r.stats.bbox.diagonal());
+  for (auto [a, b] : face_adjacency(graph, seg.labels))
+    if (local[a] >= 0 && local[b] >= 0) so.adjacent.emplace_back(local[a], local[b]);
+  so.time_limit_s = time_limit_s;
+  r.faces.assign(seg.faces.size(), {});
+  for (std::size_t k = 0; k < known.size(); ++k) {
+    ConvertFace& face = r.faces[known[k]];
+    face.surface = in[k].surface;
+    face.rms_before = face.rms_after = seg.faces[known[k]].rms;
+  }
+  if (!snap) return;
+  SnapResult s = snap_relations(in, so);
+  for (std::size_t k = 0; k < known.size(); ++k) {
+    ConvertFace& face = r.faces[known[k]];
+    face.surface = s.surfaces[k];
+    face.rms_before = s.rms_before[k];
+    face.rms_after = s.rms_after[k];
+  }
+  auto to_faces = [&known](std::vector<Relation> v) {
+    for (Relation& x : v) x.a = known[x.a], x.b = known[x.b];
+    return v;
+  };
+  r.relations = to_faces(std::move(s.relations));
+  r.dropped = to_faces(std::move(s.dropped));
+}
+
+// The faces with a surface as the solid takes them. Each point's normal is made consistent over
+// its face: the face's majority sense along the fitted surface's normal, applied to the exact
+// surface normal (robust to local flips).
+std::vector<SolidFace> solid_faces(const ConvertResult& r, const std::vector<int>& known,
+                                   const std::vector<std::vector<Eigen::Vector3d>>& pts) {
+  std::vector<SolidFace> out;
+  for (int f : known) {
+    SolidFace s{*r.faces[f].surface, pts[f], {}};
+    const std::vector<PointId>& ids = r.segmentation.faces[f].points;
+    double sense = 0;
+    for (std::size_t j = 0; j < ids.size(); ++j)
+      sense += surface_normal(s.surface, s.points[j]).dot(r.normals[ids[j]]);
+    for (const auto& p : s.points)
+      s.normals.push_back((sense >= 0 ? 1 : -1) * surface_normal(s.surface, p));
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// The closure's solid as the model: its faces and edges in face ids (the closing planes it uses
+// become faces after the segmentation's).
+void model_from_solid(ConvertResult& r, const std::vector<int>& known,
+                      const std::vector<Plane>& closing) {
+  std::vector<int> id(known.begin(), known.end());  // face id of each solid source
+  for (std::size_t c = 0; c < closing.size(); ++c) {
+    double area = 0;
+    for (const SolidResultFace& f : r.solid.faces)
+      if (f.source == static_cast<int>(known.size() + c)) area += f.area;
+    id.push_back(area > 0 ? static_cast<int>(r.faces.size()) : -1);
+    if (area > 0) r.faces.push_back({closing[c], 0, 0, 0, true});
+  }
+  auto face_id = [&id](int source) {
+    return source >= 0 && source < static_cast<int>(id.size()) ? id[source] : -1;
+  };
+  r.model = r.solid.shape;
+  for (SolidResultFace& f : r.solid.faces) {
+    f.source = face_id(f.source);
+    r.model_face_ids.push_back(f.source);
+    if (f.source < 0) continue;
+    r.faces[f.source].area += f.area;
+    r.faces[f.source].inferred = r.faces[f.source].inferred || f.inferred;
+  }
+  r.edges = std::move(r.solid.edges);
+  r.solid.edges.clear();
+  for (SolidEdge& e : r.edges) e.face_a = face_id(e.face_a), e.face_b = face_id(e.face_b);
+}
+
+// Where no solid is kept: each face with a surface trimmed to its points' outline, one
+// approximate boundary each.
+void model_from_patches(ConvertResult& r, const std::vector<int>& known,
+                        const std::vector<std::vector<Eigen::Vector3d>>& pts) {
+  std::vector<Surface> surfaces;
+  std::vector<std::vector<Eigen::Vector3d>> points;
+  for (int f : known) {
+    surfaces.push_back(*r.faces[f].surface);
+    points.push_back(pts[f]);
+  }
+  const PatchResult patches = build_patches(surfaces, points);
+  r.model = patches.shape;
+  for (std::size_t k = 0; k < known.size(); ++k) {
+    r.faces[known[k]].area = patches.areas[k];
+    if (!(patches.areas[k] > 0)) continue;
+    r.model_face_ids.push_back(known[k]);
+    r.edges.push_back({known[k], -1, EdgeKind::kApproximate, 0});
+  }
+}
+
 }  // namespace
+
+std::vector<std::optional<Surface>> ConvertResult::label_surfaces() const {
+  std::vector<std::optional<Surface>> out;
+  for (std::size_t f = 0; f < segmentation.faces.size(); ++f) out.push_back(faces[f].surface);
+  return out;
+}
 
 ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt,
                            const ProgressFn& progress) {
@@ -193,23 +239,13 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt,
     for (PointId i : seg.faces[f].points) pts[f].push_back(cloud.positions[i]);
     if (seg.faces[f].surface) known.push_back(static_cast<int>(f));
   }
-  std::vector<SnapFace> snap_in;
-  for (int f : known) snap_in.push_back({*seg.faces[f].surface, pts[f]});
-  std::vector<int> local(seg.faces.size(), -1);
-  for (std::size_t k = 0; k < known.size(); ++k) local[known[k]] = static_cast<int>(k);
-  SnapOptions so;
-  so.noise = std::max(r.stats.noise, 1e-6 * r.stats.bbox.diagonal());
-  for (auto [a, b] : face_adjacency(graph, seg.labels))
-    if (local[a] >= 0 && local[b] >= 0) so.adjacent.emplace_back(local[a], local[b]);
   // Stages after segmentation share what is left of the time limit (else their own defaults).
-  const auto started = std::chrono::steady_clock::now();
   double spent = 0;
   for (const auto& [stage, s] : r.timings) spent += s;
+  const Deadline deadline =
+      opt.segment.time_limit_s > 0 ? Deadline::after(opt.segment.time_limit_s - spent) : Deadline();
   auto remaining = [&](double fallback) {
-    if (opt.segment.time_limit_s <= 0) return fallback;
-    const double now =
-        spent + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    return std::max(0.1, opt.segment.time_limit_s - now);
+    return deadline.limited() ? deadline.option_left(0.1) : fallback;
   };
   // A scan that engineering surfaces mostly do not explain (foliage, a random walk) is no part.
   std::size_t assigned = 0;  // to faces with a surface: unknown regions explain nothing
@@ -217,136 +253,33 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt,
   const double explained =
       static_cast<double>(assigned) / std::max<std::size_t>(1, seg.labels.size());
   const bool part = explained >= 0.5;
-  so.time_limit_s = remaining(so.time_limit_s);
-  if (opt.snap && part) {
-    r.snap = snap_relations(snap_in, so);
-  } else {
-    for (std::size_t k = 0; k < snap_in.size(); ++k) {
-      r.snap.surfaces.push_back(snap_in[k].surface);
-      r.snap.rms_before.push_back(seg.faces[known[k]].rms);
-      r.snap.rms_after.push_back(seg.faces[known[k]].rms);
-    }
-  }
+  snap_faces(r, known, pts, graph, opt.snap && part, remaining(SnapOptions{}.time_limit_s));
   r.timings.emplace_back("snapping", clock.lap());
 
-  r.face_area.assign(seg.faces.size(), 0);
-  r.face_inferred.assign(seg.faces.size(), false);
   std::vector<Plane> closing;
+  bool closed = false;
   if (opt.solid && !known.empty() && !part)
     r.solid.note = "only " + std::to_string(std::lround(100 * explained)) +
                    "% of the points lie on engineering surfaces: no solid is attempted";
   if (opt.solid && !known.empty() && part) {
-    // Each point's normal, made consistent over its face: the face's majority sense along the
-    // fitted surface's normal, applied to the exact surface normal (robust to local flips).
-    std::vector<SolidFace> sf;
-    for (std::size_t k = 0; k < known.size(); ++k) {
-      const SegmentFace& face = seg.faces[known[k]];
-      SolidFace s{r.snap.surfaces[k], pts[known[k]], {}};
-      double sense = 0;
-      for (std::size_t j = 0; j < face.points.size(); ++j)
-        sense += surface_normal(s.surface, s.points[j]).dot(r.normals[face.points[j]]);
-      for (const auto& p : s.points)
-        s.normals.push_back((sense >= 0 ? 1 : -1) * surface_normal(s.surface, p));
-      sf.push_back(std::move(s));
-    }
-    // Every attempt at the solid shares one budget.
-    const double solid_budget = remaining(opt.solid_time_limit_s);
-    const auto solid_start = std::chrono::steady_clock::now();
-    auto solid_left = [&] {
-      return std::max(0.1, solid_budget - std::chrono::duration<double>(
-                                              std::chrono::steady_clock::now() - solid_start)
-                                              .count());
-    };
-    SolidOptions sopt;
-    sopt.time_limit_s = solid_budget;
+    ClosureOptions co = opt.closure;
+    co.solid.time_limit_s = remaining(opt.closure.solid.time_limit_s);
     // Points per unit area for Poisson-like sampling at the measured median spacing.
-    sopt.density = std::log(2.0) / (3.14159265358979 * r.stats.spacing * r.stats.spacing);
-    r.solid = build_solid(sf, sopt);
-    if (usable(r.solid) && inferred_fraction(r.solid) > opt.max_inferred_area) {
-      r.solid.note = too_partial(inferred_fraction(r.solid), opt.max_inferred_area);
-      r.solid.shape = Shape();
-    }
-    // A solid that leaves seen faces out explains the scan badly: what the scan did not see may
-    // close it better, with planes bounding the points in the part's frame. Not for a single
-    // range image, which shows one side of the part: its back is not there to infer.
-    if (cloud.grid && !usable(r.solid) && r.solid.note.empty())
-      r.solid.note =
-          "a single range image shows one side of the part: no closed solid is supported";
-    if (!cloud.grid && (!usable(r.solid) || r.solid.explained < 0.95)) {
-      std::vector<std::size_t> sizes;
-      for (int f : known) sizes.push_back(seg.faces[f].points.size());
-      closing = closing_planes(r.snap.surfaces, sizes, cloud.positions, r.stats.bbox.diagonal());
-      for (const Plane& p : closing) sf.push_back({p, {}, {}});
-      // Seen faces must reach the closing planes; spanning the whole box multiplies the cells,
-      // which only small face sets afford.
-      sopt.span_box = sf.size() <= 20;
-      if (r.solid.unify_failed) sopt.unify_time_limit_s = 0;
-      sopt.time_limit_s = solid_left();
-      SolidResult retry = closing.empty() ? SolidResult{} : build_solid(sf, sopt);
-      const double inferred = inferred_fraction(retry);
-      const bool better =
-          usable(retry) && (!usable(r.solid) || retry.explained > r.solid.explained + 0.02);
-      if (better && inferred <= opt.max_inferred_area) {
-        r.solid = std::move(retry);
-      } else {
-        if (better) r.solid.note = too_partial(inferred, opt.max_inferred_area);
-        closing.clear();
-      }
-    }
-    // A closed solid that most of the scan's surface points are not on is the wrong model.
-    if (usable(r.solid) &&
-        r.solid.explained < (cloud.grid ? opt.min_explained_one_view : opt.min_explained)) {
-      r.solid.note = "no closed solid explains the scan: the best one has only " +
-                     std::to_string(std::lround(100 * r.solid.explained)) +
-                     "% of the points on its faces";
-      r.solid.shape = Shape();
-      closing.clear();
-    }
+    co.solid.density = std::log(2.0) / (std::numbers::pi * r.stats.spacing * r.stats.spacing);
+    co.one_view = static_cast<bool>(cloud.grid);
+    Closure c = close_solid(solid_faces(r, known, pts), cloud.positions, co);
+    closed = c.outcome == ClosureOutcome::kClosed;
+    r.solid = std::move(c.solid);
+    closing = std::move(c.closing);
     r.timings.emplace_back("solid", clock.lap());
   }
-  if (usable(r.solid)) {
-    r.model = r.solid.shape;
-    // Report ids: the segmentation's faces, then the closing planes the solid uses.
-    std::vector<int> id(known.begin(), known.end());
-    for (std::size_t c = 0; c < closing.size(); ++c) {
-      double area = 0;
-      for (const SolidResultFace& f : r.solid.faces)
-        if (f.source == static_cast<int>(known.size() + c)) area += f.area;
-      id.push_back(area > 0 ? static_cast<int>(r.face_area.size()) : -1);
-      if (area > 0) {
-        r.inferred_faces.push_back(closing[c]);
-        r.face_area.push_back(0);
-        r.face_inferred.push_back(true);
-      }
-    }
-    for (const SolidResultFace& f : r.solid.faces) {
-      r.model_face_ids.push_back(f.source >= 0 ? id[f.source] : -1);
-      if (f.source < 0) continue;
-      const int face = id[f.source];
-      r.face_area[face] += f.area;
-      r.face_inferred[face] = r.face_inferred[face] || f.inferred;
-    }
-    for (SolidEdge e : r.solid.edges) {
-      e.face_a = e.face_a >= 0 ? id[e.face_a] : -1;
-      e.face_b = e.face_b >= 0 ? id[e.face_b] : -1;
-      r.edges.push_back(e);
-    }
+  if (closed) {
+    model_from_solid(r, known, closing);
   } else {
     r.note = !r.solid.note.empty() ? r.solid.note
              : !opt.solid          ? "solid construction was not asked for"
                                    : "the solid built was not valid and closed";
-    const PatchResult patches = build_patches(r.snap.surfaces, [&] {
-      std::vector<std::vector<Eigen::Vector3d>> v;
-      for (int f : known) v.push_back(pts[f]);
-      return v;
-    }());
-    r.model = patches.shape;
-    for (std::size_t k = 0; k < known.size(); ++k) {
-      r.face_area[known[k]] = patches.areas[k];
-      if (patches.areas[k] > 0) r.model_face_ids.push_back(known[k]);
-      // Each patch is bounded by its points' outline: one approximate boundary per face.
-      if (patches.areas[k] > 0) r.edges.push_back({known[k], -1, EdgeKind::kApproximate, 0});
-    }
+    model_from_patches(r, known, pts);
     r.timings.emplace_back("patches", clock.lap());
   }
   restore_order(r, order);
@@ -359,39 +292,23 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
   rep.spacing = r.stats.spacing;
   rep.noise = r.stats.noise;
   const Segmentation& seg = r.segmentation;
-  std::vector<int> known_index(seg.faces.size(), -1);
-  int k = 0;
-  for (std::size_t f = 0; f < seg.faces.size(); ++f)
-    if (seg.faces[f].surface) known_index[f] = k++;
-  std::vector<int> face_of_known;
-  for (std::size_t f = 0; f < seg.faces.size(); ++f)
-    if (seg.faces[f].surface) face_of_known.push_back(static_cast<int>(f));
-  for (std::size_t f = 0; f < seg.faces.size(); ++f) {
-    const SegmentFace& sf = seg.faces[f];
-    const int kk = known_index[f];
+  for (std::size_t f = 0; f < r.faces.size(); ++f) {
     report::ReportFace rf;
-    if (kk >= 0 && kk < static_cast<int>(r.snap.surfaces.size())) rf.surface = r.snap.surfaces[kk];
-    rf.points = sf.points.size();
-    rf.rms = sf.rms;
-    rf.max_error = sf.max_error;
-    rf.area = r.face_area[f];
-    rf.inferred = r.face_inferred[f];
+    rf.surface = r.faces[f].surface;
+    if (f < seg.faces.size()) {
+      rf.points = seg.faces[f].points.size();
+      rf.rms = seg.faces[f].rms;
+      rf.max_error = seg.faces[f].max_error;
+    }
+    rf.area = r.faces[f].area;
+    rf.inferred = r.faces[f].inferred;
     rep.faces.push_back(rf);
   }
-  for (std::size_t c = 0; c < r.inferred_faces.size(); ++c) {
-    report::ReportFace rf;
-    rf.surface = r.inferred_faces[c];
-    rf.area = r.face_area[seg.faces.size() + c];
-    rf.inferred = true;
-    rep.faces.push_back(rf);
-  }
-  for (const Relation& rel : r.snap.relations) {
+  for (const Relation& rel : r.relations) {
     double change = 0;
     for (int i : {rel.a, rel.b})
-      if (i >= 0 && i < static_cast<int>(r.snap.rms_after.size()))
-        change = std::max(change, r.snap.rms_after[i] - r.snap.rms_before[i]);
-    rep.relations.push_back(
-        {relation_name(rel.kind), face_of_known[rel.a], face_of_known[rel.b], change});
+      change = std::max(change, r.faces[i].rms_after - r.faces[i].rms_before);
+    rep.relations.push_back({relation_name(rel.kind), rel.a, rel.b, change});
   }
   for (const SolidEdge& e : r.edges)
     rep.edges.push_back({e.face_a, e.face_b, edge_kind_name(e.kind), e.length});

@@ -6,6 +6,7 @@
 
 #include "c2c/core/base64.h"
 #include "c2c/core/error.h"
+#include "c2c/core/palette.h"
 #include "report_template.h"
 
 namespace c2c::report {
@@ -34,6 +35,16 @@ std::string script_json(const nlohmann::json& j) {
 
 using FacePair = std::pair<int, int>;
 FacePair ordered(int a, int b) { return {std::min(a, b), std::max(a, b)}; }
+
+// The palette (core/palette.h) for the viewer: by kind, by face id for every face, unassigned.
+nlohmann::json palette_json(std::size_t faces) {
+  nlohmann::json kinds = nlohmann::json::object();
+  for (const char* k : {"plane", "cylinder", "sphere", "cone", "torus", "bspline", "unknown"})
+    kinds[k] = kind_colour(k);
+  nlohmann::json by_face = nlohmann::json::array();
+  for (std::size_t f = 0; f < faces; ++f) by_face.push_back(face_colour(static_cast<int>(f)));
+  return {{"kinds", kinds}, {"faces", by_face}, {"unassigned", unassigned_colour()}};
+}
 
 }  // namespace
 
@@ -120,6 +131,7 @@ std::string html_report(const nlohmann::json& report, const HtmlScene& sc, const
         {"indices", base64_of(indices)},
         {"vertex_face", base64_of(vertex_face)}}},
       {"edges", edges},
+      {"palette", palette_json(report.value("faces", nlohmann::json::array()).size())},
       {"view_from",
        sc.view_from ? nlohmann::json{sc.view_from->x() - origin.x(), sc.view_from->y() - origin.y(),
                                      sc.view_from->z() - origin.z()}

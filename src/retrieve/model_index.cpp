@@ -340,7 +340,8 @@ void save_index(const ModelIndex& index, const std::filesystem::path& path) {
 
 ModelIndex index_from_json(const nlohmann::json& doc, const std::string& where) {
   const JsonField root(doc, where);
-  if (!doc.is_object() || doc.value("format", "") != kFormat)
+  const auto format = doc.is_object() ? doc.find("format") : doc.end();
+  if (format == doc.end() || !format->is_string() || format->get<std::string>() != kFormat)
     root.fail("is not a cloud2cad model index");
   const std::int64_t version =
       root.at("version").integer(0, std::numeric_limits<std::int64_t>::max());

@@ -10,10 +10,7 @@ void Segmenter::grow_faces(std::vector<char>& tried, const ProgressFn& progress)
   for (PointId seed : order_) {
     ++visited;
     if (label_[seed] >= 0 || tried[seed]) continue;
-    if (options_.time_limit_s > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >
-            options_.time_limit_s)
-      break;
+    if (deadline_.passed()) break;
     tried[seed] = 1;
     auto face = grow_from(seed, tried);
     if (!face) continue;

@@ -60,7 +60,7 @@ Segmenter::Segmenter(const PointCloud& cloud, const Neighborhoods& graph,
 }
 
 Segmentation Segmenter::run(const ProgressFn& progress) {
-  start_ = std::chrono::steady_clock::now();
+  deadline_ = Deadline::limit(options_.time_limit_s);
   std::vector<float> variation;
   estimate_normals(pts_, graph_, &variation);
   order_.resize(pts_.size());

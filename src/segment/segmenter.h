@@ -7,13 +7,13 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <numbers>
 #include <unordered_map>
 
+#include "c2c/core/deadline.h"
 #include "c2c/fit/geometric_fit.h"
 #include "c2c/fit/select_surface.h"
 #include "c2c/neigh/normals.h"
@@ -313,11 +313,11 @@ class Segmenter {
   std::vector<int> label_;
   std::vector<char> scratch_;  // core()'s membership marks
   std::vector<SegmentFace> faces_;
-  std::vector<PointId> order_;  // seeds, smoothest (lowest PCA variation) first
-  std::chrono::steady_clock::time_point start_;
+  std::vector<PointId> order_;                // seeds, smoothest (lowest PCA variation) first
+  Deadline deadline_;                         // of options_.time_limit_s, from run()
   const std::vector<Rgb>* colors_ = nullptr;  // the scan's colours, with the colour cue
-  std::vector<Eigen::Vector3f>
-      colour_;  // with the colour cue: colours averaged over each neighbourhood
+  // With the colour cue: colours averaged over each neighbourhood
+  std::vector<Eigen::Vector3f> colour_;
   const double eps_, cos_max_, noise_;
   const std::size_t min_face_;
   const int seed_size_;

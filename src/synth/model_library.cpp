@@ -19,9 +19,9 @@
 #include <gp_Ax2.hxx>
 #include <numbers>
 
-#include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
+#include "occt_shape.h"
 
 namespace c2c::synth {
 

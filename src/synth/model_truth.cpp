@@ -6,8 +6,8 @@
 #include <GProp_GProps.hxx>
 #include <cmath>
 
-#include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
+#include "occt_shape.h"
 
 namespace c2c::synth::detail {
 

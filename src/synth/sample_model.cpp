@@ -18,10 +18,10 @@
 #include <algorithm>
 #include <random>
 
-#include "c2c/brep/occt_shape.h"
 #include "c2c/core/draws.h"
 #include "c2c/core/error.h"
 #include "model_truth.h"
+#include "occt_shape.h"
 
 namespace c2c::synth {
 

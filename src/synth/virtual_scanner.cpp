@@ -11,9 +11,9 @@
 #include <numbers>
 #include <random>
 
-#include "c2c/brep/occt_shape.h"
 #include "c2c/core/error.h"
 #include "model_truth.h"
+#include "occt_shape.h"
 
 namespace c2c::synth {
 

@@ -32,9 +32,11 @@ TEST(Faceted, ClosedMeshBecomesSolidWithItsVolume) {
   EXPECT_TRUE(s.valid);
   EXPECT_TRUE(s.closed);
   EXPECT_EQ(s.solids, 1);
+  // One face per triangle; 12 triangles of 3 edges, each shared by two: 18 edges.
   EXPECT_EQ(s.faces, 12);
   EXPECT_EQ(s.edges, 18);
   EXPECT_EQ(s.vertices, 8);
+  // 2 x 3 x 4 and its faces' areas, exact for plane faces: 1e-9 is rounding.
   EXPECT_NEAR(s.volume, 24.0, 1e-9);
   EXPECT_NEAR(s.area, 2 * (6 + 8 + 12), 1e-9);
 }
@@ -44,6 +46,7 @@ TEST(Faceted, InwardMeshIsTurnedOutward) {
   for (Triangle& t : c.triangles) std::swap(t[1], t[2]);
   const FacetedResult r = build_faceted(c);
   ASSERT_TRUE(r.solid);
+  // Exact up to rounding, as above; an inward shell would give -24.
   EXPECT_NEAR(r.shape.summary().volume, 24.0, 1e-9);
 }
 
@@ -71,36 +74,6 @@ TEST(Faceted, BareCloudIsRejected) {
   PointCloud c;
   c.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   EXPECT_THROW(build_faceted(c), Error);
-}
-
-class CadRoundTrip : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(CadRoundTrip, SameTopologyAndVolume) {
-  test::TempDir dir;
-  const FacetedResult r = build_faceted(cube());
-  const auto path = dir / ("cube" + GetParam());
-  write_shape(path, r.shape);
-  const ShapeSummary s = read_cad(path).summary();
-  EXPECT_EQ(s.faces, 12);
-  EXPECT_EQ(s.edges, 18);
-  EXPECT_EQ(s.solids, 1);
-  EXPECT_TRUE(s.valid);
-  EXPECT_NEAR(s.volume, 24.0, 1e-6);
-  // Only the committed file is left: no temporary beside it.
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
-}
-
-INSTANTIATE_TEST_SUITE_P(Formats, CadRoundTrip, ::testing::Values(".step", ".iges", ".brep"),
-                         [](const auto& info) { return info.param.substr(1); });
-
-TEST(WriteShape, StlAndUnknownExtension) {
-  test::TempDir dir;
-  const FacetedResult r = build_faceted(cube());
-  write_shape(dir / "cube.stl", r.shape);
-  EXPECT_EQ(std::filesystem::file_size(dir / "cube.stl"),
-            84u + 12u * 50u);  // binary: header, count, 12 facets
-  EXPECT_THROW(write_shape(dir / "cube.dwg", r.shape), Error);
-  EXPECT_FALSE(std::filesystem::exists(dir / "cube.dwg"));
 }
 
 TEST(Faceted, GridTriangulationToShellRoundTripsThroughStep) {

@@ -44,6 +44,7 @@ TEST(GuardedOcct, ResultAndFaceHistoryComeBack) {
   std::string why;
   const auto r = run_guarded("identity", same, box.shape, box.faces, 30, why);
   ASSERT_TRUE(r) << why;
+  // A 1 x 2 x 3 box with integer corners comes back exact: 1e-9 here and below is rounding.
   EXPECT_NEAR(volume(r->shape), 6.0, 1e-9);
   ASSERT_EQ(r->images.size(), 6u);
   std::set<int> seen;
@@ -95,6 +96,7 @@ TEST(GuardedOcct, ShapeFixKeepsAValidSolidAndItsFaces) {
   std::string why;
   const auto r = fix_shape(box.shape, box.faces, 30, why);
   ASSERT_TRUE(r) << why;
+  // Exact up to rounding: ShapeFix has nothing to change on a valid box.
   EXPECT_NEAR(volume(r->shape), 6.0, 1e-9);
   std::set<int> seen;
   for (const auto& [face, k] : r->images) seen.insert(k);

@@ -19,6 +19,8 @@ TEST(ReadCad, ConvertsToTheUnitAsked) {
     WriteShapeOptions opt;
     opt.unit = "M";
     write_shape(path, block, opt);
+    // A block's volume is exact up to rounding in either unit; 1e-6 relative covers the reals
+    // as the file prints them, and a wrong unit would miss by a factor 1e3 or more.
     EXPECT_NEAR(read_cad(path, "M").summary().volume, volume, 1e-6 * volume);
     EXPECT_NEAR(read_cad(path).summary().volume, 1e9 * volume, 1e3 * volume);
   }
@@ -28,6 +30,7 @@ TEST(ReadCad, ConvertsToTheUnitAsked) {
     SCOPED_TRACE(ext);
     const auto path = dir / (std::string("block_in_mm") + ext);
     write_shape(path, block);
+    // As above: exact up to the printed reals; a leftover unit would be off by 1e3 or 1e9.
     EXPECT_NEAR(read_cad(path).summary().volume, volume, 1e-6 * volume);
   }
 }

@@ -53,6 +53,8 @@ TEST_P(ExactSolid, ClosedValidWithTheModelsVolume) {
   EXPECT_TRUE(r.valid);
   EXPECT_TRUE(r.closed);
   EXPECT_TRUE(r.repair.empty()) << r.repair;
+  // Exact surfaces: the cells are the model's, off only by slivers no point lands on (see below).
+  // 1e-3 and 2e-3 are regression floors (measured below them here), not derived bounds.
   EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
   EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
   ASSERT_FALSE(r.faces.empty());
@@ -89,6 +91,7 @@ TEST(ExactSolid, TeeOfEqualCylindersIsRepairedAndRight) {
   EXPECT_TRUE(r.valid);
   EXPECT_TRUE(r.closed);
   EXPECT_FALSE(r.repair.empty());
+  // Regression floors as in ClosedValidWithTheModelsVolume.
   EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
   EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
 }
@@ -110,6 +113,7 @@ TEST(ExactSolid, UnifyOutOfTimeLeavesPiecesAndSaysSo) {
   EXPECT_TRUE(pieces.valid);
   EXPECT_TRUE(pieces.closed);
   EXPECT_GT(pieces.faces.size(), merged.faces.size());
+  // The same cells with their faces left in pieces: equal volumes up to the integration's rounding.
   EXPECT_NEAR(pieces.mass.volume, merged.mass.volume, 1e-6 * merged.mass.volume);
 }
 
@@ -133,6 +137,7 @@ TEST(ExactSolid, ReversedFaceIsReadBack) {
   ASSERT_FALSE(r.shape.is_null()) << r.note;
   EXPECT_TRUE(r.valid && r.closed);
   EXPECT_GT(r.flipped_faces, 0);
+  // As in ClosedValidWithTheModelsVolume: a regression floor, not a derived bound.
   EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
 }
 

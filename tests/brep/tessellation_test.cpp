@@ -39,6 +39,8 @@ TEST(Tessellation, CoversTheModelWithOutwardTriangles) {
     for (int f : m.triangle_face) ++per_face[f];
     for (int f = 0; f < m.faces; ++f) EXPECT_GT(per_face[f], 0) << "face " << f;
     const Sums s = integrate(m);
+    // Chords of sagitta 0.02 on the smallest radius here (6 mm, the counterbore's hole) lose
+    // 4 x 0.02 / (3 x 6) = 0.4% of a circle's area, less of its perimeter: 1% bounds both.
     EXPECT_NEAR(s.area, summary.area, 0.01 * summary.area);
     EXPECT_NEAR(s.volume, summary.volume, 0.01 * summary.volume);
     // Vertex normals agree with the triangles' winding.
@@ -48,6 +50,8 @@ TEST(Tessellation, CoversTheModelWithOutwardTriangles) {
           (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
       agree += n.dot(m.normals[t[0]] + m.normals[t[1]] + m.normals[t[2]]) > 0;
     }
+    // The normals are the surface's at each vertex, so every triangle should agree; the 2% spare
+    // is for slivers at poles and seams, not a measured rate.
     EXPECT_GT(agree, 0.98 * m.triangles.size());
     if (summary.faces > 1) {
       EXPECT_FALSE(m.edges.empty()) << "faces meet along edges";
@@ -67,6 +71,7 @@ TEST(Tessellation, EdgesAreTheModelsRealEdges) {
   ASSERT_EQ(block.edges.size(), 12u);
   double length = 0;
   for (const MeshEdge& e : block.edges) length += (e.points.back() - e.points.front()).norm();
+  // Straight edges: each polyline's ends are the block's corners, exact up to rounding.
   EXPECT_NEAR(length, 4 * (60 + 40 + 20), 1e-6);
   EXPECT_TRUE(tessellate(synth::build_model("sphere")).edges.empty());
 }

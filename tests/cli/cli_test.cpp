@@ -9,9 +9,11 @@
 #include <array>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 
 #include "c2c/brep/shape.h"
+#include "c2c/core/palette.h"
 #include "c2c/io/read_scan.h"
 #include "c2c/io/write_ply.h"
 #include "c2c/synth/sample_surface.h"
@@ -38,6 +40,8 @@ TEST(Cli, InfoJson) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["points"], 900);
+  // A flat grid, step 0.1, that to_string's six decimals write exactly: spacing, noise and
+  // diagonal are exact up to rounding, far under 1e-6.
   EXPECT_NEAR(j["spacing"].get<double>(), 0.1, 1e-6);
   EXPECT_LT(j["noise"].get<double>(), 1e-6);
   EXPECT_NEAR(j["diagonal"].get<double>(), std::sqrt(2.0) * 2.9, 1e-6);
@@ -54,6 +58,7 @@ TEST(Cli, ConvertFacetedClosedMeshToStepSolid) {
   const ShapeSummary s = read_cad(out).summary();
   EXPECT_EQ(s.faces, 12);
   EXPECT_EQ(s.solids, 1);
+  // 2 x 3 x 4, exact for plane faces; 1e-6 covers the reals as STEP prints them (~13 digits).
   EXPECT_NEAR(s.volume, 24.0, 1e-6);
 }
 
@@ -68,6 +73,8 @@ TEST(Cli, ConvertFacetedOrganisedExampleKeepsTriangleCount) {
   const auto t = r.err.find("grid: ");
   ASSERT_NE(t, std::string::npos) << r.err;
   const long triangles = std::stol(r.err.substr(t + 6));
+  // A full grid has 77 x 89 x 2 = 13,706; depth jumps and missing returns take some. 10,000 is
+  // a regression floor (measured above it here), not derived.
   EXPECT_GT(triangles, 10000);
   EXPECT_EQ(read_cad(out).summary().faces, triangles);
 }
@@ -338,6 +345,8 @@ TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
   EXPECT_TRUE(cloud.has_normals());
   std::ifstream gt_in(dir / "cb.gt.txt");
   const auto truth = nlohmann::json::parse(std::ifstream(dir / "cb.gt.json"));
+  // The counterbore's faces: the block's 6, the through hole's wall, the counterbore's wall and
+  // floor. Its volume: planes and cylinders integrate exactly, so 1e-6 is rounding.
   EXPECT_EQ(truth["faces"].size(), 9u);
   EXPECT_NEAR(truth["volume"].get<double>(), 60 * 40 * 20 - M_PI * 36 * 20 - M_PI * (121 - 36) * 6,
               1e-6);
@@ -367,6 +376,9 @@ TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
   EXPECT_DOUBLE_EQ(m["type_accuracy"].get<double>(), 1.0);
   EXPECT_DOUBLE_EQ(m["position_error"].get<double>(), 0.0);
   EXPECT_TRUE(m["solid"]["valid"].get<bool>());
+  // The part against itself through STEP (~13 digits): the volume agrees to rounding. Distances
+  // to the tangent planes leave only curvature between samples ~0.3 mm apart, ~1e-4 of the
+  // diagonal at p95; 0.01 is a loose ceiling over that.
   EXPECT_LT(m["solid"]["volume_error"].get<double>(), 1e-9);
   EXPECT_LT(m["solid"]["distance"]["p95"].get<double>(), 0.01);
   EXPECT_EQ(m["solid"]["face_ratio"].get<double>(), 1.0);
@@ -400,6 +412,7 @@ TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
   // Noise 0.002 of the diagonal on faces of thousands of points puts each plane within about
   // 0.0001 of the diagonal: far under 1% of the volume, which is a floor with room.
   EXPECT_NEAR(rep["solid"]["volume"].get<double>(), volume, 0.01 * volume);
+  // The counterbore's 9 faces (see SynthWritesScanAndGroundTruthThatEvalScoresPerfect).
   EXPECT_EQ(rep["faces"].size(), 9u);
   EXPECT_GE(rep["relations"].size(), 8u);  // floor: parallel and perpendicular walls, coaxial bores
   ASSERT_FALSE(rep["edges"].empty());
@@ -411,7 +424,23 @@ TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
   std::ifstream in(step);
   const std::string text((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(text.find("'F0 "), std::string::npos);
-  EXPECT_NE(text.find("COLOUR_RGB"), std::string::npos);
+  // ... in the one palette's kind colours (as the HTML report shows kinds), the planes' among them.
+  const std::regex rgb(R"(COLOUR_RGB\('[^']*',([^,]+),([^,]+),([^)]+)\))");
+  int colours = 0;
+  bool plane = false;
+  for (std::sregex_iterator m(text.begin(), text.end(), rgb), end; m != end; ++m, ++colours) {
+    const Colour c{std::stod((*m)[1]), std::stod((*m)[2]), std::stod((*m)[3])};
+    auto near = [&c](const Colour& k) {  // Quantity_Color keeps single precision
+      return std::abs(c[0] - k[0]) + std::abs(c[1] - k[1]) + std::abs(c[2] - k[2]) < 1e-6;
+    };
+    bool known = false;
+    for (const char* kind : {"plane", "cylinder", "sphere", "cone", "torus", "bspline"})
+      known = known || near(kind_colour(kind));
+    EXPECT_TRUE(known) << (*m)[0];
+    plane = plane || near(kind_colour("plane"));
+  }
+  EXPECT_GT(colours, 0);
+  EXPECT_TRUE(plane);
   // A real client: FreeCAD (Debian's freecad, installed by scripts/setup).
   const std::string out = shell_output("C2C_STEP=" + step.string() + " freecadcmd " +
                                        C2C_SOURCE_DIR + "/tests/cli/freecad_check.py");

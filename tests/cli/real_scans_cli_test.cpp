@@ -55,6 +55,8 @@ TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
   if (rep["solid"]["closed"].get<bool>() && rep["solid"]["valid"].get<bool>()) {
     EXPECT_EQ(s.solids, 1) << "the report says one closed valid solid";
     EXPECT_TRUE(s.valid);
+    // The report's volume is the written shape's; 1e-6 relative covers the reals as STEP prints
+    // them (the 1e-12 is for a solid of zero volume).
     EXPECT_NEAR(s.volume, rep["solid"]["volume"].get<double>(), 1e-6 * std::abs(s.volume) + 1e-12);
   }
   // One label per point read (missing returns have none).

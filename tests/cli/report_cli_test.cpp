@@ -55,6 +55,7 @@ TEST(ReportCli, HtmlReportWorksInARealBrowser) {
                                              rep["faces"][clicked]["type"].get<std::string>()),
       std::string::npos)
       << first["panel"];
+  // A blank or failed canvas shows one or two colours; shaded faces of several kinds many more.
   EXPECT_GT(first["faceColours"].get<int>(), 8);
   EXPECT_LT(first["edgesOnlyColours"].get<int>(), first["faceColours"].get<int>());
 

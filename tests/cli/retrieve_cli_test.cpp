@@ -17,6 +17,7 @@ TEST(RetrieveCli, IndexesAFolderAndFindsTheScannedPart) {
   const auto index = dir / "lib.json";
   r = run("index " + (dir / "lib").string() + " -o " + index.string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
+  // `models` writes the 28 parts of synth/model_library.cpp, one STEP file each.
   EXPECT_NE(r.err.find("28 added"), std::string::npos) << r.err;
   r = run("index " + (dir / "lib").string() + " -o " + index.string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;

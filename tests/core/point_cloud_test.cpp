@@ -23,9 +23,13 @@ TEST(SpatialOrder, IsAPermutationThatKeepsNeighboursNear) {
   // Consecutive points are close in Z-order (random order: about 0.66 apart on average).
   double step = 0;
   for (std::size_t k = 1; k < order.size(); ++k) step += (pts[order[k]] - pts[order[k - 1]]).norm();
+  // 20,000 points in the unit cube are ~0.04 apart (n^(-1/3)); Z-order steps ~0.05 on average
+  // (a simulation), so 0.1 sits between that and the random order's 0.66.
   EXPECT_LT(step / double(order.size() - 1), 0.1);
   EXPECT_EQ(spatial_order(pts), order);  // deterministic
   // A cube's eight octants come one after another: the first tenth lies in one octant.
+  // The first octant holds ~2,500 points (sd ~50), more than the 2,000 checked; it ends at the
+  // box's midpoint, within ~1e-4 of 0.5 as the extreme points lie that near the cube's faces.
   for (std::size_t k = 0; k < order.size() / 10; ++k) EXPECT_LT(pts[order[k]].maxCoeff(), 0.501);
 }
 

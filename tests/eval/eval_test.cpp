@@ -42,6 +42,7 @@ TEST(Assignment, MatchesBruteForceOnSmallCases) {
     }
     std::sort(seen.begin(), seen.end());
     EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end());
+    // Sums of at most 5 costs in [-1, 1]: the two optima differ by rounding only.
     EXPECT_NEAR(s, brute_force_best(c), 1e-12);
     // More rows than columns: the transpose's answer.
     const std::vector<int> t = eval::min_cost_assignment(Eigen::MatrixXd(c.transpose()));
@@ -104,6 +105,7 @@ TEST(SegmentationMetrics, OverSegmentationUnassignedPointsAndOutliers) {
   EXPECT_EQ(m.groups, 2);
   EXPECT_EQ(m.segments, 3);
   EXPECT_DOUBLE_EQ(m.segments_per_group, 1.5);
+  // 999 inliers (point 0 is the outlier), 100 of them unassigned (i % 10 == 1); 1e-12 is rounding.
   EXPECT_NEAR(m.coverage, 899.0 / 999.0, 1e-12);
   // Group 0 (499 inliers) matches segment 11 (250 points, all its own); group 1 keeps 400 of 500.
   EXPECT_NEAR(m.mean_iou, (250.0 / 499.0 + 400.0 / 500.0) / 2, 1e-12);

@@ -33,6 +33,8 @@ TEST(GeometricFit, ZeroNoiseExactInRandomPosesAndScales) {
         const auto r = fit_kind(kind, {s.points, s.normals});
         ASSERT_TRUE(r) << kind_name(kind) << " scale " << scale;
         const eval::ParamError e = eval::compare_surfaces(r->surface, truth, s.size);
+        // Noise-free: the fit converges to the truth up to rounding; 1e-6 (of the size, relative,
+        // radians) and an rms of 1e-9 of the size are margins over that, not measurements.
         EXPECT_LT(e.position, 1e-6) << kind_name(kind) << " scale " << scale;
         EXPECT_LT(e.radius, 1e-6) << kind_name(kind) << " scale " << scale;
         EXPECT_LT(e.angle, 1e-6) << kind_name(kind) << " scale " << scale;
@@ -58,10 +60,13 @@ TEST(GeometricFit, Iso10360ReferenceDataRecoversGeneratingParameters) {
       e -= j * j.colPivHouseholderQr().solve(e);  // orthogonal to the column space
       e *= 0.01 * s.size / e.cwiseAbs().maxCoeff();
       for (std::size_t i = 0; i < s.points.size(); ++i) s.points[i] += e[i] * s.normals[i];
+      // Orthogonal by construction: rounding only.
       ASSERT_LT((residual_jacobian(truth, s.points).transpose() * e).norm(), 1e-12 * s.size);
       const auto r = fit_kind(kind, {s.points, s.normals});
       ASSERT_TRUE(r) << kind_name(kind);
       const eval::ParamError err = eval::compare_surfaces(r->surface, truth, s.size);
+      // The optimum is the truth by construction, so only where the solver stops (a step gaining
+      // under 1e-10 of the cost) is measured; 1e-8 is a margin for it, not derived.
       EXPECT_LT(err.position, 1e-8) << kind_name(kind) << " coverage " << coverage;
       EXPECT_LT(err.radius, 1e-8) << kind_name(kind) << " coverage " << coverage;
       EXPECT_LT(err.angle, 1e-8) << kind_name(kind) << " coverage " << coverage;
@@ -76,6 +81,8 @@ struct NoiseCase {
 };
 
 // Noise 0.1% of the object size, normals estimated from the noisy points; 20 seeded trials each.
+// Radii scatter by ~1e-4 of themselves at this noise (~3e-4 for a thin torus tube), axes by
+// ~1e-4 rad: 0.2% and 0.2 degree (3.5e-3 rad) are several times that; half views scatter more.
 TEST(GeometricFit, NoiseFullAndHalfCoverage) {
   for (const NoiseCase c : {NoiseCase{1.0, 0.002, 0.2}, NoiseCase{0.5, 0.005, 0.5}}) {
     for (SurfaceKind kind :
@@ -106,6 +113,8 @@ TEST(GeometricFit, PartialViews) {
     const synth::Sample s = synth::sample_surface(truth, 30.0 / 360, 2000, 0.001 * size, rng);
     const auto r = fit_cylinder({s.points, pca_normals(s.points)});
     ASSERT_TRUE(r);
+    // A 30-degree arc fixes the radius by its sagitta only: a relative SE of sqrt(45) sigma /
+    // (sqrt(n) a^2 r) with a = 15 degrees, sigma = 0.4% of r: 0.9%. 2% is ~2.3 SE, tight.
     EXPECT_LT(eval::compare_surfaces(r->surface, truth, s.size).radius, 0.02);
   }
   // A cap of 10% of a sphere, a quarter of a torus, a third of a cone band, at 0.1% noise.
@@ -122,6 +131,8 @@ TEST(GeometricFit, PartialViews) {
       const auto r = fit_kind(p.kind, {s.points, pca_normals(s.points)});
       ASSERT_TRUE(r) << kind_name(p.kind);
       const eval::ParamError e = eval::compare_surfaces(r->surface, truth, s.size);
+      // By the sagitta as above the sphere cap (37 degrees) and torus quarter fix radii to ~1e-3 of
+      // themselves; 2% leaves room. The cone's 1 degree and the axes' are margins, not derived.
       EXPECT_LT(e.radius, p.kind == SurfaceKind::kCone ? 1 * kDeg : 0.02) << kind_name(p.kind);
       EXPECT_LT(e.angle, 1 * kDeg) << kind_name(p.kind);
     }
@@ -137,6 +148,8 @@ TEST(GeometricFit, RobustLossIgnoresOutliers) {
   const auto plain = fit_sphere({s.points, {}});
   const auto robust = fit_sphere({s.points, {}}, {.huber_scale = 0.006});
   ASSERT_TRUE(plain && robust);
+  // The 10% outliers sit ~3.8 from the centre on average: least squares moves the radius ~9%.
+  // Huber at 0.006 caps each one's pull: a bias of ~200 x 0.006 / 1800 = 7e-4, 3.5e-4 of r.
   EXPECT_GT(eval::compare_surfaces(plain->surface, truth, 4).radius, 0.01);
   EXPECT_LT(eval::compare_surfaces(robust->surface, truth, 4).radius, 0.002);
 }
@@ -171,6 +184,7 @@ TEST(PlaneFit, SeedDegenerateCaseAndTinyExtent) {
   auto r = fit_plane(pts);
   ASSERT_TRUE(r);
   const Plane& p = std::get<Plane>(r->surface);
+  // Every x is exactly zero: the fit is exact up to rounding.
   EXPECT_LT((p.normal - Eigen::Vector3d(1, 0, 0)).norm(), 1e-14);
   EXPECT_LT(std::abs(p.point.x()), 1e-14);
   EXPECT_LT(r->max_error, 1e-14);
@@ -180,6 +194,8 @@ TEST(PlaneFit, SeedDegenerateCaseAndTinyExtent) {
     for (int j = 0; j < 10; ++j) pts.emplace_back(1e6 + 1e-6 * i, 5.0, 1e-6 * j);
   r = fit_plane(pts);
   ASSERT_TRUE(r);
+  // y = 5 exactly: the normal is exact up to rounding; x near 1e6 carries its ulp (1.2e-10)
+  // of rounding, so a max error of 1e-9 is under ten of those.
   EXPECT_NEAR(std::abs(std::get<Plane>(r->surface).normal.y()), 1.0, 1e-12);
   EXPECT_LT(r->max_error, 1e-9);
   // Collinear points define no plane.

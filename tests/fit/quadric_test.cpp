@@ -33,6 +33,8 @@ TEST(Quadric, NoiseFreeQuadricsAreRecoveredByEveryMethod) {
           const auto got = reading_of(*q, kind, s.points);
           ASSERT_TRUE(got) << kind_name(kind) << " method " << method << " coverage " << coverage;
           const eval::ParamError e = eval::compare_surfaces(*got, truth, s.size);
+          // Noise-free points: every method is exact up to rounding, amplified by the
+          // conditioning of a partial view; 1e-6 (of the size, relative, radians) is a margin.
           EXPECT_LT(e.position, 1e-6) << kind_name(kind) << " method " << method;
           EXPECT_LT(e.radius, 1e-6) << kind_name(kind) << " method " << method;
           EXPECT_LT(e.angle, 1e-6) << kind_name(kind) << " method " << method;
@@ -49,6 +51,7 @@ TEST(Quadric, UnreasonableReadingsAreRejected) {
   const Quadric cylinder{Eigen::Vector3d(1, 1, 0).asDiagonal(), Eigen::Vector3d::Zero(), -1.0};
   const auto c = reading_of(cylinder, SurfaceKind::kCylinder, pts);
   ASSERT_TRUE(c);
+  // An exact quadric: radius and axis come out of its eigen-decomposition up to rounding.
   EXPECT_NEAR(std::get<Cylinder>(*c).radius, 1.0, 1e-12);
   EXPECT_NEAR(std::abs(std::get<Cylinder>(*c).axis_dir.z()), 1.0, 1e-12);
   EXPECT_FALSE(reading_of(cylinder, SurfaceKind::kSphere, pts));
@@ -61,6 +64,7 @@ TEST(Quadric, UnreasonableReadingsAreRejected) {
 
 TEST(Quadric, SampsonDistanceOfASphere) {
   const Quadric q{Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), -1.0};  // unit sphere
+  // |r^2 - 1| / 2r at r = 1.01 and 0.99 is 0.00995 and 0.01005: the first-order error is 5e-5.
   EXPECT_NEAR(q.approx_distance(Eigen::Vector3d(1.01, 0, 0)), 0.01, 1e-4);
   EXPECT_NEAR(q.approx_distance(Eigen::Vector3d(0, 0.99, 0)), 0.01, 1e-4);
 }

@@ -41,6 +41,7 @@ TEST(SelectSurface, CorrectKindOnAMixedRandomSample) {
       misses += kind_name(kind) + "->" + kind_name(kind_of(sel->best.surface)) + " (coverage " +
                 std::to_string(coverage) + ", noise " + std::to_string(noise / size) + ")\n";
   }
+  // At most 4 misses in 200: a regression floor (measured above it here), not a geometric bound.
   EXPECT_GE(correct, 0.98 * total) << misses;
   std::cout << "correct kind: " << correct << " of " << total << "\n" << misses;
 }
@@ -122,11 +123,15 @@ TEST(SelectSurface, WarpedPlaneIsAPlaneAndARealBendStaysCurved) {
   const auto bend = select_surface({wall, pca_normals(wall)}, wall_opt);
   ASSERT_TRUE(bend);
   ASSERT_EQ(kind_of(bend->best.surface), SurfaceKind::kCylinder);
+  // Over a 60-degree arc the radius rests on the sagitta: its standard error is ~23 sigma /
+  // sqrt(n) = 0.6 mm (the centre trades off against it); 5 mm is ~9 of those.
   EXPECT_NEAR(std::get<Cylinder>(bend->best.surface).radius, 0.3, 0.005);
 }
 
 TEST(SelectSurface, DegenerateSurfacesForTheirExtent) {
   const double deg = 3.14159265358979 / 180;
+  // Either side of each rule: radius over 10 times the extent (11, 9; the tube 150 over 10 x 10),
+  // cone half-angle under 1 or over 80 degrees, torus tube over its major radius.
   EXPECT_TRUE(degenerate_for(Cylinder{{0, 0, 0}, {0, 0, 1}, 11}, 1.0));
   EXPECT_FALSE(degenerate_for(Cylinder{{0, 0, 0}, {0, 0, 1}, 9}, 1.0));
   EXPECT_TRUE(degenerate_for(Sphere{{0, 0, 0}, 11}, 1.0));

@@ -19,6 +19,8 @@ TEST(Surface, DistanceNormalProjectionAgree) {
     const synth::Sample on = synth::sample_surface(s, 1.0, 200, 0.0, rng);
     for (std::size_t i = 0; i < on.points.size(); ++i) {
       const Eigen::Vector3d& p0 = on.points[i];
+      // Noise 0: the sample is on the surface up to rounding, ~1e-15 at coordinates of a few units;
+      // 1e-12 here and in the next two checks leaves room for the torus's and cone's formulas.
       EXPECT_NEAR(signed_distance(s, p0), 0, 1e-12) << kind_name(kind);
       // Moving along the outward normal by t gives signed distance t.
       const double t = g(rng);
@@ -32,6 +34,8 @@ TEST(Surface, DistanceNormalProjectionAgree) {
         const Eigen::Vector3d e = Eigen::Vector3d::Unit(k) * h;
         grad[k] = (signed_distance(s, p + e) - signed_distance(s, p - e)) / (2 * h);
       }
+      // Central difference, h = 1e-6: rounding ~1e-16 / h = 1e-10, truncation ~h^2 / r^2, ~3e-11
+      // at the smallest radius here (0.2, a torus's minor); 1e-6 is well above both.
       EXPECT_NEAR((grad - surface_normal(s, p)).norm(), 0, 1e-6) << kind_name(kind);
     }
   }
@@ -39,6 +43,7 @@ TEST(Surface, DistanceNormalProjectionAgree) {
 
 TEST(Surface, KindsAndParameterCounts) {
   EXPECT_EQ(kind_name(SurfaceKind::kTorus), "torus");
+  // Plane: normal (2) and offset; torus: centre (3), axis (2) and two radii.
   EXPECT_EQ(parameter_count(SurfaceKind::kPlane), 3);
   EXPECT_EQ(parameter_count(SurfaceKind::kTorus), 7);
   EXPECT_EQ(kind_of(Surface{Cone{Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0.3}}),

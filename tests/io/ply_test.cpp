@@ -32,6 +32,7 @@ void expect_same(const PointCloud& a, const PointCloud& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a.positions[i], b.positions[i]) << i;  // doubles are written exactly
+    // Normals are written as floats: ~6e-8 per unit component, ~1e-7 in all; 1e-6 is a margin.
     EXPECT_NEAR((a.normals[i] - b.normals[i]).norm(), 0, 1e-6);
     EXPECT_EQ(a.colors[i], b.colors[i]);
     EXPECT_FLOAT_EQ(a.intensities[i], b.intensities[i]);

@@ -20,6 +20,7 @@ TEST(RealScans, CurvSurfSample) {
   const PointCloud c = io::read_scan(shared_file);
   EXPECT_EQ(c.size(), 9664u);
   EXPECT_EQ(c.positions[0], Eigen::Vector3d(-0.429714, 0.325184, -1.1048));
+  // The corners are values of the file's own text, read exactly; 1e-6 only covers the literals.
   expect_box(c, {-0.47238, -0.504542, -1.67491}, {0.934707, 0.344614, -0.838701}, 1e-6);
 }
 
@@ -47,6 +48,8 @@ TEST(RealScans, MosdKinectOrganisedWithLabels) {
   EXPECT_EQ(c.grid->width, 640);
   EXPECT_EQ(c.grid->height, 480);
   EXPECT_EQ(c.size() + report.missing_returns, 640u * 480u);
+  // Counted from test2.pcd (2026-12-17): 188,026 valid points, 160,049 of the table, 27,977 of
+  // objects, z from 0.507 to 1.21 m. The bounds are spot checks a mixed-up field would fail.
   EXPECT_GT(c.size(), 100000u);
   ASSERT_TRUE(c.has_colors());
   const auto& label = c.attributes.at("label");
@@ -93,9 +96,11 @@ TEST(RealScans, PyRansacBoxes) {
   const PointCloud c = io::read_scan(shared_file);
   EXPECT_EQ(c.size(), 46370u);
   EXPECT_TRUE(c.has_colors());
+  // The file's corners to 6 digits: its doubles are within 2e-7 of these (z in whole mm).
   expect_box(c, {-0.896963, -0.633279, -2.063}, {0.0223229, 0.0736543, -1.383}, 1e-6);
   for (int k = 2; k <= 8; ++k) {
     const auto p = shared_file.parent_path() / ("caixa" + std::to_string(k) + ".ply");
+    // Spot check: the headers of caixa2-8 give 8,558 to 33,183 vertices.
     EXPECT_GT(io::read_scan(p).size(), 1000u) << p;
   }
 }
@@ -110,6 +115,7 @@ TEST(RealScans, AbcMeshAndPoint2CadClouds) {
   const auto stl =
       test::shared_data() / "cad/abc-00000050/00000050_80d90bfdd2e74e709956122a_trimesh_000.stl";
   const PointCloud mesh = io::read_scan(stl);
+  // Spot check: the STL's header counts 7,614 facets.
   EXPECT_GT(mesh.triangles.size(), 1000u);
   EXPECT_LT(mesh.size(), mesh.triangles.size() * 3);  // corners welded
 }

@@ -34,8 +34,11 @@ TEST(Normals, SphereTenThousandPointsAccurateAndConsistentlyOutward) {
     const double c = std::clamp(normals[i].dot(truth[i]), -1.0, 1.0);
     if (c < 0) ++inward;
     sum += degrees(std::acos(std::abs(c)));
+    // Normalised: rounding only.
     EXPECT_NEAR(normals[i].norm(), 1.0, 1e-12);
   }
+  // Noise-free, a PCA normal tilts by its neighbourhood centroid's offset over the radius (16
+  // points within r ~0.2): ~0.5 degrees on average in a simulation, so 1 degree is twice that.
   EXPECT_LT(sum / pts.size(), 1.0);
   EXPECT_EQ(inward, 0u);  // consistent everywhere, and outward from the top
 }
@@ -56,6 +59,7 @@ TEST(Normals, TwoSeparatePlanesEachConsistent) {
   const Neighborhoods g = knn_graph(pts, index, {.k = 12});
   auto normals = estimate_normals(pts, g);
   orient_normals_mst(pts, g, normals);
+  // Noise-free planes: the normals are exact up to rounding; 0.999 only tells the senses apart.
   for (int i = 1; i < 2000; ++i) EXPECT_GT(normals[i].dot(normals[0]), 0.999) << i;
   for (int i = 2001; i < 4000; ++i) EXPECT_GT(normals[i].dot(normals[2000]), 0.999) << i;
   EXPECT_GT(normals[0].z(), 0.999);  // a component's highest point faces +z
@@ -81,6 +85,8 @@ TEST(Normals, SurfaceVariationSeparatesFlatFromEdge) {
   const Neighborhoods g = knn_graph(pts, index, {.k = 16});
   std::vector<float> variation;
   estimate_normals(pts, g, &variation);
+  // Inside the floor all 16 neighbours lie in z = 0: rounding only. On the edge they split between
+  // floor and wall: ~0.11 for this grid, so 0.02 is a fifth of it.
   EXPECT_LT(variation[2 * (20 * 40 + 20)], 1e-6);  // (0.5, 0.5, 0): inside the floor
   EXPECT_GT(variation[2 * (0 * 40 + 20)], 0.02);   // (0, 0.5, 0): on the edge
 }
@@ -111,6 +117,8 @@ TEST(ScanNormals, KeepsValidFileNormalsUnlessAskedToReestimate) {
   ScanNormalOptions opt;
   opt.reestimate = true;
   const auto fresh = scan_normals(c, g, opt);
+  // Noise-free unit hemisphere, k = 12: a PCA normal is off by ~1 degree (2 at the rim); 0.99
+  // allows 8, and a flipped normal gives -1. The same in RangeGridsFaceTheScanner.
   EXPECT_GT(fresh[7].dot(c.positions[7]), 0.99);
   c.normals[5] = Eigen::Vector3d::Zero();  // invalid: estimated instead
   EXPECT_GT(scan_normals(c, g)[7].dot(c.positions[7]), 0.99);

@@ -14,12 +14,16 @@ TEST(ScanStats, SpacingOfARegularGrid) {
   for (int i = 0; i < 60; ++i)
     for (int j = 0; j < 60; ++j) pts.emplace_back(0.5 * i, 0.5 * j, 2.0);
   const ScanStats s = compute_scan_stats(pts, KnnIndex(pts));
+  // Exact up to rounding: the grid's spacing is 0.5, its points lie on one plane (noise only
+  // rounding, ~1e-14 at these coordinates) and its diagonal runs from (0, 0) to (29.5, 29.5).
   EXPECT_NEAR(s.spacing, 0.5, 1e-12);
   EXPECT_LT(s.noise, 1e-9);
   EXPECT_NEAR(s.bbox.diagonal(), std::sqrt(2.0) * 29.5, 1e-9);
 }
 
 // Noise estimates within 20% of the true sigma over several noise levels and seeds.
+// The median of 20,000 local variances of 19 degrees of freedom each (k = 24 neighbours, 6
+// quadratic terms) has a sampling error under 1% of sigma; 20% is a wide margin over it.
 class NoiseEstimate : public ::testing::TestWithParam<double> {};
 
 TEST_P(NoiseEstimate, NoisyPlane) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "c2c/core/draws.h"
@@ -32,10 +33,29 @@ TEST(Convert, TurntableScanClosesWithTheUnseenBottomInferred) {
   const ConvertResult r = convert_scan(positions_only(scan));
   ASSERT_TRUE(r.note.empty()) << r.note;
   EXPECT_TRUE(r.solid.valid && r.solid.closed);
-  ASSERT_EQ(r.inferred_faces.size(), 1u);
-  EXPECT_GT(std::abs(std::get<Plane>(r.inferred_faces[0]).normal.z()), 0.999);  // the bottom
-  EXPECT_TRUE(r.face_inferred.back());
+  ASSERT_EQ(r.faces.size(), r.segmentation.faces.size() + 1);  // one closing plane, the bottom
+  ASSERT_TRUE(r.faces.back().surface);
+  // The closing plane takes a fitted plane's normal (the top's) or the cross product of two
+  // (brep/closure.cpp), off by far less than the 2.6 degrees 0.999 allows.
+  EXPECT_GT(std::abs(std::get<Plane>(*r.faces.back().surface).normal.z()), 0.999);
+  EXPECT_TRUE(r.faces.back().inferred);
+  // One face-id space: the model's faces, its edges and the relations all name faces with a
+  // surface, the closing plane among them.
+  auto names_a_surface = [&r](int id) {
+    return id >= 0 && id < static_cast<int>(r.faces.size()) && r.faces[id].surface.has_value();
+  };
+  EXPECT_EQ(r.model_face_ids.size(), static_cast<std::size_t>(r.model.summary().faces));
+  for (int id : r.model_face_ids) EXPECT_TRUE(names_a_surface(id)) << id;
+  EXPECT_NE(std::find(r.model_face_ids.begin(), r.model_face_ids.end(),
+                      static_cast<int>(r.faces.size()) - 1),
+            r.model_face_ids.end());
+  for (const SolidEdge& e : r.edges)
+    EXPECT_TRUE(names_a_surface(e.face_a) && names_a_surface(e.face_b));
+  for (const Relation& x : r.relations) EXPECT_TRUE(names_a_surface(x.a) && names_a_surface(x.b));
+  EXPECT_TRUE(r.solid.edges.empty());  // they are the model's edges now, not a second copy
   const eval::SolidMetrics m = eval::compare_solids(model, r.model, 20000);
+  // Sigma is 0.002 x 75 = 0.15 mm; the inferred bottom sits at the lowest point, and each 0.15 mm
+  // it is off changes the volume (44,000 mm^3, 2,200 mm^2 of bottom) by 0.75%: 3% is ~4 sigma.
   EXPECT_LT(m.volume_error, 0.03);
   EXPECT_EQ(m.faces, m.model_faces);
   ASSERT_FALSE(r.edges.empty());
@@ -78,11 +98,12 @@ TEST(Convert, RandomWalkIsNoPart) {
   ConvertOptions opt;
   opt.segment.time_limit_s = 10;
   const ConvertResult r = convert_scan(c, opt);
-  EXPECT_TRUE(r.snap.relations.empty());
+  EXPECT_TRUE(r.relations.empty());
   EXPECT_TRUE(r.solid.shape.is_null());
   EXPECT_NE(r.note.find("engineering surfaces"), std::string::npos) << r.note;
   std::size_t on_surface = 0;  // the rest is unassigned or in unknown regions
   for (int l : r.segmentation.labels) on_surface += l >= 0 && r.segmentation.faces[l].surface;
+  // Not a geometric bound: chance planes take some points; half catches a run-away only.
   EXPECT_LT(on_surface, c.size() / 2);
 }
 
@@ -93,7 +114,7 @@ TEST(Convert, IsDeterministic) {
   const ConvertResult a = convert_scan(positions_only(scan)),
                       b = convert_scan(positions_only(scan));
   EXPECT_EQ(a.segmentation.labels, b.segmentation.labels);
-  EXPECT_EQ(a.snap.relations.size(), b.snap.relations.size());
+  EXPECT_EQ(a.relations.size(), b.relations.size());
   EXPECT_EQ(a.solid.mass.volume, b.solid.mass.volume);
 }
 

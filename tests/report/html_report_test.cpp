@@ -86,6 +86,8 @@ TEST(HtmlReport, PointsAndMeshComeBackAsGiven) {
   const auto res = decode<float>(scene["points"]["residuals"]);
   ASSERT_EQ(pos.size(), 3000u);
   for (int i = 0; i < 1000; ++i) {
+    // About the middle (1499.5, 1505.5, 124.875) the coordinates are multiples of 1/8 under 500:
+    // exact in float32. 1e-4 is also above float32's half step at 500 (1.5e-5).
     EXPECT_NEAR(pos[3 * i] + origin.x(), f.positions[i].x(), 1e-4);
     EXPECT_NEAR(pos[3 * i + 2] + origin.z(), f.positions[i].z(), 1e-4);
     EXPECT_EQ(labels[i], f.labels[i]);
@@ -113,6 +115,7 @@ TEST(HtmlReport, SubsamplesLargeScansEvenly) {
   const auto pos = decode<float>(scene["points"]["positions"]);
   ASSERT_EQ(labels.size(), 100u);
   const double x0 = scene["origin"][0];
+  // Exact in float32, as above: 1e-3 is a margin.
   for (int k = 0; k < 100; ++k) EXPECT_NEAR(pos[3 * k] + x0, 1000.0 + 10 * k, 1e-3);  // every tenth
 }
 

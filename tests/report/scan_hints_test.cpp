@@ -75,6 +75,8 @@ TEST(ScanHints, FindsADentTheFaceDoesNotFollow) {
   ASSERT_EQ(h.size(), 1u);
   EXPECT_EQ(h[0].kind, "high_residual");
   EXPECT_EQ(h[0].face, 0);
+  // The dent holds 112 grid points (pi 36 = 113), symmetric about (30, 70), their 90th-percentile
+  // distance 5.7; the margins are for the few 3-sigma noise points flagged beside them.
   EXPECT_NEAR(h[0].center.x(), 30, 1.0);
   EXPECT_NEAR(h[0].center.y(), 70, 1.0);
   EXPECT_NEAR(static_cast<double>(h[0].points), 3.14159 * 36, 15);
@@ -134,6 +136,7 @@ TEST(ScanHints, FindsASparseFaceAndAnInferredOne) {
   ASSERT_EQ(h.size(), 2u);
   EXPECT_EQ(h[0].kind, "inferred");
   EXPECT_EQ(h[0].face, 2);
+  // The closing triangle's centroid, and the 40 x 40 face's at x = 220 below: exact up to rounding.
   EXPECT_NEAR((h[0].center - Eigen::Vector3d(20.0 / 3, 10.0 / 3, -5)).norm(), 0, 1e-9);
   EXPECT_EQ(h[1].kind, "low_density");
   EXPECT_EQ(h[1].face, 1);

@@ -28,6 +28,8 @@ TEST(RetrieveFeatures, AnglesAndAnchorDistances) {
   const Plane floor{{0, 0, 0}, {0, 0, 1}}, roof{{3, 1, 5}, {0, 0, -1}}, wall{{4, 0, 0}, {1, 0, 0}};
   const Cylinder up{{1, 0, 7}, {0, 0, 1}, 2}, across{{0, 5, 2}, {1, 0, 0}, 1};
   const Sphere ball{{1, 3, 0}, 1};
+  // Exact values of whole-number geometry: the tolerances are rounding (1e-9 for angles, which
+  // pass through an arccosine, and for the rotated pair below).
   EXPECT_NEAR(*angle_between(floor, roof), 180, 1e-9);  // outward normals have a sense
   EXPECT_NEAR(*angle_between(floor, wall), 90, 1e-9);
   EXPECT_NEAR(*angle_between(Cylinder{{0, 0, 0}, {0, 0, -1}, 1}, up), 0, 1e-9);  // axes do not
@@ -38,6 +40,7 @@ TEST(RetrieveFeatures, AnglesAndAnchorDistances) {
   EXPECT_NEAR(anchor_distance(up, across), 5, 1e-12);   // skew axes
   EXPECT_NEAR(anchor_distance(ball, up), 3, 1e-12);     // centre to axis
   EXPECT_NEAR(anchor_distance(ball, roof), 5, 1e-12);   // centre to plane
+  // Radii 0.01 and 0.5 apart against a length tolerance of 0.02.
   EXPECT_TRUE(same_size(up, Cylinder{{9, 9, 9}, {1, 0, 0}, 2.01}, 0.02, 1));
   EXPECT_FALSE(same_size(up, Cylinder{{9, 9, 9}, {1, 0, 0}, 2.5}, 0.02, 1));
   // A pose moves a surface rigidly: invariants survive it.
@@ -63,6 +66,7 @@ TEST(RetrieveIndex, DescribesAPartBySurfacesRelationsAndSymmetry) {
   const Relation& r = cb.relations[0];
   EXPECT_EQ(r.a, 0);
   EXPECT_EQ(r.b, 1);
+  // The model's exact planes (z = 0 and z = 20): rounding only.
   EXPECT_NEAR(r.angle_deg, 180, 1e-6);
   EXPECT_NEAR(r.distance, 20, 1e-6);
   EXPECT_FALSE(r.adjacent);
@@ -72,6 +76,7 @@ TEST(RetrieveIndex, DescribesAPartBySurfacesRelationsAndSymmetry) {
   for (std::size_t i = 0; i < cb.samples.size(); ++i) {
     const int f = cb.sample_feature[i];
     ASSERT_GE(f, 0);
+    // Samples are stored as floats: ~2e-6 of rounding per coordinate at ~60 mm; 1e-4 is a margin.
     EXPECT_LT(std::abs(signed_distance(cb.features[f].surface, cb.samples[i].cast<double>())),
               1e-4);
   }
@@ -157,6 +162,11 @@ TEST(RetrieveIndex, DamagedIndexIsAFormatErrorNamingTheField) {
       {[](nlohmann::json& j) { j["options"]["sliver_fraction"] = "x"; },
        "i.json.options.sliver_fraction: is not a number"},
       {[](nlohmann::json& j) { j["models"] = {1}; }, "i.json.models[0]: is not an object"},
+      // A format that is no string (found by fuzz_index: nlohmann's value() threw past us).
+      {[](nlohmann::json& j) {
+         j["format"] = {1, 2};
+       },
+       "i.json: is not a cloud2cad model index"},
   };
   for (const Case& c : cases) {
     nlohmann::json doc = good;
@@ -204,12 +214,8 @@ Query scan_query(const Shape& shape, const Eigen::Isometry3d& truth, int view, s
   ConvertOptions co;
   co.solid = false;
   const ConvertResult r = convert_scan(scan.cloud, co);
-  std::vector<std::optional<Surface>> surfaces(r.segmentation.faces.size());
-  std::size_t k = 0;
-  for (std::size_t f = 0; f < surfaces.size(); ++f)
-    if (r.segmentation.faces[f].surface) surfaces[f] = r.snap.surfaces[k++];
-  return make_query(scan.cloud.positions, r.normals, r.segmentation.labels, surfaces,
-                    r.stats.spacing, r.stats.noise, scan.cloud.sensor_origin);
+  return make_query(scan.cloud.positions, r.normals, r.segmentation.labels, r.label_surfaces(),
+                    r.stats.spacing, r.stats.noise, scan.cloud.scanner_position());
 }
 
 // The mean distance from each posed sample to the surface truly posed (to the tangent plane of
@@ -278,6 +284,8 @@ TEST_F(SearchFixture, FindsThePartAndItsPoseAmongOtherSizes) {
     const SearchResult r = search(*index_, q);
     ASSERT_FALSE(r.results.empty());
     EXPECT_EQ(std::filesystem::path(r.results[0].path).filename(), file);
+    // Regression floors (measured below and above them here), not geometric bounds: for scale,
+    // 0.003 of the diagonal is 1.5 sigma of the scan's noise.
     EXPECT_LT(add_s(model(file), r.results[0].pose, truth), 0.003);
     EXPECT_GT(r.results[0].coverage, 0.85);
     ASSERT_GE(r.results.size(), 2u);
@@ -294,6 +302,8 @@ TEST_F(SearchFixture, SaysWhenThePoseIsAmbiguous) {
   EXPECT_TRUE(ball.results[0].ambiguous);
   EXPECT_NE(ball.results[0].ambiguity.find("sphere"), std::string::npos)
       << ball.results[0].ambiguity;
+  // The centre from thousands of points at sigma 0.17 mm is good to ~0.01 mm; 0.005 of the
+  // diagonal (0.43 mm) is a margin over that.
   EXPECT_LT((ball.results[0].pose * model("sphere@1.000000.step").axis_point -
              truth * model("sphere@1.000000.step").axis_point)
                 .norm(),
@@ -302,6 +312,7 @@ TEST_F(SearchFixture, SaysWhenThePoseIsAmbiguous) {
   const SearchResult l = search(*index_, scan_query(synth::build_model("l_bracket"), truth, 0, 5));
   ASSERT_FALSE(l.results.empty());
   EXPECT_EQ(std::filesystem::path(l.results[0].path).filename(), "l_bracket@1.000000.step");
+  // A regression floor, as in FindsThePartAndItsPoseAmongOtherSizes.
   EXPECT_LT(add_s(model("l_bracket@1.000000.step"), l.results[0].pose, truth), 0.003);
 }
 
@@ -325,8 +336,8 @@ TEST(Search, TellsDetailsApartByEvidenceAndSaysWhenTheViewCannot) {
   EXPECT_EQ(bump.ambiguity.find("another model"), std::string::npos) << bump.ambiguity;
   const Match plain = top("block", 2);
   EXPECT_EQ(std::filesystem::path(plain.path).filename(), "block.step") << plain.ambiguity;
-  const Match blind =
-      top("block_blind_hole", 0);  // a 16 mm hole seen from 35 degrees: 11 of its 12 mm
+  // A 16 mm hole seen from 35 degrees: 11 of its 12 mm
+  const Match blind = top("block_blind_hole", 0);
   EXPECT_EQ(std::filesystem::path(blind.path).filename(), "block_through_hole.step");
   EXPECT_NE(blind.ambiguity.find("another model explains the view as well: " +
                                  (dir / "block_blind_hole.step").string()),

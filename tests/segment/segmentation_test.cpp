@@ -59,10 +59,15 @@ TEST(Segmentation, CounterboreFacesKindsAndParameters) {
   EXPECT_GE(r.metrics.mean_iou, 0.9);
   EXPECT_EQ(r.metrics.type_accuracy, 1.0);
   EXPECT_GE(r.metrics.coverage, 0.97);
+  // 9 groups, one per face: 0.15 allows one segment more or fewer (1/9 = 0.11), not two.
   EXPECT_NEAR(r.metrics.segments_per_group, 1.0, 0.15);
+  // Noise 0.075 mm over the bores' ~1,700 and ~1,300 points: a radius SE of ~2e-3 mm, 3e-4 of
+  // r = 6; 0.01 leaves room for points the segmentation gives the wrong face.
   EXPECT_LT(r.metrics.radius_error, 0.01);
   std::map<SurfaceKind, int> kinds;
   for (const auto& f : r.seg.faces)
+    // The smallest true face, the counterbore's floor (267 of 9,516 mm^2), gets ~840 points: 300
+    // keeps every true face and drops slivers. 7 planes: the block's 6 and that floor.
     if (f.surface && f.points.size() > 300) ++kinds[kind_of(*f.surface)];
   EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
   EXPECT_EQ(kinds[SurfaceKind::kCylinder], 2);
@@ -81,6 +86,7 @@ TEST(Segmentation, LargeScansSegmentOnASubsampleWithTheWholeScansQuality) {
   EXPECT_GE(r.metrics.mean_iou, w.metrics.mean_iou - 0.02);
   EXPECT_EQ(r.metrics.type_accuracy, 1.0);
   EXPECT_GE(r.metrics.coverage, 0.97);
+  // The same bounds as in CounterboreFacesKindsAndParameters.
   EXPECT_NEAR(r.metrics.segments_per_group, 1.0, 0.15);
   EXPECT_LT(r.metrics.radius_error, 0.01);
   // Every labelled point lies within the tolerance of its face (3.5 sigma, about 1 point in 2000
@@ -90,6 +96,7 @@ TEST(Segmentation, LargeScansSegmentOnASubsampleWithTheWholeScansQuality) {
     const int l = r.seg.labels[i];
     if (l < 0 || !r.seg.faces[l].surface) continue;
     ASSERT_LE(std::abs(r.seg.residuals[i]), tolerance) << "point " << i;
+    // The same distance computed again: 1e-9 is rounding at coordinates of ~60 mm.
     ASSERT_NEAR(r.seg.residuals[i],
                 signed_distance(*r.seg.faces[l].surface, r.scan.cloud.positions[i]), 1e-9);
   }
@@ -106,6 +113,8 @@ TEST(Segmentation, ThinWallsUnderHeavyNoiseComeApart) {
       tubes.push_back(std::get<Torus>(*f.surface).minor_radius);
   std::sort(tubes.begin(), tubes.end());
   ASSERT_EQ(tubes.size(), 2u);
+  // SE ~0.01 mm over 10,000+ points; the split at the valley between the walls cuts each wall's
+  // noise ~2 sigma out, biasing each radius by up to ~0.1 mm. 0.4 mm leaves room over that.
   EXPECT_NEAR(tubes[0], 7.0, 0.4);
   EXPECT_NEAR(tubes[1], 10.0, 0.4);
   EXPECT_GE(r.metrics.mean_iou, 0.3);  // now 0.34; the end rings (3 mm wide) are not found
@@ -116,6 +125,7 @@ TEST(Segmentation, ThinWallsUnderHeavyNoiseComeApart) {
 TEST(Segmentation, NarrowFacesOfAPlateKeepTheirKinds) {
   const SegRun r = segment_model("wrench", 100000, 0.002);
   EXPECT_EQ(r.metrics.type_accuracy, 1.0);
+  // 11 groups (7 planes, 4 cylinder surfaces), each over 500 points: 0.1 allows one extra segment.
   EXPECT_NEAR(r.metrics.segments_per_group, 1.0, 0.1);
   std::map<SurfaceKind, int> kinds;
   for (const auto& f : r.seg.faces)
@@ -143,6 +153,8 @@ TEST(Segmentation, EveryPointHasItsFaceAndResidual) {
   }
   for (std::size_t f = 0; f < r.seg.faces.size(); ++f) {
     EXPECT_EQ(count[f], static_cast<int>(r.seg.faces[f].points.size()));
+    // About sigma on the right surface (under it, as the tolerance cuts the tails): 3 sigma fails
+    // only a surface that misses its points.
     EXPECT_LT(r.seg.faces[f].rms, 3 * 0.002 * r.scan.truth.diagonal);
   }
   // The cone of the chamfer is found as a cone.
@@ -170,6 +182,8 @@ TEST(Segmentation, RoundedEdgesGetTheirWholeArcs) {
   const SegRun r = segment_model("rounded_block", 60000, 0.002);
   EXPECT_GE(r.metrics.mean_iou, 0.85);
   EXPECT_GE(r.metrics.type_accuracy, 0.85);
+  // A quarter arc of r = 5 under 0.14 mm noise over ~1,700 points: a radius SE of ~0.7% of r
+  // (by its sagitta); 3% is four of those and far under the 20% of a 4-mm fillet.
   EXPECT_LT(r.metrics.radius_error, 0.03);
 }
 
@@ -222,6 +236,8 @@ TEST(Segmentation, ColourEdgesStopGrowthWhenAsked) {
     right += std::max(left, f.points.size() - left);
     assigned += f.points.size();
   }
+  // A regression floor (measured above it here), not a geometric bound. Below: the colours differ
+  // by 160 against shades of 8 and x jitters by 0.005, so 1% allows two columns across the edge.
   EXPECT_GT(assigned, cloud.size() * 97 / 100);
   EXPECT_GT(right, assigned * 99 / 100);  // each face on its side of the colour edge
 }
@@ -243,6 +259,7 @@ TEST(Segmentation, RandomWalkHasNoSurfacesAndEndsInItsTimeLimit) {
   const auto t0 = std::chrono::steady_clock::now();
   const Segmentation s =
       segment_by_fitting(c, graph, estimate_normals(c.positions, graph), stats, opt);
+  // Twice the limit: room for the work after the limit cuts in, on a loaded machine.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
   // Hardly any point on an engineering surface; most of the walk in unknown regions.
   std::size_t on_surface = 0, unknown = 0;
@@ -286,6 +303,8 @@ TEST(Segmentation, CoarseRouteKeepsUnknownRegionsBesideFaces) {
       std::max_element(plane_faces.begin(), plane_faces.end(),
                        [](const auto& a, const auto& b) { return a.second < b.second; });
   EXPECT_EQ(kind_of(*s.faces[largest->first].surface), SurfaceKind::kPlane);
+  // The box stands on 20 x 20 of the 120 x 120 plane (2.8% of its points); 90% leaves the rest
+  // for the box's edge. Most of the box's cloud unknown: a regression floor, not derived.
   EXPECT_GT(largest->second, plane * 9 / 10);  // the plane but the points under the box's edge
   EXPECT_GT(unknown, (c.size() - plane) / 2);
 }

@@ -117,6 +117,8 @@ TEST(Snap, BlockBecomesExactlyRectangular) {
   for (std::size_t a = 0; a < r.surfaces.size(); ++a)
     for (std::size_t b = a + 1; b < r.surfaces.size(); ++b) {
       const double dot = std::abs(direction(r.surfaces[a]).dot(direction(r.surfaces[b])));
+      // Imposed exactly: perpendicular dots are rounding; near 1 a cosine hides angles under ~1e-8
+      // rad, and 1 - 1e-12 allows 1.4e-6 rad.
       EXPECT_TRUE(dot < 1e-9 || dot > 1 - 1e-12) << a << " " << b << " " << dot;
     }
   for (std::size_t i = 0; i < r.surfaces.size(); ++i) {
@@ -124,6 +126,8 @@ TEST(Snap, BlockBecomesExactlyRectangular) {
     // rms.
     EXPECT_LT(r.rms_after[i], std::sqrt(std::pow(r.rms_before[i], 2) + std::pow(0.5 * c.noise, 2)));
     // Closer to the truth than the perturbed input: the directions are the true ones.
+    // The input is 1 degree off (1 - cos = 1.5e-4); a frame refit on 30,000 points at sigma
+    // 0.15 mm is off by ~1e-4 rad (1 - cos ~ 5e-9): 1e-5 tells the two apart.
     EXPECT_GT(std::abs(direction(r.surfaces[i]).dot(direction(c.truth[i]))), 1 - 1e-5);
   }
 }
@@ -136,6 +140,7 @@ TEST(Snap, FilletsBecomeTangentToTheirPlanes) {
     if (rel.kind != RelationKind::kTangent) continue;
     const auto& pl = std::get<Plane>(r.surfaces[rel.a]);
     const auto& cy = std::get<Cylinder>(r.surfaces[rel.b]);
+    // Tangency imposed exactly: rounding at coordinates of ~60 mm.
     EXPECT_NEAR(std::abs(pl.normal.dot(cy.axis_point - pl.point)), cy.radius, 1e-9);
     EXPECT_NEAR(pl.normal.dot(cy.axis_dir), 0, 1e-9);
   }
@@ -158,9 +163,11 @@ TEST(Snap, TeeAxesCrossExactly) {
     if (auto* p = std::get_if<Cylinder>(&s)) cyl.push_back(*p);
   ASSERT_EQ(cyl.size(), 2u);
   const Vec3 n = cyl[0].axis_dir.cross(cyl[1].axis_dir).normalized();
+  // Imposed exactly: 1e-9 here and in the next two is rounding.
   EXPECT_LT(std::abs((cyl[1].axis_point - cyl[0].axis_point).dot(n)), 1e-9);
   EXPECT_NEAR(cyl[0].radius, cyl[1].radius, 1e-9);             // equal radius kept as well
   EXPECT_NEAR(cyl[0].axis_dir.dot(cyl[1].axis_dir), 0, 1e-9);  // and perpendicular
+  // Refit on thousands of points at sigma 0.19 mm: a radius SE of ~0.003 mm, well under 0.05.
   EXPECT_NEAR(cyl[0].radius, 10, 0.05);
 }
 

@@ -5,7 +5,6 @@
 #include <map>
 #include <set>
 
-#include "c2c/brep/face_analysis.h"
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/synth/model_library.h"
@@ -17,6 +16,7 @@ namespace {
 TEST(ModelLibrary, EveryPartIsAValidClosedSolidAndSurvivesStep) {
   test::TempDir dir;
   const auto& lib = synth::model_library();
+  // synth/model_library.cpp has 28 parts (2026-12-17); 25 is a floor, not a count.
   EXPECT_GE(lib.size(), 25u);
   for (const auto& m : lib) {
     const Shape s = synth::build_model(m.name);
@@ -29,44 +29,10 @@ TEST(ModelLibrary, EveryPartIsAValidClosedSolidAndSurvivesStep) {
     write_shape(path, s);
     const ShapeSummary back = read_cad(path).summary();
     EXPECT_EQ(back.faces, sum.faces) << m.name;
+    // The same exact surfaces read back: 1e-6 relative covers the reals as STEP prints them.
     EXPECT_NEAR(back.volume, sum.volume, 1e-6 * sum.volume) << m.name;
   }
   EXPECT_THROW(synth::build_model("no such part"), Error);
-}
-
-TEST(FaceAnalysis, KindsParametersAndGroups) {
-  // A shaft with a toroidal groove: the groove splits the cylinder into two faces of one group.
-  const auto faces = analyze_faces(synth::build_model("grooved_shaft"));
-  std::map<SurfaceKind, int> kinds;
-  std::map<int, int> group_size;
-  for (const auto& f : faces) {
-    ASSERT_TRUE(f.surface);
-    ++kinds[kind_of(*f.surface)];
-    ++group_size[f.group];
-    if (const auto* t = std::get_if<Torus>(&*f.surface)) {
-      EXPECT_NEAR(t->major_radius, 11, 1e-9);
-      EXPECT_NEAR(t->minor_radius, 3, 1e-9);
-      EXPECT_NEAR(t->center.z(), 40, 1e-9);
-    }
-    if (const auto* c = std::get_if<Cylinder>(&*f.surface)) {
-      EXPECT_NEAR(c->radius, 10, 1e-9);
-    }
-  }
-  EXPECT_EQ(kinds[SurfaceKind::kCylinder], 2);
-  EXPECT_EQ(kinds[SurfaceKind::kTorus], 1);
-  EXPECT_EQ(kinds[SurfaceKind::kPlane], 2);
-  EXPECT_EQ(group_size.size(), 4u);
-  // Cones: the apex and the axis pointing into the nappe the face lies on.
-  int cones = 0;
-  for (const auto& f : analyze_faces(synth::build_model("countersink"))) {
-    if (const auto* k = std::get_if<Cone>(&*f.surface)) {
-      ++cones;
-      EXPECT_NEAR(k->half_angle, std::atan(6.0 / 5.001), 1e-6);
-      EXPECT_NEAR((k->apex - Eigen::Vector3d(30, 20, 7 - 5 * 5.001 / 6)).norm(), 0, 1e-3);
-      EXPECT_GT(k->axis_dir.z(), 0.999);
-    }
-  }
-  EXPECT_EQ(cones, 1);
 }
 
 TEST(SampleModel, PointsLieOnTheirFacesWithOutwardNormals) {
@@ -74,6 +40,7 @@ TEST(SampleModel, PointsLieOnTheirFacesWithOutwardNormals) {
   const synth::ModelScan scan = synth::sample_model(model, {.points = 20000, .seed = 3});
   ASSERT_EQ(scan.cloud.size(), 20000u);
   const auto& gt = scan.truth;
+  // Planes and cylinders integrate exactly: 1e-6 of ~44,000 mm^3 is rounding.
   EXPECT_NEAR(gt.volume, 60 * 40 * 20 - M_PI * 36 * 20 - M_PI * (121 - 36) * 6, 1e-6);
   std::map<int, int> per_face;
   for (std::size_t i = 0; i < scan.cloud.size(); ++i) {
@@ -81,6 +48,7 @@ TEST(SampleModel, PointsLieOnTheirFacesWithOutwardNormals) {
     ASSERT_GE(f, 0);
     ++per_face[f];
     const Surface& s = *gt.faces[f].surface;
+    // Projected onto the exact surface: rounding, ~1e-14 at these coordinates.
     EXPECT_LT(std::abs(signed_distance(s, scan.cloud.positions[i])), 1e-9);
     // Outward: a small step along the normal leaves the solid (the block's inside is x in (0,
     // 60)...).
@@ -99,6 +67,7 @@ TEST(SampleModel, PointsLieOnTheirFacesWithOutwardNormals) {
   for (const auto& f : gt.faces) total_area += f.area;
   for (const auto& f : gt.faces) {
     const double expected = 20000 * f.area / total_area;
+    // A face's count is binomial, sd ~sqrt(expected): 4 sd, and 1 more for the smallest faces.
     EXPECT_NEAR(per_face[f.id], expected, 4 * std::sqrt(expected) + 1) << "face " << f.id;
   }
 }
@@ -111,6 +80,7 @@ TEST(SampleModel, NoiseOutliersAndDeterminism) {
   EXPECT_EQ(a.cloud.positions, b.cloud.positions);
   EXPECT_EQ(a.truth.face, b.truth.face);
   const long outliers = std::count(a.truth.face.begin(), a.truth.face.end(), -1);
+  // Outliers: llround(0.05 x 10,000) = 500.
   EXPECT_EQ(outliers, 500);
   // Radial noise of the inliers: sigma = 1% of the diagonal (about 86.6 for a sphere of radius 25).
   double sum = 0;
@@ -147,12 +117,15 @@ TEST(VirtualScanner, FirstHitsOnExactSurfacesFacingTheScanner) {
   EXPECT_EQ(c.grid->height, 100);
   c.check_consistent();
   ASSERT_TRUE(c.sensor_origin);
+  // The block's silhouette from this view covers ~42% of a field of view that just holds its
+  // bounding sphere: ~5,000 of the 12,000 rays hit; 2,000 is a floor well under that.
   EXPECT_GT(c.size(), 2000u);
   std::set<int> seen_faces;
   for (std::size_t i = 0; i < c.size(); ++i) {
     const int f = scan.truth.face[i];
     ASSERT_GE(f, 0);
     seen_faces.insert(f);
+    // The ray caster's tolerance is 1e-9 of the diagonal (7.5e-8 here): 1e-7 is just above it.
     EXPECT_LT(std::abs(signed_distance(*scan.truth.faces[f].surface, c.positions[i])), 1e-7);
     // Facing the scanner, and not grazing (80 degrees at most).
     const Eigen::Vector3d to_eye = (*c.sensor_origin - c.positions[i]).normalized();
@@ -163,6 +136,7 @@ TEST(VirtualScanner, FirstHitsOnExactSurfacesFacingTheScanner) {
   for (const auto& f : scan.truth.faces)
     if (const auto* p = std::get_if<Plane>(&*f.surface); p && p->normal.z() < -0.99) bottom = f.id;
   EXPECT_EQ(seen_faces.count(bottom), 0u);
+  // Top, two sides, and the counterbore's wall and floor: at least 5 (the hole below may not show).
   EXPECT_GE(seen_faces.size(), 5u);
 }
 

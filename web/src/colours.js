@@ -1,23 +1,20 @@
-// Colours of the report: by face (golden-angle hues, as the segments PLY), by surface kind (as
-// the STEP faces), and a residual heat map with its colour bar.
+// Colours of the report: by face and by surface kind from the palette cloud2cad embeds in the
+// page (its one palette: the STEP faces and the segments PLY have the same colours), and a
+// residual heat map with its colour bar.
 
-export const KIND_COLOURS = {
-  plane: [0.36, 0.55, 0.85],
-  cylinder: [0.88, 0.65, 0.24],
-  sphere: [0.35, 0.70, 0.42],
-  cone: [0.78, 0.37, 0.72],
-  torus: [0.85, 0.38, 0.30],
-  bspline: [0.55, 0.48, 0.36],
-  unknown: [0.60, 0.60, 0.60],
-};
-export const UNASSIGNED = [0.62, 0.62, 0.62];
+export const KIND_COLOURS = {};
+export let UNASSIGNED = [0.62, 0.62, 0.62];
+let faceColours = [];
+
+// The page's palette: {kinds: {plane: [r, g, b], ...}, faces: [[r, g, b] per face id], unassigned}.
+export function usePalette(palette) {
+  Object.assign(KIND_COLOURS, palette.kinds);
+  UNASSIGNED = palette.unassigned;
+  faceColours = palette.faces;
+}
 
 export function faceColour(face) {
-  if (face < 0) return UNASSIGNED;
-  const h = ((face * 0.618033988749895) % 1) * 6;
-  const i = Math.floor(h), f = h - i;
-  const v = 230 / 255, s = 0.75, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  return [[v, t, p], [q, v, p], [p, v, t], [p, q, v], [t, p, v], [v, p, q]][i % 6];
+  return face >= 0 && face < faceColours.length ? faceColours[face] : UNASSIGNED;
 }
 
 // A perceptually ordered ramp from dark blue through green and yellow to red; x in [0, 1].

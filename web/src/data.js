@@ -37,6 +37,7 @@ export function loadReport() {
       vertexFace: decode(s.mesh.vertex_face, Int32Array),
     },
     edges: {},
+    palette: s.palette,
   };
   for (const kind of ['exact', 'tangent', 'approximate'])
     scene.edges[kind] = decode(s.edges[kind], Float32Array);

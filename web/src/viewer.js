@@ -4,11 +4,12 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 
-import { KIND_COLOURS, UNASSIGNED, drawColourBar, faceColour, heat } from './colours.js';
+import { KIND_COLOURS, UNASSIGNED, drawColourBar, faceColour, heat, usePalette } from './colours.js';
 import { loadReport } from './data.js';
 import { buildTables, faceInfoHtml } from './tables.js';
 
 const { report, scene: data } = loadReport();
+usePalette(data.palette);
 const faces = report.faces;
 const kindOf = (face) => (face >= 0 && face < faces.length ? faces[face].type : 'unknown');
 

@@ -1,4 +1,4 @@
-// Until closed solids exist (issue 6): each segmented face as a surface patch bounded by its
+// Where the scan supports no closed solid: each segmented face as a surface patch bounded by its
 // points' outline: planes by the convex hull of the points on the plane, curved kinds by the
 // range of the points' surface parameters (angles wrapped at the largest gap). The patch edges
 // follow the scan, so they are approximate, not surface intersections.

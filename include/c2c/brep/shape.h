@@ -32,7 +32,7 @@ class Shape {
   bool is_null() const;
   ShapeSummary summary() const;
 
-  struct Impl;  // holds the TopoDS_Shape; defined in brep/occt_shape.h
+  struct Impl;  // holds the TopoDS_Shape; defined in src/brep/occt_shape.h
   Impl& impl() { return *impl_; }
   const Impl& impl() const { return *impl_; }
 

@@ -66,8 +66,8 @@ struct SolidResult {
   int cells = 0, inside_cells = 0;
   double explained = 0;   // fraction of the faces' points that lie on the solid's boundary
   int flipped_faces = 0;  // faces whose normals the labelling read reversed
-  bool unify_failed =
-      false;  // UnifySameDomain ran out of time or failed: a retry on these surfaces skips it
+  // UnifySameDomain ran out of time or failed: a retry on these surfaces skips it
+  bool unify_failed = false;
   std::vector<SolidResultFace> faces;
   std::vector<SolidEdge> edges;
   MassProperties mass;

@@ -42,6 +42,9 @@ struct PointCloud {
   bool has_colors() const { return !colors.empty(); }
   bool has_intensities() const { return !intensities.empty(); }
   bool is_mesh() const { return !triangles.empty(); }
+  // Where the scanner stood: the sensor origin the file gives, else the origin of an organised
+  // grid (a range image is in its camera's frame); none for an unorganised cloud without one.
+  std::optional<Eigen::Vector3d> scanner_position() const;
 
   // Checks that every optional per-point array has size() entries and every triangle and grid
   // pixel is in range; throws c2c::Error(kInternal) naming what is inconsistent.
@@ -55,7 +58,7 @@ struct BoundingBox {
   double diagonal() const { return extent().norm(); }
 };
 
-BoundingBox bounding_box(const std::vector<Eigen::Vector3d>& points);
+BoundingBox bounding_box(std::span<const Eigen::Vector3d> points);
 
 // The point ids in Z-order (Morton order of the points quantised over their bounding box): points
 // near each other in space come near each other in the order. Deterministic (ties by id).

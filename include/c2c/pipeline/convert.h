@@ -3,10 +3,12 @@
 // B-rep solid, or, where the scan supports none, an open set of trimmed faces whose scan-derived
 // edges are approximate. Writes nothing: the caller exports the model and the report.
 #pragma once
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "c2c/brep/closure.h"
 #include "c2c/brep/shape.h"
 #include "c2c/brep/solid.h"
 #include "c2c/core/point_cloud.h"
@@ -23,35 +25,39 @@ struct ConvertOptions {
   bool reestimate_normals = false;  // ignore normals the scan carries
   bool snap = true;                 // snap near-relations to exact ones
   bool solid = true;                // try a closed solid (else trimmed faces only)
-  // A solid closed by faces the scan did not see is kept while those cover at most this much
-  // of its area; beyond, the scan is too partial and the result is open faces.
-  double max_inferred_area = 0.45;
-  // ... and while at least this fraction of the faces' points lie on its boundary.
-  double min_explained = 0.8;
-  // A single range image shows one side: a solid its surfaces close by themselves (a sphere, a
-  // torus) must have this fraction of the points on its boundary, as nothing unseen is inferred.
-  double min_explained_one_view = 0.95;
-  // Seconds for every attempt at the solid together (the segmentation's --time-limit, when
-  // set, bounds it too): past it the result is the open faces.
-  double solid_time_limit_s = 12;
+  // Which solid the scan supports. convert_scan sets its density and one_view from the scan;
+  // the segmentation's --time-limit, when set, bounds its time limit too.
+  ClosureOptions closure;
+};
+
+// A face of the conversion. One face id names it everywhere below and in report.json: the
+// segmentation's faces first (the labels' ids, unknown regions included), then the closing
+// planes the solid uses.
+struct ConvertFace {
+  std::optional<Surface> surface;        // exact, after snapping; none for an unknown region
+  double rms_before = 0, rms_after = 0;  // of snapping's fit (its subsample); equal if unsnapped
+  double area = 0;                       // in the model
+  bool inferred = false;                 // no point supports it in the model
 };
 
 struct ConvertResult {
   ScanStats stats;
   std::vector<Eigen::Vector3d> normals;  // per point, oriented out of the material where known
   Segmentation segmentation;
-  SnapResult snap;                      // surfaces after snapping (input order = faces)
-  SolidResult solid;                    // shape null when no solid was made
-  Shape model;                          // the solid, or the open set of trimmed faces
-  std::vector<Surface> inferred_faces;  // closing planes the solid uses (no points saw them)
-  // Per segmentation face, then per inferred face: area in the model, and whether no point
-  // supports it there.
-  std::vector<double> face_area;
-  std::vector<bool> face_inferred;
-  std::vector<SolidEdge> edges;     // of the model
-  std::vector<int> model_face_ids;  // report face id of each model face (TopExp order)
+  std::vector<ConvertFace> faces;   // by face id
+  std::vector<Relation> relations;  // snapped, between face ids
+  std::vector<Relation> dropped;    // detected but not honoured
+  // The closure's solid (shape null when none was kept); its faces' `source` are face ids, its
+  // edges are the model's `edges` when it is the model.
+  SolidResult solid;
+  Shape model;                      // the solid, or the open set of trimmed faces
+  std::vector<SolidEdge> edges;     // of the model, between face ids
+  std::vector<int> model_face_ids;  // face id of each model face (TopExp order)
   std::string note;                 // why the model is not a closed solid, when it is not
   std::vector<std::pair<std::string, double>> timings;  // seconds per stage
+
+  // The surface of each segmentation face (the labels' ids), as the model search takes them.
+  std::vector<std::optional<Surface>> label_surfaces() const;
 };
 
 ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& options = {},

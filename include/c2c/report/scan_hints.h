@@ -14,8 +14,8 @@ namespace c2c::report {
 
 struct ScanHintOptions {
   double cell = 0;  // clustering cell size; 0: 2.5% of the bounding-box diagonal
-  double residual_sigmas =
-      3;  // a point is poorly explained beyond this many noise sigmas (or face rms)
+  // A point is poorly explained beyond this many noise sigmas (or face rms)
+  double residual_sigmas = 3;
   double flagged_fraction = 0.3;   // ... and a cell is flagged when this share of its points are
   std::size_t min_points = 20;     // smallest cluster reported (also at least 0.05% of the points)
   double low_density_ratio = 0.3;  // face density below this fraction of the median is low

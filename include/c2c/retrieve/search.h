@@ -50,8 +50,8 @@ struct Match {
   std::string path;
   double score = 0;     // harmonic mean of the two coverages
   double coverage = 0;  // scan points within tolerance of the posed model
-  double model_coverage =
-      0;  // of the model surfaces the scan touches (facing the scanner), the part it covers
+  // Of the model surfaces the scan touches (facing the scanner), the part it covers
+  double model_coverage = 0;
   double rms = 0;    // of the covered scan points' distances
   double rank = 0;   // what results are sorted by: score less 0.1 rms / inlier tolerance
   int surfaces = 0;  // the model's; near-equal ranks: the simplest first unless the scan's points

@@ -42,13 +42,13 @@ struct SnapFace {
 struct SnapOptions {
   double noise = 0;      // scan noise (sigma); required
   double angle_deg = 3;  // parallel / perpendicular / tangent-direction threshold
-  double distance_sigmas =
-      4;  // coplanar, coaxial, concentric, equal radius, tangent: in noise units
+  // Coplanar, coaxial, concentric, equal radius, tangent: in noise units
+  double distance_sigmas = 4;
   // A face's rms may grow to sqrt(rms^2 + (growth_sigmas noise)^2) at most.
   double growth_sigmas = 0.5;
   std::size_t max_points_per_face = 800;  // the fit uses an even subsample
-  std::vector<std::pair<int, int>>
-      adjacent;  // face pairs that touch: tangency is only sought there
+  // Face pairs that touch: tangency is only sought there
+  std::vector<std::pair<int, int>> adjacent;
   // Past this many seconds of re-fitting, no relation is snapped and the fits stay as they were.
   double time_limit_s = 20;
 };

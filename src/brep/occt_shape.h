@@ -1,4 +1,4 @@
-// The inside of c2c::Shape, for brep/ and export/ sources only: this header includes OCCT.
+// The inside of c2c::Shape, for the modules that use OpenCASCADE (brep, export, synth) only.
 #pragma once
 
 #include <TopoDS_Shape.hxx>

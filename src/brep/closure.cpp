@@ -1,0 +1,135 @@
+#include "c2c/brep/closure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "c2c/core/deadline.h"
+#include "c2c/core/point_cloud.h"
+
+namespace c2c {
+
+namespace {
+
+bool usable(const SolidResult& s) { return !s.shape.is_null() && s.closed && s.valid; }
+
+std::string too_partial(double inferred, double allowed) {
+  return "the scan covers too little of the part: " + std::to_string(std::lround(100 * inferred)) +
+         "% of a closed solid's area would be inferred (at most " +
+         std::to_string(std::lround(100 * allowed)) + "% allowed)";
+}
+
+// Candidate faces for what the scan did not see: the six planes that bound the points in the
+// part's own frame (its largest plane's normal, the direction most perpendicular to it among
+// the other planes and axes, and their cross product), where no fitted plane already bounds.
+std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
+                                  std::span<const Eigen::Vector3d> points) {
+  constexpr double kNearDeg = 5;         // a direction within it is the same direction
+  constexpr double kBoundedFrac = 0.02;  // of the diagonal: a fitted plane that near bounds
+  const double near = kNearDeg * std::numbers::pi / 180;
+  const double diagonal = bounding_box({points.begin(), points.end()}).diagonal();
+  // Plane normals and cylinder axes; the first direction is the largest plane's normal (the
+  // largest cylinder's axis when there is no plane).
+  std::vector<Eigen::Vector3d> dirs;
+  std::size_t most_plane = 0, most_cylinder = 0;
+  Eigen::Vector3d plane_dir = Eigen::Vector3d::Zero(), cylinder_dir = Eigen::Vector3d::Zero();
+  for (const SolidFace& f : faces)
+    if (const auto* p = std::get_if<Plane>(&f.surface)) {
+      dirs.push_back(p->normal);
+      if (f.points.size() > most_plane) most_plane = f.points.size(), plane_dir = p->normal;
+    } else if (const auto* c = std::get_if<Cylinder>(&f.surface)) {
+      dirs.push_back(c->axis_dir);
+      if (f.points.size() > most_cylinder)
+        most_cylinder = f.points.size(), cylinder_dir = c->axis_dir;
+    }
+  const Eigen::Vector3d d1 = plane_dir.isZero() ? cylinder_dir : plane_dir;
+  if (d1.isZero()) return {};
+  Eigen::Vector3d d2, d3;
+  orthonormal_frame(d1, d2, d3);
+  double best = std::sin(near);
+  for (const Eigen::Vector3d& d : dirs)
+    if (std::abs(d.dot(d1)) < best) {
+      best = std::abs(d.dot(d1));
+      d2 = (d - d.dot(d1) * d1).normalized();
+    }
+  d3 = d1.cross(d2);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : points) c += p;
+  c /= static_cast<double>(points.size());
+  std::vector<Plane> out;
+  for (const Eigen::Vector3d& axis : {d1, d2, d3})
+    for (double sense : {1.0, -1.0}) {
+      const Eigen::Vector3d n = sense * axis;
+      double far = -1e300;
+      for (const auto& p : points) far = std::max(far, n.dot(p));
+      bool bounded = false;
+      for (const SolidFace& f : faces)
+        if (const auto* p = std::get_if<Plane>(&f.surface))
+          bounded = bounded || (std::abs(p->normal.dot(n)) > std::cos(near) &&
+                                std::abs(n.dot(p->point) - far) < kBoundedFrac * diagonal);
+      if (!bounded) out.push_back({c + (far - n.dot(c)) * n, n});
+    }
+  return out;
+}
+
+}  // namespace
+
+double inferred_area_fraction(const SolidResult& s) {
+  double all = 0, inferred = 0;
+  for (const SolidResultFace& f : s.faces) {
+    all += f.area;
+    if (f.inferred) inferred += f.area;
+  }
+  return all > 0 ? inferred / all : 1;
+}
+
+Closure close_solid(std::vector<SolidFace> faces, std::span<const Eigen::Vector3d> scan,
+                    const ClosureOptions& opt) {
+  const Deadline deadline = Deadline::limit(opt.solid.time_limit_s);  // for every attempt
+  Closure c;
+  c.solid = build_solid(faces, opt.solid);
+  if (usable(c.solid) && inferred_area_fraction(c.solid) > opt.max_inferred_area) {
+    c.solid.note = too_partial(inferred_area_fraction(c.solid), opt.max_inferred_area);
+    c.solid.shape = Shape();
+    c.outcome = ClosureOutcome::kTooPartial;
+  }
+  if (opt.one_view && !usable(c.solid) && c.solid.note.empty())
+    c.solid.note = "a single range image shows one side of the part: no closed solid is supported";
+  if (!opt.one_view && (!usable(c.solid) || c.solid.explained < opt.well_explained)) {
+    c.closing = closing_planes(faces, scan);
+    for (const Plane& p : c.closing) faces.push_back({p, {}, {}});
+    SolidOptions again = opt.solid;
+    again.span_box = faces.size() <= opt.max_faces_spanning_box;
+    if (c.solid.unify_failed) again.unify_time_limit_s = 0;
+    again.time_limit_s = deadline.option_left(0.1);
+    SolidResult retry = c.closing.empty() ? SolidResult{} : build_solid(faces, again);
+    const double inferred = inferred_area_fraction(retry);
+    const bool better =
+        usable(retry) && (!usable(c.solid) || retry.explained > c.solid.explained + opt.min_gain);
+    if (better && inferred <= opt.max_inferred_area) {
+      c.solid = std::move(retry);
+    } else {
+      if (better && !usable(c.solid)) {  // else the seen faces' solid stands
+        c.solid.note = too_partial(inferred, opt.max_inferred_area);
+        c.outcome = ClosureOutcome::kTooPartial;
+      }
+      c.closing.clear();
+    }
+  }
+  const double min_explained = opt.one_view ? opt.min_explained_one_view : opt.min_explained;
+  if (usable(c.solid) && c.solid.explained < min_explained) {
+    c.solid.note = "no closed solid explains the scan: the best one has only " +
+                   std::to_string(std::lround(100 * c.solid.explained)) +
+                   "% of the points on its faces";
+    c.solid.shape = Shape();
+    c.closing.clear();
+    c.outcome = ClosureOutcome::kUnexplained;
+  }
+  if (usable(c.solid))
+    c.outcome = ClosureOutcome::kClosed;
+  else
+    c.solid.shape = Shape();
+  return c;
+}
+
+}  // namespace c2c

@@ -1,0 +1,234 @@
+#include "problem.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+
+namespace c2c::snap_detail {
+
+namespace {
+
+int param_count(SurfaceKind k) {
+  switch (k) {
+    case SurfaceKind::kPlane:
+      return 4;
+    case SurfaceKind::kSphere:
+      return 4;
+    case SurfaceKind::kCylinder:
+      return 7;
+    case SurfaceKind::kCone:
+      return 7;
+    case SurfaceKind::kTorus:
+      return 8;
+  }
+  return 0;
+}
+
+void pack(const Surface& s, double* x) {
+  std::visit(
+      [x](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        auto put = [x](int at, const Vec3& w) {
+          x[at] = w.x(), x[at + 1] = w.y(), x[at + 2] = w.z();
+        };
+        if constexpr (std::is_same_v<T, Plane>) {
+          put(0, v.normal);
+          x[kPlaneOffsetAt] = v.normal.dot(v.point);
+        } else if constexpr (std::is_same_v<T, Sphere>) {
+          put(0, v.center);
+          x[kSphereRadiusAt] = v.radius;
+        } else if constexpr (std::is_same_v<T, Cylinder>) {
+          put(0, v.axis_point), put(3, v.axis_dir);
+          x[kCylinderRadiusAt] = v.radius;
+        } else if constexpr (std::is_same_v<T, Cone>) {
+          put(0, v.apex), put(3, v.axis_dir);
+          x[kConeAngleAt] = v.half_angle;
+        } else {
+          put(0, v.center), put(3, v.axis_dir);
+          x[kTorusMajorAt] = v.major_radius, x[kTorusMinorAt] = v.minor_radius;
+        }
+      },
+      s);
+}
+
+Vec3 at3(const double* x, int i) { return {x[i], x[i + 1], x[i + 2]}; }
+
+Surface unpack(SurfaceKind k, const double* x, const Vec3& centroid) {
+  switch (k) {
+    case SurfaceKind::kPlane: {
+      const Vec3 n = at3(x, 0);
+      const double len = n.norm();
+      const Vec3 u = n / len;
+      const double d = x[kPlaneOffsetAt] / len;
+      return Plane{centroid - (u.dot(centroid) - d) * u, u};
+    }
+    case SurfaceKind::kSphere:
+      return Sphere{at3(x, 0), x[kSphereRadiusAt]};
+    case SurfaceKind::kCylinder:
+      return Cylinder{at3(x, 0), at3(x, 3).normalized(), x[kCylinderRadiusAt]};
+    case SurfaceKind::kCone:
+      return Cone{at3(x, 0), at3(x, 3).normalized(), x[kConeAngleAt]};
+    case SurfaceKind::kTorus:
+      return Torus{at3(x, 0), at3(x, 3).normalized(), x[kTorusMajorAt], x[kTorusMinorAt]};
+  }
+  return Sphere{Vec3::Zero(), 0.0};
+}
+
+}  // namespace
+
+Problem::Problem(const std::vector<SnapFace>& faces, std::size_t max_points) {
+  int total = 0;
+  for (const SnapFace& sf : faces) {
+    FaceVars fv;
+    fv.kind = kind_of(sf.surface);
+    fv.at = total;
+    fv.n = param_count(fv.kind);
+    total += fv.n;
+    const std::size_t stride = std::max<std::size_t>(1, sf.points.size() / max_points);
+    for (std::size_t k = 0; k < sf.points.size(); k += stride) fv.pts.push_back(sf.points[k]);
+    fv.weight = static_cast<double>(sf.points.size()) / std::max<std::size_t>(1, fv.pts.size());
+    fv.centroid = Vec3::Zero();
+    for (const Vec3& p : fv.pts) fv.centroid += p;
+    fv.centroid /= std::max<std::size_t>(1, fv.pts.size());
+    f_.push_back(std::move(fv));
+  }
+  x0_.resize(total);
+  for (std::size_t i = 0; i < faces.size(); ++i) pack(faces[i].surface, x0_.data() + f_[i].at);
+}
+
+// The direction's offset in a face's block (-1: a sphere has none).
+int Problem::dir_at(int i) const {
+  return kind(i) == SurfaceKind::kPlane ? 0 : kind(i) == SurfaceKind::kSphere ? -1 : 3;
+}
+
+Vec3 Problem::dir(const VectorXd& x, int i) const {
+  return at3(x.data() + f_[i].at + dir_at(i), 0).normalized();
+}
+
+Vec3 Problem::pos(const VectorXd& x, int i) const { return at3(x.data() + f_[i].at, 0); }
+
+double Problem::offset(const VectorXd& x, int i) const {
+  return x[f_[i].at + kPlaneOffsetAt] / at3(x.data() + f_[i].at, 0).norm();
+}
+
+double Problem::radius(const VectorXd& x, int i) const {
+  return x[f_[i].at + (kind(i) == SurfaceKind::kSphere ? kSphereRadiusAt : kCylinderRadiusAt)];
+}
+
+Surface Problem::surface(const VectorXd& x, int i) const {
+  return unpack(f_[i].kind, x.data() + f_[i].at, f_[i].centroid);
+}
+
+double Problem::rms(const VectorXd& x, int i) const {
+  const Surface s = surface(x, i);
+  double ss = 0;
+  for (const Vec3& p : f_[i].pts) ss += std::pow(signed_distance(s, p), 2);
+  return std::sqrt(ss / std::max<std::size_t>(1, f_[i].pts.size()));
+}
+
+std::vector<Constraint> Problem::gauge() const {
+  std::vector<Constraint> out;
+  for (int i = 0; i < faces(); ++i) {
+    const int d = dir_at(i);
+    if (d < 0) continue;
+    const int at = f_[i].at + d;
+    out.push_back({[at](const VectorXd& x) {
+                     return VectorXd::Constant(1, at3(x.data(), at).squaredNorm() - 1);
+                   },
+                   {i}});
+    if (kind(i) == SurfaceKind::kCylinder) {  // the axis point slides only across the axis
+      const Vec3 p0 = pos(x0_, i), a0 = dir(x0_, i);
+      const int a = f_[i].at;
+      out.push_back({[a, p0, a0](const VectorXd& x) {
+                       return VectorXd::Constant(1, (at3(x.data(), a) - p0).dot(a0));
+                     },
+                     {i}});
+    }
+  }
+  return out;
+}
+
+VectorXd Problem::solve(const std::vector<Constraint>& cons, bool& converged) const {
+  VectorXd x = x0_;
+  const int n = static_cast<int>(x.size());
+  std::vector<bool> free(f_.size(), false);
+  for (const Constraint& c : cons)
+    if (c.relation >= 0)
+      for (int i : c.faces) free[i] = true;
+  converged = false;
+  for (int it = 0; it < 15; ++it) {
+    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
+    VectorXd grad = VectorXd::Zero(n);
+    for (std::size_t i = 0; i < f_.size(); ++i) {
+      const FaceVars& fv = f_[i];
+      if (!free[i]) {
+        h.block(fv.at, fv.at, fv.n, fv.n).setIdentity();
+        continue;
+      }
+      const int m = static_cast<int>(fv.pts.size());
+      Eigen::MatrixXd jac(m, fv.n);
+      VectorXd r(m);
+      const Surface s0 = surface(x, static_cast<int>(i));
+      for (int k = 0; k < m; ++k) r[k] = signed_distance(s0, fv.pts[k]);
+      for (int c = 0; c < fv.n; ++c) {
+        VectorXd xp = x, xm = x;
+        const double step = 1e-6 * std::max(1.0, std::abs(x[fv.at + c]));
+        xp[fv.at + c] += step;
+        xm[fv.at + c] -= step;
+        const Surface sp = surface(xp, static_cast<int>(i)), sm = surface(xm, static_cast<int>(i));
+        for (int k = 0; k < m; ++k)
+          jac(k, c) =
+              (signed_distance(sp, fv.pts[k]) - signed_distance(sm, fv.pts[k])) / (2 * step);
+      }
+      h.block(fv.at, fv.at, fv.n, fv.n) += fv.weight * jac.transpose() * jac;
+      grad.segment(fv.at, fv.n) += fv.weight * jac.transpose() * r;
+    }
+    std::vector<VectorXd> gv;
+    int rows = 0;
+    for (const Constraint& c : cons) {
+      gv.push_back(c.g(x));
+      rows += static_cast<int>(gv.back().size());
+    }
+    Eigen::MatrixXd gj = Eigen::MatrixXd::Zero(rows, n);
+    VectorXd g(rows);
+    int row = 0;
+    for (std::size_t ci = 0; ci < cons.size(); ++ci) {
+      const int m = static_cast<int>(gv[ci].size());
+      g.segment(row, m) = gv[ci];
+      for (int fi : cons[ci].faces)
+        for (int c = 0; c < f_[fi].n; ++c) {
+          VectorXd xp = x, xm = x;
+          const int col = f_[fi].at + c;
+          const double step = 1e-7 * std::max(1.0, std::abs(x[col]));
+          xp[col] += step;
+          xm[col] -= step;
+          gj.block(row, col, m, 1) = (cons[ci].g(xp) - cons[ci].g(xm)) / (2 * step);
+        }
+      row += m;
+    }
+    // Constraint rows scaled like the data block, so that the KKT matrix stays well conditioned.
+    const double hmax = h.diagonal().cwiseAbs().maxCoeff() + 1e-300;
+    for (std::size_t i = 0; i < f_.size(); ++i)
+      if (!free[i]) h.block(f_[i].at, f_[i].at, f_[i].n, f_[i].n) *= hmax;
+    const double damp = 1e-9 * hmax;
+    gj *= std::sqrt(hmax);
+    g *= std::sqrt(hmax);
+    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + rows, n + rows);
+    kkt.topLeftCorner(n, n) = h + damp * Eigen::MatrixXd::Identity(n, n);
+    kkt.topRightCorner(n, rows) = gj.transpose();
+    kkt.bottomLeftCorner(rows, n) = gj;
+    VectorXd rhs(n + rows);
+    rhs << -grad, -g;
+    const VectorXd sol = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(kkt).solve(rhs);
+    const VectorXd dx = sol.head(n);
+    if (!dx.allFinite()) return x0_;
+    x += dx;
+    if (dx.norm() < 1e-12 * (1 + x.norm())) break;
+  }
+  double worst = 0;
+  for (const Constraint& c : cons) worst = std::max(worst, c.g(x).cwiseAbs().maxCoeff());
+  converged = worst < 1e-9 * (1 + x.cwiseAbs().maxCoeff());
+  return x;
+}
+
+}  // namespace c2c::snap_detail
