@@ -11,7 +11,8 @@
 
 # c2c_fuzz(NAME SOURCE RUNS DEFINITIONS LIBS): RUNS inputs in CI, each target's share of a few
 # minutes: the scan readers run about 20,000 inputs a second, the JSON loaders 2,000 to 17,000, the
-# CAD readers 2 (STEP) and 9 (IGES), for read_cad forks a sanitized process for each file.
+# CAD readers 7 to 10 (STEP) and 9 to 13 (IGES), for read_cad forks a sanitized process for each
+# file.
 add_custom_target(fuzz_targets)  # every target below (the fuzz build preset)
 
 # One run of fuzz_NAME as the CTest test LABEL.NAME: SEED and LENGTH are libFuzzer's flags.
@@ -32,9 +33,7 @@ function(c2c_fuzz name source runs)
   target_link_libraries(fuzz_${name} PRIVATE ${F_LIBS})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzz_targets fuzz_${name})
-  if(runs GREATER 0)  # 0: no fixed-seed run in CI
-    c2c_fuzz_run(${name} fuzz -seed=1 -runs=${runs} 600)
-  endif()
+  c2c_fuzz_run(${name} fuzz -seed=1 -runs=${runs} 600)
   c2c_fuzz_run(${name} fuzz-long -seed=0 -max_total_time=600 900)
 endfunction()
 
@@ -49,8 +48,6 @@ endforeach()
 c2c_fuzz(report json_fuzz.cpp 200000 DEFINITIONS C2C_FUZZ_JSON=1 LIBS c2c::report)
 c2c_fuzz(truth json_fuzz.cpp 200000 DEFINITIONS C2C_FUZZ_JSON=2 LIBS c2c::synth)
 c2c_fuzz(index json_fuzz.cpp 50000 DEFINITIONS C2C_FUZZ_JSON=3 LIBS c2c::retrieve)
-# STEP: no fixed-seed run in CI yet: 300 inputs from seed 1 did not end within 600 s (some input
-# keeps OCCT's reader busy past libFuzzer's 10-s timeout inside read_cad's probe; to be found with
-# the 10-minute run). IGES's 1,000 take 50 s.
-c2c_fuzz(step cad_fuzz.cpp 0 DEFINITIONS C2C_FUZZ_EXT=".step" LIBS c2c::brep)
+# STEP's 300 inputs take about 30 s, IGES's 1,000 about 50 s.
+c2c_fuzz(step cad_fuzz.cpp 300 DEFINITIONS C2C_FUZZ_EXT=".step" LIBS c2c::brep)
 c2c_fuzz(iges cad_fuzz.cpp 1000 DEFINITIONS C2C_FUZZ_EXT=".iges" LIBS c2c::brep)

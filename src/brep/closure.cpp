@@ -1,5 +1,6 @@
 #include "c2c/brep/closure.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numbers>

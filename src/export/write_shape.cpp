@@ -80,11 +80,12 @@ std::string kind_of_face(const TopoDS_Face& f) {
   }
 }
 
-// The colour STEP gives a face: its kind's in the palette (as the HTML report shows it).
+// The colour STEP gives a face: its kind's in the palette, as the HTML report shows it (the
+// palette is sRGB, as STEP files and browsers take colours; OCCT keeps colours linear).
 std::pair<std::string, Quantity_Color> kind_style(const TopoDS_Face& f) {
   std::string kind = kind_of_face(f);
   const Colour c = kind_colour(kind);
-  return {std::move(kind), Quantity_Color(c[0], c[1], c[2], Quantity_TOC_RGB)};
+  return {std::move(kind), Quantity_Color(c[0], c[1], c[2], Quantity_TOC_sRGB)};
 }
 
 }  // namespace

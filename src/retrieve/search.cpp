@@ -30,6 +30,8 @@ double covered_area(const Plane& plane, const std::vector<V>& points, double spa
   return static_cast<double>(std::unique(cells.begin(), cells.end()) - cells.begin()) * cell * cell;
 }
 
+}  // namespace
+
 Query make_query(std::span<const V> positions, std::span<const V> normals,
                  std::span<const int> labels, std::span<const std::optional<Surface>> faces,
                  double spacing, double noise, std::optional<V> sensor, int min_points) {

@@ -1,5 +1,6 @@
 #include "relations.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -430,8 +430,8 @@ TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
   bool plane = false;
   for (std::sregex_iterator m(text.begin(), text.end(), rgb), end; m != end; ++m, ++colours) {
     const Colour c{std::stod((*m)[1]), std::stod((*m)[2]), std::stod((*m)[3])};
-    auto near = [&c](const Colour& k) {  // Quantity_Color keeps single precision
-      return std::abs(c[0] - k[0]) + std::abs(c[1] - k[1]) + std::abs(c[2] - k[2]) < 1e-6;
+    auto near = [&c](const Colour& k) {  // sRGB to OCCT's linear float and back
+      return std::abs(c[0] - k[0]) + std::abs(c[1] - k[1]) + std::abs(c[2] - k[2]) < 1e-5;
     };
     bool known = false;
     for (const char* kind : {"plane", "cylinder", "sphere", "cone", "torus", "bspline"})

@@ -16,7 +16,9 @@ TEST(Palette, KindsAndNeighbouringFacesDiffer) {
   const char* kinds[] = {"plane", "cylinder", "sphere", "cone", "torus", "bspline", "unknown"};
   for (const char* a : kinds)
     for (const char* b : kinds)
-      if (a != b) EXPECT_GT(difference(kind_colour(a), kind_colour(b)), 0.1) << a << " " << b;
+      if (a != b) {
+        EXPECT_GT(difference(kind_colour(a), kind_colour(b)), 0.1) << a << " " << b;
+      }
   EXPECT_EQ(kind_colour("no such kind"), kind_colour("unknown"));
   // Golden-angle hues: consecutive ids, which segmentation gives to neighbouring faces often,
   // are never alike (the hue moves by 0.382 of a turn either way).
