@@ -5,27 +5,14 @@
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/neigh/grid_mesh.h"
+#include "cube_mesh.h"
 #include "test_util.h"
 
 namespace c2c {
 namespace {
 
-// A closed cube mesh 2 x 3 x 4 with outward triangles.
-PointCloud cube() {
-  PointCloud c;
-  for (int i = 0; i < 8; ++i)
-    c.positions.emplace_back(2.0 * (i & 1), 3.0 * ((i >> 1) & 1), 4.0 * (i >> 2));
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    c.triangles.push_back({q[0], q[1], q[2]});
-    c.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return c;
-}
-
 TEST(Faceted, ClosedMeshBecomesSolidWithItsVolume) {
-  const FacetedResult r = build_faceted(cube());
+  const FacetedResult r = build_faceted(test::cube_mesh());
   EXPECT_TRUE(r.solid);
   EXPECT_EQ(r.faces, 12u);
   const ShapeSummary s = r.shape.summary();
@@ -42,7 +29,7 @@ TEST(Faceted, ClosedMeshBecomesSolidWithItsVolume) {
 }
 
 TEST(Faceted, InwardMeshIsTurnedOutward) {
-  PointCloud c = cube();
+  PointCloud c = test::cube_mesh();
   for (Triangle& t : c.triangles) std::swap(t[1], t[2]);
   const FacetedResult r = build_faceted(c);
   ASSERT_TRUE(r.solid);
@@ -51,7 +38,7 @@ TEST(Faceted, InwardMeshIsTurnedOutward) {
 }
 
 TEST(Faceted, OpenMeshIsAShell) {
-  PointCloud c = cube();
+  PointCloud c = test::cube_mesh();
   c.triangles.pop_back();
   const FacetedResult r = build_faceted(c);
   EXPECT_FALSE(r.solid);
@@ -62,7 +49,7 @@ TEST(Faceted, OpenMeshIsAShell) {
 }
 
 TEST(Faceted, DegenerateTrianglesAreSkippedAndCounted) {
-  PointCloud c = cube();
+  PointCloud c = test::cube_mesh();
   c.positions.emplace_back(1.0, 0.0, 0.0);  // on the edge 0-1: a zero-area triangle with 0 and 1
   c.triangles.push_back({0, 8, 1});
   const FacetedResult r = build_faceted(c);

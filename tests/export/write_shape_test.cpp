@@ -8,30 +8,17 @@
 
 #include "c2c/brep/faceted.h"
 #include "c2c/core/error.h"
+#include "cube_mesh.h"
 #include "test_util.h"
 
 namespace c2c {
 namespace {
 
-// A closed cube mesh 2 x 3 x 4 with outward triangles.
-PointCloud cube() {
-  PointCloud c;
-  for (int i = 0; i < 8; ++i)
-    c.positions.emplace_back(2.0 * (i & 1), 3.0 * ((i >> 1) & 1), 4.0 * (i >> 2));
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    c.triangles.push_back({q[0], q[1], q[2]});
-    c.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return c;
-}
-
 class CadRoundTrip : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(CadRoundTrip, SameTopologyAndVolume) {
   test::TempDir dir;
-  const FacetedResult r = build_faceted(cube());
+  const FacetedResult r = build_faceted(test::cube_mesh());
   const auto path = dir / ("cube" + GetParam());
   write_shape(path, r.shape);
   const ShapeSummary s = read_cad(path).summary();
@@ -51,7 +38,7 @@ INSTANTIATE_TEST_SUITE_P(Formats, CadRoundTrip, ::testing::Values(".step", ".ige
 
 TEST(WriteShape, StlAndUnknownExtension) {
   test::TempDir dir;
-  const FacetedResult r = build_faceted(cube());
+  const FacetedResult r = build_faceted(test::cube_mesh());
   write_shape(dir / "cube.stl", r.shape);
   EXPECT_EQ(std::filesystem::file_size(dir / "cube.stl"),
             84u + 12u * 50u);  // binary: header, count, 12 facets
