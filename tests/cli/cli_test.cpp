@@ -378,9 +378,10 @@ TEST(Cli, SynthWritesScanAndGroundTruthThatEvalScoresPerfect) {
   EXPECT_TRUE(m["solid"]["valid"].get<bool>());
   // The part against itself through STEP (~13 digits): the volume agrees to rounding. Distances
   // to the tangent planes leave only curvature between samples ~0.3 mm apart, ~1e-4 of the
-  // diagonal at p95; 0.01 is a loose ceiling over that.
+  // diagonal at p95; 1e-3 is ten times that and still fails if the distance fell back to
+  // point-to-point between the two samplings (about 6e-3).
   EXPECT_LT(m["solid"]["volume_error"].get<double>(), 1e-9);
-  EXPECT_LT(m["solid"]["distance"]["p95"].get<double>(), 0.01);
+  EXPECT_LT(m["solid"]["distance"]["p95"].get<double>(), 1e-3);
   EXPECT_EQ(m["solid"]["face_ratio"].get<double>(), 1.0);
   // Labels of the wrong length are an error naming both counts.
   std::ofstream(dir / "short.txt") << "0\n1\n";
