@@ -46,7 +46,8 @@ c2c_module(fit
 
 c2c_module(synth
   SOURCES synth/sample_surface.cpp synth/model_library.cpp synth/sample_model.cpp
-          synth/virtual_scanner.cpp synth/model_truth.cpp synth/truth_files.cpp
+          synth/virtual_scanner.cpp synth/sensor_model.cpp synth/model_truth.cpp
+          synth/truth_files.cpp
   PUBLIC_DEPS c2c::fit c2c::brep
   PRIVATE_DEPS c2c::export c2c::io ${C2C_OCCT_LIBS})
 c2c_uses_occt(c2c_synth)

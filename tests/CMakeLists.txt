@@ -61,7 +61,7 @@ c2c_test(fit_test
   SOURCES fit/surface_test.cpp fit/geometric_fit_test.cpp fit/quadric_test.cpp fit/select_test.cpp
   LIBS c2c::fit c2c::neigh c2c::synth c2c::eval)
 c2c_test(synth_test
-  SOURCES synth/sample_model_test.cpp synth/truth_files_test.cpp
+  SOURCES synth/sample_model_test.cpp synth/virtual_scanner_test.cpp synth/truth_files_test.cpp
   LIBS c2c::synth c2c::brep c2c::export)
 c2c_test(eval_test
   SOURCES eval/eval_test.cpp

@@ -29,6 +29,8 @@ struct SynthArgs {
   int turntable = 0;
   std::string resolution = "256,256";
   double max_incidence = 80;
+  std::string sensor = "ideal";
+  bool table = false;
 };
 
 Eigen::Vector3d parse_triple(const std::string& text, const std::string& option) {
@@ -80,6 +82,8 @@ void run_synth(const Globals& g, const SynthArgs& a) {
   const Shape shape = load_model(a.model);
   const std::vector<synth::ScanView> views = scan_views(a);
   synth::ModelScan scan;
+  if (views.empty() && (a.sensor != "ideal" || a.table))
+    throw Error(ErrorCode::kUsage, "--sensor and --table need a scanner view (--view or --views)");
   if (views.empty()) {
     scan = synth::sample_model(
         shape, {.points = a.points, .noise = a.noise, .outliers = a.outliers, .seed = a.seed});
@@ -87,12 +91,16 @@ void run_synth(const Globals& g, const SynthArgs& a) {
     const Eigen::Vector3d res = parse_triple(a.resolution + ",1", "--resolution");
     if (res.x() < 1 || res.y() < 1 || res.x() > 8192 || res.y() > 8192)
       throw Error(ErrorCode::kUsage, "--resolution must be W,H between 1 and 8192");
-    scan = synth::scan_model(shape, views,
-                             {.width = int(res.x()),
-                              .height = int(res.y()),
-                              .range_noise = a.noise,
-                              .max_incidence_deg = a.max_incidence,
-                              .seed = a.seed});
+    scan =
+        synth::scan_model(shape, views,
+                          {.width = int(res.x()),
+                           .height = int(res.y()),
+                           .range_noise = a.noise,
+                           .max_incidence_deg = a.max_incidence,
+                           .sensor = a.sensor == "depth-camera" ? synth::SensorModel::kDepthCamera
+                                                                : synth::SensorModel::kIdeal,
+                           .table = a.table,
+                           .seed = a.seed});
   }
   const synth::GroundTruth& gt = scan.truth;
 
@@ -128,6 +136,13 @@ void add_synth_command(CLI::App& app, const Globals& g) {
   cmd->add_option("--max-incidence", a->max_incidence,
                   "Drop returns more oblique than this (degrees)")
       ->default_val(80);
+  cmd->add_option("--sensor", a->sensor,
+                  "Scanner error model: ideal (Gaussian noise along the ray) or depth-camera "
+                  "(Kinect-like: noise growing with depth squared, disparity terraces, a smooth "
+                  "warp, mixed pixels at depth jumps, drop-outs at grazing angles)")
+      ->check(CLI::IsMember({"ideal", "depth-camera"}))
+      ->default_val("ideal");
+  cmd->add_flag("--table", a->table, "Stand the model on a table (one more ground-truth face)");
   cmd->add_option("--outliers", a->outliers, "Fraction of points that are uniform outliers")
       ->default_val(0);
   cmd->add_option("--seed", a->seed, "Random seed")->default_val(1);

@@ -19,10 +19,11 @@ void write_truth(const GroundTruth& truth, const TruthSettings& settings,
     if (f.surface) j["params"] = surface_params_json(*f.surface);
     faces.push_back(j);
   }
-  const nlohmann::json doc = {
+  nlohmann::json doc = {
       {"model", settings.model},       {"points", truth.face.size()}, {"noise", settings.noise},
       {"outliers", settings.outliers}, {"seed", settings.seed},       {"diagonal", truth.diagonal},
       {"volume", truth.volume},        {"area", truth.area},          {"faces", faces}};
+  if (truth.support >= 0) doc["support"] = truth.support;
   io::AtomicFile labels(txt);
   for (std::size_t i = 0; i < truth.face.size(); ++i)
     labels.stream() << truth.face[i] << ' ' << truth.group[i] << '\n';
@@ -41,6 +42,8 @@ GroundTruth truth_from_json(const nlohmann::json& doc, const std::string& where)
   if (root.has("volume")) t.volume = root.at("volume").number();
   if (root.has("area")) t.area = root.at("area").number(0);
   const JsonField faces = root.at("faces");
+  if (root.has("support"))
+    t.support = static_cast<int>(root.at("support").integer(0, std::numeric_limits<int>::max()));
   std::set<int> ids;
   for (std::size_t i = 0; i < faces.size(); ++i) {
     const JsonField f = faces.at(i);

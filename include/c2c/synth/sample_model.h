@@ -26,7 +26,8 @@ struct GroundTruth {
   std::vector<FaceInfo> faces;
   double volume = 0;
   double area = 0;
-  double diagonal = 0;
+  double diagonal = 0;  // of the model's bounding box (a table does not count)
+  int support = -1;     // the face id of the table the model stands on, or -1
 };
 
 struct ModelScan {
