@@ -5,11 +5,13 @@
 //
 //   segmentation_bench [--points N] [--models a,b,...] [--speed-points N] [--systems 012]
 //   [--no-speed]
-//                      [--settings uniform:0.002,3view:0]
+//                      [--settings uniform:0.002,3view:0,kinect:0.004]
 //   (systems: 0 cloud2cad, 1 CGAL, 2 CGAL without the torus factory, 3 the bound of labelling each
-//   point with its nearest true face; settings: sampling and noise
-//   as a fraction of the diagonal, by default all of uniform and 3view at 0, 0.002 and 0.01;
-//   every scan's figures go to stderr)
+//   point with its nearest true face; settings: sampling and noise as a fraction of the
+//   diagonal: uniform sampling, three views of the ideal scanner, or one view of the depth-camera
+//   sensor model (synth/virtual_scanner.h) with the part on a table, whose top is one more true
+//   face; by default uniform and 3view at 0, 0.002 and 0.01 and kinect at 0.004; every scan's
+//   figures go to stderr)
 //
 // CGAL's one parameter setting for the whole set, scaled to each model's bbox diagonal d:
 // jet normals over k = 18 neighbours, MST orientation over k = 18, then Efficient RANSAC with
@@ -25,6 +27,7 @@
 #include <cstring>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "c2c/eval/segmentation_metrics.h"
@@ -175,6 +178,24 @@ c2c::eval::Labelled truth_of(const c2c::synth::GroundTruth& gt) {
   return t;
 }
 
+// About `points` returns: the ideal scanner's three views hit with about 40% of their rays, the
+// depth camera's one view (the table fills what the part does not) with about 80%.
+c2c::synth::ModelScan make_scan(const c2c::Shape& model, const std::string& kind, double noise,
+                                std::size_t points, std::uint64_t seed) {
+  if (kind == "uniform")
+    return c2c::synth::sample_model(model, {.points = points, .noise = noise, .seed = seed});
+  const bool camera = kind == "kinect";
+  const int res = static_cast<int>(std::sqrt(double(points) / (camera ? 0.8 : 3 * 0.4)));
+  return c2c::synth::scan_model(
+      model, c2c::synth::turntable_views(camera ? 1 : 3),
+      {.width = res,
+       .height = res,
+       .range_noise = noise,
+       .sensor = camera ? c2c::synth::SensorModel::kDepthCamera : c2c::synth::SensorModel::kIdeal,
+       .table = camera,
+       .seed = seed});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,9 +205,10 @@ int main(int argc, char** argv) {
                          "CGAL Efficient RANSAC without the torus factory",
                          "bound: nearest true face"};
   std::vector<int> systems = {0, 1, 2, 3};
-  std::vector<std::pair<bool, double>> settings;  // (scanner, noise)
-  for (const bool scanner : {false, true})
-    for (double noise : {0.0, 0.002, 0.01}) settings.push_back({scanner, noise});
+  std::vector<std::pair<std::string, double>> settings;  // (uniform, 3view or kinect; noise)
+  for (const char* kind : {"uniform", "3view"})
+    for (double noise : {0.0, 0.002, 0.01}) settings.push_back({kind, noise});
+  settings.push_back({"kinect", 0.004});
   bool speed = true;
   for (int i = 1; i < argc; ++i)
     if (!std::strcmp(argv[i], "--no-speed")) speed = false;
@@ -204,11 +226,13 @@ int main(int argc, char** argv) {
       for (std::string item; std::getline(ss, item, ',');) {
         const auto colon = item.find(':');
         const std::string kind = item.substr(0, colon);
-        if ((kind != "uniform" && kind != "3view") || colon == std::string::npos) {
-          std::cerr << "--settings: '" << item << "' is not uniform:NOISE or 3view:NOISE\n";
+        if ((kind != "uniform" && kind != "3view" && kind != "kinect") ||
+            colon == std::string::npos) {
+          std::cerr << "--settings: '" << item
+                    << "' is not uniform:NOISE, 3view:NOISE or kinect:NOISE\n";
           return 2;
         }
-        settings.push_back({kind == "3view", std::stod(item.substr(colon + 1))});
+        settings.push_back({kind, std::stod(item.substr(colon + 1))});
       }
     }
     if (!std::strcmp(argv[i], "--models")) {
@@ -222,20 +246,16 @@ int main(int argc, char** argv) {
   std::cout << "| scans | system | mean IoU | type accuracy | coverage | segments per group | "
                "seconds per scan | ratio of seconds |\n"
                "|---|---|---|---|---|---|---|---|\n";
-  for (const auto& [scanner, noise] : settings) {
+  const std::map<std::string, std::string> titles = {
+      {"uniform", "uniform"}, {"3view", "3-view scanner"}, {"kinect", "depth camera on a table"}};
+  for (const auto& [kind, noise] : settings) {
     for (int system : systems) {
+      if (system == 3 && kind == "kinect") continue;  // the bound knows the part's faces, no table
       const bool tori = system == 1;
       double iou = 0, type = 0, cov = 0, seg = 0, secs = 0, count = 0;
       for (std::size_t m = 0; m < models.size(); ++m) {
         const c2c::Shape model = c2c::synth::build_model(models[m]);
-        // The scanner's resolution gives about `points` returns from three views.
-        const int res = static_cast<int>(std::sqrt(double(points) / 3 / 0.4));
-        const auto scan =
-            scanner ? c2c::synth::scan_model(
-                          model, c2c::synth::turntable_views(3),
-                          {.width = res, .height = res, .range_noise = noise, .seed = 1 + m})
-                    : c2c::synth::sample_model(model,
-                                               {.points = points, .noise = noise, .seed = 1 + m});
+        const auto scan = make_scan(model, kind, noise, points, 1 + m);
         count += double(scan.cloud.size());
         Timed r;
         if (system == 0)
@@ -253,14 +273,14 @@ int main(int argc, char** argv) {
         type += e.type_accuracy;
         cov += e.coverage;
         seg += e.segments_per_group;
-        std::cerr << models[m] << (scanner ? " 3-view" : " uniform") << " noise " << noise << " "
-                  << names[system] << ": IoU " << e.mean_iou << " type " << e.type_accuracy
-                  << " coverage " << e.coverage << " seg/group " << e.segments_per_group << " "
-                  << stage_s << " s\n";
+        std::cerr << models[m] << " " << kind << " noise " << noise << " " << names[system]
+                  << ": IoU " << e.mean_iou << " type " << e.type_accuracy << " coverage "
+                  << e.coverage << " seg/group " << e.segments_per_group << " " << stage_s
+                  << " s\n";
       }
       const double k = double(models.size());
-      std::cout << std::setprecision(3) << "| " << models.size() << " models, "
-                << (scanner ? "3-view scanner" : "uniform") << ", noise " << noise * 100 << "%, "
+      std::cout << std::setprecision(3) << "| " << models.size() << " models, " << titles.at(kind)
+                << ", noise " << noise * 100 << "%, "
                 << std::lround(count / double(models.size()) / 1000) << "k points | "
                 << names[system] << " | " << iou / k << " | " << type / k << " | " << cov / k
                 << " | " << seg / k << " | " << secs / k << " | |\n";

@@ -1,13 +1,15 @@
 // B-rep benchmark: the whole `convert` pipeline (segmentation, snapping, solid) on synthetic
 // scans of the model library, positions only, scored against the original CAD models.
 //
-//   solid_bench [--points N] [--models a,b,...] [--settings uniform,noisy,3view,1view] [--detail]
+//   solid_bench [--points N] [--models a,b,...] [--settings uniform,noisy,3view,1view,3camera]
+//   [--detail]
 //
 // Per setting, the issue-6 criteria: uniform 0.2%: valid closed solid, face count within 10%,
 // volume error < 1%, 95th-percentile two-sided distance < 0.3% of the diagonal, no approximate
 // edge; uniform 1%: valid closed, volume error < 3%; 3-view 0.2%: valid closed, volume error
 // < 5% (a closed but wrong solid is no success); single view:
-// open faces whose scan-boundary edges are approximate.
+// open faces whose scan-boundary edges are approximate; 3-view depth camera (the sensor model of
+// synth/virtual_scanner.h) 0.2%: as the 3-view scanner.
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -32,6 +34,7 @@ struct Setting {
   std::string name, label;
   int views = 0;  // 0: uniform sampling
   double noise = 0.002;
+  c2c::synth::SensorModel sensor = c2c::synth::SensorModel::kIdeal;
 };
 
 }  // namespace
@@ -42,7 +45,9 @@ int main(int argc, char** argv) {
   std::vector<Setting> all = {{"uniform", "uniform, noise 0.2%", 0, 0.002},
                               {"noisy", "uniform, noise 1%", 0, 0.01},
                               {"3view", "3-view scanner, noise 0.2%", 3, 0.002},
-                              {"1view", "single view, noise 0.2%", 1, 0.002}};
+                              {"1view", "single view, noise 0.2%", 1, 0.002},
+                              {"3camera", "3-view depth camera, noise 0.2%", 3, 0.002,
+                               c2c::synth::SensorModel::kDepthCamera}};
   std::vector<Setting> settings;
   bool detail = false;
   for (int i = 1; i < argc; ++i)
@@ -91,7 +96,11 @@ int main(int argc, char** argv) {
                     st.views == 1
                         ? std::vector<c2c::synth::ScanView>{c2c::synth::turntable_views(3)[0]}
                         : c2c::synth::turntable_views(st.views),
-                    {.width = res, .height = res, .range_noise = st.noise, .seed = seed});
+                    {.width = res,
+                     .height = res,
+                     .range_noise = st.noise,
+                     .sensor = st.sensor,
+                     .seed = seed});
       c2c::PointCloud cloud;
       cloud.positions = std::move(scan.cloud.positions);  // positions only, as from a scanner
       cloud.grid = scan.cloud.grid;

@@ -28,7 +28,7 @@ std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
   constexpr double kNearDeg = 5;         // a direction within it is the same direction
   constexpr double kBoundedFrac = 0.02;  // of the diagonal: a fitted plane that near bounds
   const double near = kNearDeg * std::numbers::pi / 180;
-  const double diagonal = bounding_box({points.begin(), points.end()}).diagonal();
+  const double diagonal = bounding_box(points).diagonal();
   // Plane normals and cylinder axes; the first direction is the largest plane's normal (the
   // largest cylinder's axis when there is no plane).
   std::vector<Eigen::Vector3d> dirs;

@@ -42,8 +42,6 @@ GroundTruth truth_from_json(const nlohmann::json& doc, const std::string& where)
   if (root.has("volume")) t.volume = root.at("volume").number();
   if (root.has("area")) t.area = root.at("area").number(0);
   const JsonField faces = root.at("faces");
-  if (root.has("support"))
-    t.support = static_cast<int>(root.at("support").integer(0, std::numeric_limits<int>::max()));
   std::set<int> ids;
   for (std::size_t i = 0; i < faces.size(); ++i) {
     const JsonField f = faces.at(i);
@@ -54,6 +52,10 @@ GroundTruth truth_from_json(const nlohmann::json& doc, const std::string& where)
     if (f.has("area")) face.area = f.at("area").number(0);
     face.surface = surface_from_json(f.json(), f.where());
     t.faces.push_back(face);
+  }
+  if (root.has("support")) {
+    t.support = static_cast<int>(root.at("support").integer(0, std::numeric_limits<int>::max()));
+    if (!ids.count(t.support)) root.at("support").fail("is not a face's id");
   }
   return t;
 }

@@ -10,6 +10,7 @@
 
 #include "c2c/core/error.h"
 #include "c2c/synth/model_library.h"
+#include "c2c/synth/virtual_scanner.h"
 #include "test_util.h"
 
 namespace c2c::synth {
@@ -49,6 +50,22 @@ TEST(TruthFiles, ReadBackWhatSynthWrote) {
   }
 }
 
+TEST(TruthFiles, TheTableComesBackAsTheSupport) {
+  test::TempDir dir;
+  const ModelScan scan = scan_model(build_model("block"), turntable_views(1),
+                                    {.width = 48, .height = 48, .table = true});
+  ASSERT_GE(scan.truth.support, 0);
+  write_truth(scan.truth, {"block", 0, 0, 1}, dir / "s.gt.txt", dir / "s.gt.json");
+  const GroundTruth back = read_truth(dir / "s.gt.txt", dir / "s.gt.json");
+  EXPECT_EQ(back.support, scan.truth.support);
+  EXPECT_NE(std::count(back.face.begin(), back.face.end(), back.support), 0);
+  // Without a table there is no support.
+  const ModelScan bare =
+      scan_model(build_model("block"), turntable_views(1), {.width = 16, .height = 16});
+  write_truth(bare.truth, {"block", 0, 0, 1}, dir / "b.gt.txt", dir / "b.gt.json");
+  EXPECT_EQ(read_truth(dir / "b.gt.txt", dir / "b.gt.json").support, -1);
+}
+
 TEST(TruthFiles, DamageIsNamed) {
   test::TempDir dir;
   const ModelScan scan = sample_model(build_model("counterbore"), {.points = 500, .seed = 3});
@@ -72,6 +89,9 @@ TEST(TruthFiles, DamageIsNamed) {
   EXPECT_NE(error_of(txt, with([](auto& j) { j["faces"][0]["type"] = "blob"; }))
                 .find("unknown type 'blob'"),
             std::string::npos);
+  EXPECT_NE(
+      error_of(txt, with([](auto& j) { j["support"] = 999; })).find("support: is not a face's id"),
+      std::string::npos);
   // A point of a face the json does not have.
   test::write_file(dir / "odd.gt.txt", "0 0\n999 0\n");
   EXPECT_NE(error_of(dir / "odd.gt.txt", dir / "s.gt.json").find("point 1 has face 999"),

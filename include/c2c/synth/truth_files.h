@@ -2,7 +2,8 @@
 // `cloud2cad eval` and the benches read them): SCAN.gt.txt, "face group" per point (-1 -1 for an
 // outlier, io/labels_file.h), and SCAN.gt.json, the settings of the scan and every face's id,
 // group, area, kind and parameters ("bspline" for a face no analytic surface describes), with the
-// model's volume, area and bounding-box diagonal.
+// model's volume, area and bounding-box diagonal, and `support`, the id of the table's face, when
+// the model stands on one.
 #pragma once
 
 #include <cstdint>
