@@ -94,7 +94,7 @@ void snap_faces(ConvertResult& r, const std::vector<int>& known,
   std::vector<int> local(seg.faces.size(), -1);
   for (std::size_t k = 0; k < known.size(); ++k) local[known[k]] = static_cast<int>(k);
   SnapOptions so;
-  so.noise = std::max(r.stats.noise, 1e-6 * r.stats.bbox.diagonal());
+  so.noise = std::max(seg.noise, 1e-6 * r.stats.bbox.diagonal());
   for (auto [a, b] : face_adjacency(graph, seg.labels))
     if (local[a] >= 0 && local[b] >= 0) so.adjacent.emplace_back(local[a], local[b]);
   so.time_limit_s = time_limit_s;
@@ -290,7 +290,7 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
   report::ConversionReport rep;
   rep.points = r.segmentation.labels.size();
   rep.spacing = r.stats.spacing;
-  rep.noise = r.stats.noise;
+  rep.noise = r.segmentation.noise;
   const Segmentation& seg = r.segmentation;
   for (std::size_t f = 0; f < r.faces.size(); ++f) {
     report::ReportFace rf;

@@ -1,5 +1,6 @@
 // Segmentation by surface fitting: the whole scan, or a subsample of a large one whose labels are
-// carried to every point (the stages are in the segmenter's files).
+// carried to every point (the stages are in the segmenter's files), segmented again with the
+// noise its faces show where that is clearly more than the scan's local estimate.
 #include "c2c/segment/segmentation.h"
 
 #include "segmenter.h"
@@ -10,12 +11,66 @@ using segment_detail::derive_tolerances;
 using segment_detail::Segmenter;
 using segment_detail::Tolerances;
 
-Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
-                                const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
-                                const SegmentOptions& options, const ProgressFn& progress) {
+namespace {
+
+// Faces that show over this many times the local noise estimate: a scan whose errors are
+// shared by neighbouring points.
+constexpr double kShowsMore = 1.1;
+
+std::size_t surface_faces(const Segmentation& s) {
+  return std::size_t(std::count_if(s.faces.begin(), s.faces.end(),
+                                   [](const SegmentFace& f) { return f.surface.has_value(); }));
+}
+
+double graph_degree(const Neighborhoods& graph) {
+  return graph.size() ? double(graph.ids.size()) / double(graph.size()) : 12.0;
+}
+
+// The sigma of a Gaussian whose absolute values, cut off at `band`, have median `m`:
+// erf(m / (s sqrt 2)) = erf(band / (s sqrt 2)) / 2, solved by bisection; capped at `band`.
+double truncated_sigma(double m, double band) {
+  auto f = [&](double s) {
+    return std::erf(m / (s * std::sqrt(2.0))) - 0.5 * std::erf(band / (s * std::sqrt(2.0)));
+  };
+  double lo = 1e-9 * band, hi = band;
+  if (f(hi) > 0) return hi;
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) > 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The noise the faces show: per face with a surface, the sigma of its residuals (a Gaussian cut
+// off at the tolerance, from their median absolute value); the point-weighted median over faces.
+double shown_noise(const Segmentation& s, double band) {
+  std::vector<std::pair<double, std::size_t>> per_face;
+  std::size_t total = 0;
+  std::vector<double> r;
+  for (const SegmentFace& f : s.faces) {
+    if (!f.surface || f.points.size() < 30) continue;
+    r.clear();
+    for (PointId i : f.points) r.push_back(std::abs(s.residuals[i]));
+    auto mid = r.begin() + std::ptrdiff_t(r.size() / 2);
+    std::nth_element(r.begin(), mid, r.end());
+    per_face.push_back({truncated_sigma(*mid, band), f.points.size()});
+    total += f.points.size();
+  }
+  // A scan most of whose points no surface explains is not one of surfaces under correlated
+  // noise: the few faces found in it say nothing about the noise.
+  if (per_face.empty() || total * 2 < s.labels.size()) return 0;
+  std::sort(per_face.begin(), per_face.end());
+  std::size_t acc = 0;
+  for (const auto& [sigma, n] : per_face)
+    if ((acc += n) * 2 >= total) return sigma;
+  return per_face.back().first;
+}
+
+Segmentation segment_once(const PointCloud& cloud, const Neighborhoods& graph,
+                          const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
+                          const SegmentOptions& options, const ProgressFn& progress) {
   const std::size_t n = cloud.size();
-  const double degree = graph.size() ? double(graph.ids.size()) / double(graph.size()) : 12.0;
-  const Tolerances fine = derive_tolerances(n, stats.spacing, degree, stats, options);
+  const Tolerances fine = derive_tolerances(n, stats.spacing, graph_degree(graph), stats, options);
   if (!options.coarse_points || n <= 2 * options.coarse_points)
     return Segmenter(cloud, graph, normals, fine, options).run(progress);
   // The subsample is segmented with the scan's own distance, angle and noise, with its sizes
@@ -43,6 +98,35 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   t.noise = fine.noise;
   const Segmentation s = Segmenter(sub, coarse.graph, sub_normals, t, sub_options).run(progress);
   return Segmenter(cloud, graph, normals, fine, options).refine_from(s, coarse.cell);
+}
+
+}  // namespace
+
+Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
+                                const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
+                                const SegmentOptions& options, const ProgressFn& progress) {
+  const Deadline deadline = Deadline::limit(options.time_limit_s);
+  Segmentation s = segment_once(cloud, graph, normals, stats, options, progress);
+  s.noise = stats.noise;
+  if (options.tolerance) return s;
+  // Errors that neighbouring points share (a depth camera matches blocks of pixels, and its
+  // disparities come in steps) hide from ScanStats::noise, whose fit over a few dozen neighbours
+  // follows them; the faces show them. Where the faces show clearly more noise (ideal scans
+  // show 0.95-1.07 times the local estimate), the scan is segmented once more with it.
+  const double eps =
+      derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), stats, options).eps;
+  const double shown = shown_noise(s, eps);
+  if (!(shown > kShowsMore * stats.noise) || deadline.passed()) return s;
+  ScanStats again = stats;
+  again.noise = shown;
+  SegmentOptions rest = options;
+  rest.time_limit_s = deadline.option_left(0.1);
+  Segmentation wider = segment_once(cloud, graph, normals, again, rest, progress);
+  // More faces from a wider tolerance: the faces' residuals were not noise (clutter); the first
+  // segmentation stands.
+  if (surface_faces(wider) > surface_faces(s)) return s;
+  wider.noise = shown;
+  return wider;
 }
 
 }  // namespace c2c

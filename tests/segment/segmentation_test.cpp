@@ -16,6 +16,7 @@
 #include "c2c/neigh/normals.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
+#include "c2c/synth/virtual_scanner.h"
 
 namespace c2c {
 namespace {
@@ -28,16 +29,13 @@ struct SegRun {
 
 // Positions only, as a scan would come: normals estimated here, over as many neighbours as
 // `convert` takes at this noise.
-SegRun segment_model(const std::string& model, std::size_t points, double noise,
-                     SegmentOptions opt = {}) {
-  SegRun r{
-      synth::sample_model(synth::build_model(model), {.points = points, .noise = noise, .seed = 5}),
-      {},
-      {}};
+SegRun segment_scan(synth::ModelScan scan, SegmentOptions opt = {}, ScanStats* local = nullptr) {
+  SegRun r{std::move(scan), {}, {}};
   PointCloud cloud;
   cloud.positions = r.scan.cloud.positions;
   const KnnIndex index(cloud.positions);
   const ScanStats stats = compute_scan_stats(cloud.positions, index);
+  if (local) *local = stats;
   const Neighborhoods graph = knn_graph(cloud.positions, index, {.k = 12, .symmetric = true});
   const int kn = normal_neighbours(stats);
   const auto normals = kn <= 12 ? estimate_normals(cloud.positions, graph)
@@ -52,6 +50,13 @@ SegRun segment_model(const std::string& model, std::size_t points, double noise,
     pred.surfaces[int(f)] = r.seg.faces[f].surface;
   r.metrics = eval::evaluate_segmentation(truth, pred, r.scan.truth.diagonal);
   return r;
+}
+
+SegRun segment_model(const std::string& model, std::size_t points, double noise,
+                     SegmentOptions opt = {}) {
+  return segment_scan(
+      synth::sample_model(synth::build_model(model), {.points = points, .noise = noise, .seed = 5}),
+      opt);
 }
 
 TEST(Segmentation, CounterboreFacesKindsAndParameters) {
@@ -131,8 +136,51 @@ TEST(Segmentation, NarrowFacesOfAPlateKeepTheirKinds) {
   for (const auto& f : r.seg.faces)
     if (f.surface && f.points.size() > 500) ++kinds[kind_of(*f.surface)];
   EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
-  EXPECT_GE(kinds[SurfaceKind::kCylinder], 4);  // the 15-mm end is two faces of one surface
+  // The 15-, 18- and 8-mm rounds (the 15-mm end's two CAD faces lie on one surface: one face).
+  EXPECT_GE(kinds[SurfaceKind::kCylinder], 3);
   EXPECT_EQ(kinds[SurfaceKind::kSphere] + kinds[SurfaceKind::kTorus], 0);
+}
+
+// A depth camera's noise is mostly shared by neighbouring pixels, so the local estimate reads it
+// at about half (synth/virtual_scanner.h); segmented with that, the table splits along its warp.
+// The faces show more noise, and the scan segmented again with it splits less (measured over
+// seeds 1-4: mean IoU 0.915 against 0.888, segments per group 1.25 against 1.5).
+TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
+  double gain = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const auto camera = [seed] {
+      return synth::scan_model(synth::build_model("block"), synth::turntable_views(1),
+                               {.width = 240,
+                                .height = 240,
+                                .range_noise = 0.004,
+                                .sensor = synth::SensorModel::kDepthCamera,
+                                .table = true,
+                                .seed = seed});
+    };
+    ScanStats local;
+    const SegRun r = segment_scan(camera(), {}, &local);
+    // With the local estimate kept (a tolerance of three of its sigmas).
+    SegmentOptions fixed;
+    fixed.tolerance = 3 * local.noise;
+    const SegRun kept = segment_scan(camera(), fixed);
+    EXPECT_EQ(kept.seg.noise, local.noise);
+    // The faces showed 1.18-1.84 times the local estimate; under the noise at the block's depth
+    // (the rays meet the faces obliquely, and the residuals are along their normals).
+    EXPECT_GT(r.seg.noise, 1.15 * local.noise) << "seed " << seed;
+    EXPECT_LT(r.seg.noise, 0.004 * r.scan.truth.diagonal) << "seed " << seed;
+    EXPECT_LE(r.metrics.segments_per_group, kept.metrics.segments_per_group) << "seed " << seed;
+    EXPECT_GE(r.metrics.mean_iou, kept.metrics.mean_iou) << "seed " << seed;
+    gain += (r.metrics.mean_iou - kept.metrics.mean_iou) / 4;
+  }
+  EXPECT_GT(gain, 0.015);
+  // An ideal scanner's faces show the noise the local estimate reads: no second pass.
+  ScanStats ideal;
+  const SegRun i = segment_scan(
+      synth::scan_model(synth::build_model("block"), synth::turntable_views(1),
+                        {.width = 240, .height = 240, .range_noise = 0.004, .table = true}),
+      {}, &ideal);
+  EXPECT_EQ(i.seg.noise, ideal.noise);
+  EXPECT_EQ(i.metrics.segments_per_group, 1.0);
 }
 
 TEST(Segmentation, EveryPointHasItsFaceAndResidual) {

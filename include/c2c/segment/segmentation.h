@@ -4,6 +4,12 @@
 // normal-angle tolerance of the surface, refitted as they grow (the kind may change: a patch first
 // taken for a plane becomes the cylinder it is), then regions on one surface are merged and
 // boundary points go to the face that explains them best. Every point keeps its face and residual.
+// The tolerances come from ScanStats::noise, a local estimate; where the faces then show clearly
+// more noise than it (their residuals' median, read as a Gaussian cut off at the tolerance; the
+// point-weighted median over faces, when faces hold most of the points), the errors are shared by
+// neighbouring points, as a depth camera's are, and the scan is segmented once more with the
+// noise the faces showed (Segmentation::noise), kept unless it gives more faces (then the residuals
+// were clutter, not noise). An explicit SegmentOptions::tolerance is kept as it is.
 #pragma once
 
 #include <optional>
@@ -28,6 +34,9 @@ struct Segmentation {
   std::vector<SegmentFace> faces;
   std::vector<int> labels;        // per point: face index, -1 unassigned
   std::vector<double> residuals;  // per point: signed distance to its face (0 when unassigned)
+  // The noise sigma the faces were judged against: ScanStats::noise, or more where the faces
+  // showed more (errors that neighbouring points share, see segment_by_fitting).
+  double noise = 0;
 };
 
 struct SegmentOptions {
