@@ -3,6 +3,8 @@
 // noise its faces show where that is clearly more than the scan's local estimate.
 #include "c2c/segment/segmentation.h"
 
+#include <limits>
+
 #include "segmenter.h"
 
 namespace c2c {
@@ -16,11 +18,7 @@ namespace {
 // Faces that show over this many times the local noise estimate: a scan whose errors are
 // shared by neighbouring points.
 constexpr double kShowsMore = 1.1;
-
-std::size_t surface_faces(const Segmentation& s) {
-  return std::size_t(std::count_if(s.faces.begin(), s.faces.end(),
-                                   [](const SegmentFace& f) { return f.surface.has_value(); }));
-}
+constexpr int kMorePasses = 3;  // at most
 
 double graph_degree(const Neighborhoods& graph) {
   return graph.size() ? double(graph.ids.size()) / double(graph.size()) : 12.0;
@@ -112,21 +110,26 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   // Errors that neighbouring points share (a depth camera matches blocks of pixels, and its
   // disparities come in steps) hide from ScanStats::noise, whose fit over a few dozen neighbours
   // follows them; the faces show them. Where the faces show clearly more noise (ideal scans
-  // show 0.95-1.07 times the local estimate), the scan is segmented once more with it.
-  const double eps =
-      derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), stats, options).eps;
-  const double shown = shown_noise(s, eps);
-  if (!(shown > kShowsMore * stats.noise) || deadline.passed()) return s;
-  ScanStats again = stats;
-  again.noise = shown;
-  SegmentOptions rest = options;
-  rest.time_limit_s = deadline.option_left(0.1);
-  Segmentation wider = segment_once(cloud, graph, normals, again, rest, progress);
-  // More faces from a wider tolerance: the faces' residuals were not noise (clutter); the first
-  // segmentation stands.
-  if (surface_faces(wider) > surface_faces(s)) return s;
-  wider.noise = shown;
-  return wider;
+  // show 0.95-1.07 times the local estimate), the scan is segmented again with it.
+  // Each pass's faces, cut off at its tolerance, can show at most a few times its noise, so the
+  // passes go on while the faces show clearly more, and less so each time (ideal scans stop at
+  // once, the synthetic depth camera after one or two); noise growing faster than in the pass
+  // before is not converging (clutter, mixed pixels: the mug scene), and the last pass stands.
+  ScanStats current = stats;
+  double last_ratio = std::numeric_limits<double>::infinity();
+  for (int pass = 0; pass < kMorePasses && !deadline.passed(); ++pass) {
+    const double eps =
+        derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), current, options).eps;
+    const double ratio = shown_noise(s, eps) / current.noise;
+    if (!(ratio > kShowsMore) || !(ratio < last_ratio)) break;
+    last_ratio = ratio;
+    current.noise *= ratio;
+    SegmentOptions rest = options;
+    rest.time_limit_s = deadline.option_left(0.1);
+    s = segment_once(cloud, graph, normals, current, rest, progress);
+    s.noise = current.noise;
+  }
+  return s;
 }
 
 }  // namespace c2c

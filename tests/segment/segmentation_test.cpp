@@ -144,7 +144,7 @@ TEST(Segmentation, NarrowFacesOfAPlateKeepTheirKinds) {
 // A depth camera's noise is mostly shared by neighbouring pixels, so the local estimate reads it
 // at about half (synth/virtual_scanner.h); segmented with that, the table splits along its warp.
 // The faces show more noise, and the scan segmented again with it splits less (measured over
-// seeds 1-4: mean IoU 0.915 against 0.888, segments per group 1.25 against 1.5).
+// seeds 1-4: mean IoU 0.936 against 0.888, segments per group 1.125 against 1.5).
 TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
   double gain = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -164,7 +164,7 @@ TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
     fixed.tolerance = 3 * local.noise;
     const SegRun kept = segment_scan(camera(), fixed);
     EXPECT_EQ(kept.seg.noise, local.noise);
-    // The faces showed 1.18-1.84 times the local estimate; under the noise at the block's depth
+    // The noise used is 1.20-1.84 times the local estimate; under the noise at the block's depth
     // (the rays meet the faces obliquely, and the residuals are along their normals).
     EXPECT_GT(r.seg.noise, 1.15 * local.noise) << "seed " << seed;
     EXPECT_LT(r.seg.noise, 0.004 * r.scan.truth.diagonal) << "seed " << seed;
@@ -172,7 +172,7 @@ TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
     EXPECT_GE(r.metrics.mean_iou, kept.metrics.mean_iou) << "seed " << seed;
     gain += (r.metrics.mean_iou - kept.metrics.mean_iou) / 4;
   }
-  EXPECT_GT(gain, 0.015);
+  EXPECT_GT(gain, 0.03);
   // An ideal scanner's faces show the noise the local estimate reads: no second pass.
   ScanStats ideal;
   const SegRun i = segment_scan(

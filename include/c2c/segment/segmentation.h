@@ -7,9 +7,9 @@
 // The tolerances come from ScanStats::noise, a local estimate; where the faces then show clearly
 // more noise than it (their residuals' median, read as a Gaussian cut off at the tolerance; the
 // point-weighted median over faces, when faces hold most of the points), the errors are shared by
-// neighbouring points, as a depth camera's are, and the scan is segmented once more with the
-// noise the faces showed (Segmentation::noise), kept unless it gives more faces (then the residuals
-// were clutter, not noise). An explicit SegmentOptions::tolerance is kept as it is.
+// neighbouring points, as a depth camera's are, and the scan is segmented again with the noise
+// the faces showed (Segmentation::noise): up to three passes, while each shows less excess than
+// the one before. An explicit SegmentOptions::tolerance is kept as it is.
 #pragma once
 
 #include <optional>
