@@ -105,7 +105,7 @@ void run_synth(const Globals& g, const SynthArgs& a) {
   const synth::GroundTruth& gt = scan.truth;
 
   io::write_ply(a.output, scan.cloud);
-  synth::write_truth(gt, {a.model, a.noise, a.outliers, a.seed}, gt_txt, gt_json);
+  synth::write_truth(gt, {a.model, a.noise, a.outliers, a.seed, a.sensor}, gt_txt, gt_json);
   info(g, "wrote " + a.output.string() + " (" + std::to_string(scan.cloud.size()) + " points, " +
               std::to_string(gt.faces.size()) + " faces) with " + gt_txt.filename().string() +
               " and " + gt_json.filename().string());

@@ -10,6 +10,7 @@
 namespace c2c {
 
 using segment_detail::derive_tolerances;
+using segment_detail::kToleranceSigmas;
 using segment_detail::Segmenter;
 using segment_detail::Tolerances;
 
@@ -18,7 +19,7 @@ namespace {
 // Faces that show over this many times the local noise estimate: a scan whose errors are
 // shared by neighbouring points.
 constexpr double kShowsMore = 1.1;
-constexpr int kMorePasses = 3;  // at most
+constexpr int kMorePasses = 3;  // segmentations after the first, at most
 
 double graph_degree(const Neighborhoods& graph) {
   return graph.size() ? double(graph.ids.size()) / double(graph.size()) : 12.0;
@@ -109,24 +110,30 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   if (options.tolerance) return s;
   // Errors that neighbouring points share (a depth camera matches blocks of pixels, and its
   // disparities come in steps) hide from ScanStats::noise, whose fit over a few dozen neighbours
-  // follows them; the faces show them. Where the faces show clearly more noise (ideal scans
-  // show 0.95-1.07 times the local estimate), the scan is segmented again with it.
-  // Each pass's faces, cut off at its tolerance, can show at most a few times its noise, so the
-  // passes go on while the faces show clearly more, and less so each time (ideal scans stop at
-  // once, the synthetic depth camera after one or two); noise growing faster than in the pass
-  // before is not converging (clutter, mixed pixels: the mug scene), and the last pass stands.
+  // follows them; the faces show them. Where the faces show clearly more noise than they were
+  // segmented with, the scan is segmented again with the noise they showed. Each pass's faces,
+  // cut off at its tolerance, show at most a few times its noise, so the passes go on while the
+  // faces show clearly more, and less so each time; noise growing faster than in the pass
+  // before is not converging (clutter, mixed pixels: the mug scene), and the last pass stands,
+  // as it does when a pass runs out of time. Ideal scans show 0.95-1.07 times the local
+  // estimate and stop at once (but where that estimate reads low: a 6-mm plate, 1.19).
   ScanStats current = stats;
   double last_ratio = std::numeric_limits<double>::infinity();
   for (int pass = 0; pass < kMorePasses && !deadline.passed(); ++pass) {
     const double eps =
         derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), current, options).eps;
+    if (eps > kToleranceSigmas * current.noise) break;  // a tolerance of spacing, not of noise
     const double ratio = shown_noise(s, eps) / current.noise;
     if (!(ratio > kShowsMore) || !(ratio < last_ratio)) break;
     last_ratio = ratio;
-    current.noise *= ratio;
+    ScanStats wider = current;
+    wider.noise *= ratio;
     SegmentOptions rest = options;
     rest.time_limit_s = deadline.option_left(0.1);
-    s = segment_once(cloud, graph, normals, current, rest, progress);
+    Segmentation again = segment_once(cloud, graph, normals, wider, rest, progress);
+    if (deadline.passed()) break;
+    current = wider;
+    s = std::move(again);
     s.noise = current.noise;
   }
   return s;

@@ -8,7 +8,7 @@ Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighb
                              const ScanStats& stats, const SegmentOptions& options) {
   Tolerances t;
   spacing = std::max(spacing, 1e-300);
-  t.eps = options.tolerance.value_or(std::max(3.0 * stats.noise, 0.2 * spacing));
+  t.eps = options.tolerance.value_or(std::max(kToleranceSigmas * stats.noise, 0.2 * spacing));
   // PCA normals over k neighbours in a disc of radius R ~ spacing sqrt(k / pi) tilt by about
   // 2 sigma / (R sqrt(k)) under noise sigma: the angle tolerance is at least three times that,
   // with k the neighbours the normals were estimated over (64 at 1% noise: 25 degrees, where

@@ -29,6 +29,9 @@ constexpr std::size_t kFitPoints = 2048;  // refits use at most this many (strid
 // their own rms, a cone through a sphere corner and three fillet ends misses by 1.2-1.6.
 constexpr double kClearlyWorse = 1.1;
 
+// The distance tolerance in noise sigmas (at least a fifth of the spacing: derive_tolerances).
+constexpr double kToleranceSigmas = 3;
+
 // Most of a face, `n` points: the share a surface must explain (within the tolerance) to take it.
 constexpr std::size_t most_of(std::size_t n) { return n * 9 / 10; }
 

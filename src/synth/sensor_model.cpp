@@ -41,7 +41,8 @@ double depth_of(const ViewImage& im, const Eigen::Vector3d& p) {
 void mix_depth_jumps(ViewImage& im, double share, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u01(0, 1);
   const std::vector<std::optional<Return>> exact = im.pixels;
-  const double footprint = 2 * im.half_fov / im.width;  // per unit of depth
+  // A pixel's footprint per unit of depth, across the columns and down the rows.
+  const double across = 2 * im.half_fov / im.width, down = 2 * im.half_fov / im.height;
   for (int row = 0; row < im.height; ++row)
     for (int col = 0; col < im.width; ++col) {
       const auto& p = exact[row * im.width + col];
@@ -55,7 +56,7 @@ void mix_depth_jumps(ViewImage& im, double share, std::mt19937_64& rng) {
         const auto& q = exact[r * im.width + c];
         if (!q) continue;
         const double zq = depth_of(im, q->point);
-        if (zq - z > 10 * footprint * z) behind = std::max(behind, zq);
+        if (zq - z > 10 * (dr[k] ? down : across) * z) behind = std::max(behind, zq);
       }
       if (behind == 0 || u01(rng) >= share) continue;
       const double t = 0.1 + 0.8 * u01(rng);
@@ -110,11 +111,11 @@ Eigen::Vector3d ViewImage::ray(int row, int col) const {
   return (forward + sx * right + sy * down).normalized();
 }
 
-void apply_ideal(ViewImage& im, double sigma, std::mt19937_64& rng) {
+void apply_ideal(ViewImage& im, double sigma, std::mt19937_64& rng,
+                 std::normal_distribution<double>& unit) {
   if (!(sigma > 0)) return;
-  std::normal_distribution<double> noise(0, 1);  // scaled where drawn: sigma 0 is no distribution
   for (int i = 0; i < im.width * im.height; ++i)
-    if (auto& p = im.pixels[i]) p->point += sigma * noise(rng) * im.ray(i / im.width, i % im.width);
+    if (auto& p = im.pixels[i]) p->point += sigma * unit(rng) * im.ray(i / im.width, i % im.width);
 }
 
 void apply_depth_camera(ViewImage& im, double sigma, const ScannerOptions& options,

@@ -28,8 +28,10 @@ struct ViewImage {
   Eigen::Vector3d ray(int row, int col) const;
 };
 
-// Gaussian noise of `sigma` along each ray, drawn in pixel order.
-void apply_ideal(ViewImage& image, double sigma, std::mt19937_64& rng);
+// Gaussian noise of `sigma` along each ray, drawn from `unit` (one distribution for every view of
+// a scan: it keeps a spare draw between calls) in pixel order.
+void apply_ideal(ViewImage& image, double sigma, std::mt19937_64& rng,
+                 std::normal_distribution<double>& unit);
 
 // The depth camera of ScannerOptions::kDepthCamera; `sigma` is the depth noise at the model's
 // centre (0: no noise, no terraces, no warp). Pixels may be dropped (nullopt) or become mixed.

@@ -23,6 +23,7 @@ void write_truth(const GroundTruth& truth, const TruthSettings& settings,
       {"model", settings.model},       {"points", truth.face.size()}, {"noise", settings.noise},
       {"outliers", settings.outliers}, {"seed", settings.seed},       {"diagonal", truth.diagonal},
       {"volume", truth.volume},        {"area", truth.area},          {"faces", faces}};
+  doc["sensor"] = settings.sensor;
   if (truth.support >= 0) doc["support"] = truth.support;
   io::AtomicFile labels(txt);
   for (std::size_t i = 0; i < truth.face.size(); ++i)

@@ -57,19 +57,21 @@ struct Caster {
       r.normal = -ray;
       if (r.face >= 0 && truth->faces[r.face].surface)
         r.normal = surface_normal(*truth->faces[r.face].surface, r.point);
-      if (r.face >= 0) t = model.WParameter(1);
+      t = model.WParameter(1);
     }
-    if (table && ray.dot(table->normal) < 0) {
+    if (table && ray.dot(table->normal) != 0) {  // a table blocks rays from either side
       const double tt = (table->point - eye).dot(table->normal) / ray.dot(table->normal);
       const Eigen::Vector3d p = eye + tt * ray;
       const Eigen::Vector3d off = p - table->point;
-      if (tt > 0 && tt < t && std::abs(off.x()) <= table_half && std::abs(off.y()) <= table_half) {
+      // Ties go to the table: the part's bottom face lies in it (to the caster's tolerance).
+      if (tt > 0 && tt < t + 1e-7 * truth->diagonal && std::abs(off.x()) <= table_half &&
+          std::abs(off.y()) <= table_half) {
         t = tt;
         r = {p, table->normal, truth->support, 1};
       }
     }
-    if (!std::isfinite(t)) return std::nullopt;
-    if (r.normal.dot(ray) > 0) r.normal = -r.normal;  // first hits see the outside
+    if (!std::isfinite(t) || r.face < 0) return std::nullopt;  // nothing, or no face of ours
+    if (r.normal.dot(ray) > 0) r.normal = -r.normal;           // first hits see the outside
     r.cos_incidence = -r.normal.dot(ray);
     if (r.cos_incidence < cos_limit) return std::nullopt;  // grazing: no return
     return r;
@@ -106,6 +108,7 @@ ModelScan scan_model(const Shape& model, const std::vector<ScanView>& views,
       caster.table_half = gt.diagonal;
     }
     std::mt19937_64 rng(options.seed);
+    std::normal_distribution<double> unit(0, 1);  // scaled where drawn: sigma 0 is none
     PointCloud& cloud = scan.cloud;
     if (views.size() == 1) cloud.grid = GridShape{options.width, options.height, {}};
 
@@ -127,7 +130,7 @@ ModelScan scan_model(const Shape& model, const std::vector<ScanView>& views,
       if (options.sensor == SensorModel::kDepthCamera)
         detail::apply_depth_camera(im, sigma, options, rng);
       else
-        detail::apply_ideal(im, sigma, rng);
+        detail::apply_ideal(im, sigma, rng, unit);
       if (views.size() == 1) cloud.sensor_origin = im.eye;
       for (int i = 0; i < im.width * im.height; ++i) {
         const auto& p = im.pixels[i];

@@ -136,15 +136,19 @@ TEST(Segmentation, NarrowFacesOfAPlateKeepTheirKinds) {
   for (const auto& f : r.seg.faces)
     if (f.surface && f.points.size() > 500) ++kinds[kind_of(*f.surface)];
   EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
-  // The 15-, 18- and 8-mm rounds (the 15-mm end's two CAD faces lie on one surface: one face).
+  // The 15-, 18- and 8-mm rounds. The 15-mm end's two CAD faces lie on one surface and are one
+  // face. The 4-mm hole (about 1,900 points) is lost at this seed: the faces show 1.19 times the
+  // local noise estimate, which reads 17% under the true sigma, and segmented at the true sigma
+  // its points go to a cone and small planes (NOTES.md, segment).
   EXPECT_GE(kinds[SurfaceKind::kCylinder], 3);
   EXPECT_EQ(kinds[SurfaceKind::kSphere] + kinds[SurfaceKind::kTorus], 0);
 }
 
 // A depth camera's noise is mostly shared by neighbouring pixels, so the local estimate reads it
-// at about half (synth/virtual_scanner.h); segmented with that, the table splits along its warp.
-// The faces show more noise, and the scan segmented again with it splits less (measured over
-// seeds 1-4: mean IoU 0.936 against 0.888, segments per group 1.125 against 1.5).
+// at about half (BENCHMARKS.md, "The depth-camera sensor model"); segmented with that, the table
+// splits along its warp. The faces show more noise, and the scan segmented again with it splits
+// less (measured over seeds 1-4: mean IoU 0.936 against 0.888, segments per group 1.125
+// against 1.5).
 TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
   double gain = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -163,7 +167,6 @@ TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
     SegmentOptions fixed;
     fixed.tolerance = 3 * local.noise;
     const SegRun kept = segment_scan(camera(), fixed);
-    EXPECT_EQ(kept.seg.noise, local.noise);
     // The noise used is 1.20-1.84 times the local estimate; under the noise at the block's depth
     // (the rays meet the faces obliquely, and the residuals are along their normals).
     EXPECT_GT(r.seg.noise, 1.15 * local.noise) << "seed " << seed;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -78,14 +79,15 @@ TEST(VirtualScanner, TheTableIsOneMoreFaceUnderTheModel) {
   ASSERT_NE(top, nullptr);
   EXPECT_NEAR(top->normal.z(), 1, 1e-12);
   EXPECT_NEAR(top->point.z(), 0, 1e-9);
-  std::set<int> groups;
-  for (const auto& f : s.truth.faces) groups.insert(f.group);
-  EXPECT_EQ(groups.count(s.truth.faces[s.truth.support].group), 1u);
+  // A group of its own: no face of the part lies on it.
+  EXPECT_EQ(std::count_if(
+                s.truth.faces.begin(), s.truth.faces.end(),
+                [&](const FaceInfo& f) { return f.group == s.truth.faces[s.truth.support].group; }),
+            1);
   std::size_t on_table = 0;
   std::set<int> seen;
   for (std::size_t i = 0; i < s.cloud.size(); ++i) {
     seen.insert(s.truth.face[i]);
-    EXPECT_GT(s.cloud.positions[i].z(), -1e-9);  // nothing is seen through the table
     if (s.truth.face[i] == s.truth.support) {
       ++on_table;
       EXPECT_NEAR(s.cloud.positions[i].z(), 0, 1e-9);
@@ -95,6 +97,12 @@ TEST(VirtualScanner, TheTableIsOneMoreFaceUnderTheModel) {
   // one diagonal): over a third of the returns; the block's top and two sides are seen too.
   EXPECT_GT(on_table, s.cloud.size() / 3);
   EXPECT_GE(seen.size(), 4u);
+  // From below, the table hides the part: nothing is seen through it.
+  const synth::ModelScan below =
+      synth::scan_model(synth::build_model("block"), {{Eigen::Vector3d(0.2, 0.1, -1), false}},
+                        {.width = 64, .height = 64, .table = true});
+  ASSERT_GT(below.cloud.size(), 1000u);
+  for (int f : below.truth.face) EXPECT_EQ(f, below.truth.support);
   // The diagonal stays the model's, as every relative tolerance is of the model.
   EXPECT_NEAR(s.truth.diagonal, std::sqrt(60.0 * 60 + 40 * 40 + 20 * 20), 1e-6);
 }
@@ -189,7 +197,12 @@ TEST(DepthCamera, MixedPixelsAtDepthJumpsAndDropOutsAtGrazingAngles) {
     return n;
   };
   ASSERT_GT(oblique(ideal), 100u);
-  EXPECT_LT(oblique(unmixed), oblique(ideal) / 2);
+  // Drop-outs rise linearly from none at 60 degrees to all at 80: returns spread evenly over 65-80
+  // degrees would keep 3/8; more of them lie near 65 here (0.44 kept, measured). Under a half,
+  // and over a quarter (the cut is not total).
+  const double kept = double(oblique(unmixed)) / double(oblique(ideal));
+  EXPECT_LT(kept, 0.5);
+  EXPECT_GT(kept, 0.25);
 }
 
 TEST(DepthCamera, TheSameSeedGivesTheSameScan) {

@@ -6,10 +6,11 @@
 // boundary points go to the face that explains them best. Every point keeps its face and residual.
 // The tolerances come from ScanStats::noise, a local estimate; where the faces then show clearly
 // more noise than it (their residuals' median, read as a Gaussian cut off at the tolerance; the
-// point-weighted median over faces, when faces hold most of the points), the errors are shared by
-// neighbouring points, as a depth camera's are, and the scan is segmented again with the noise
-// the faces showed (Segmentation::noise): up to three passes, while each shows less excess than
-// the one before. An explicit SegmentOptions::tolerance is kept as it is.
+// point-weighted median over faces, when faces hold half the points or more), the errors are shared
+// by neighbouring points, as a depth camera's are, and the scan is segmented again with the noise
+// the faces showed (Segmentation::noise): up to three more segmentations, while each shows less
+// excess than the one before (a pass that runs out of time is not kept). An explicit
+// SegmentOptions::tolerance is kept as it is.
 #pragma once
 
 #include <optional>

@@ -21,6 +21,7 @@ struct TruthSettings {
   double noise = 0;
   double outliers = 0;
   std::uint64_t seed = 0;
+  std::string sensor = "ideal";  // the scanner's error model: "ideal" or "depth-camera"
 };
 
 // Both files through AtomicFile (no partial file on failure).

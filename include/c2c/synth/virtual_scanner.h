@@ -36,7 +36,9 @@ enum class SensorModel { kIdeal, kDepthCamera };
 struct ScannerOptions {
   int width = 256;  // rays per view, horizontally and vertically
   int height = 256;
-  double range_noise = 0;         // sigma along the ray, as a fraction of the bbox diagonal
+  // Sigma along the ray (kDepthCamera: of depth, at the depth of the model's centre), as a
+  // fraction of the bbox diagonal.
+  double range_noise = 0;
   double max_incidence_deg = 80;  // returns hitting more obliquely than this are dropped
   SensorModel sensor = SensorModel::kIdeal;
   double warp = 1.5;          // kDepthCamera: rms of the smooth warp, in noise sigmas
