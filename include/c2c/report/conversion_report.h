@@ -66,6 +66,8 @@ struct ReportFiles {
 struct ConversionReport {
   std::size_t points = 0;
   double spacing = 0;
+  // The noise sigma the faces were judged against (Segmentation::noise): the scan's local
+  // estimate, or what its faces showed where that was clearly more.
   double noise = 0;
   std::vector<ReportFace> faces;  // id = index
   std::vector<ReportRelation> relations;
