@@ -9,13 +9,16 @@
 #include <Message_ProgressIndicator.hxx>
 #include <Message_ProgressScope.hxx>
 #include <TopExp_Explorer.hxx>
+#include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <algorithm>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "c2c/core/deadline.h"
+#include "guarded_occt.h"
 #include "min_cut.h"
 #include "occt_geometry.h"
 
@@ -114,36 +117,73 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
                                    double fuzzy, double margin, const std::vector<Vec3>& corners,
                                    std::string& note) {
   Arrangement a;
-  TopTools_ListOfShape args;
+  std::vector<TopoDS_Shape> args;
   for (std::size_t i = 0; i < faces.size(); ++i) {
     a.geoms.push_back(occt::geom_surface(faces[i].surface));
     a.origin_of_surface[a.geoms.back().get()] = static_cast<int>(i);
     const TopoDS_Face f = extended_face(faces[i], a.geoms.back(), margin, corners, opt.span_box);
-    if (!f.IsNull()) args.Append(f);
+    if (!f.IsNull()) args.push_back(f);
   }
-  BOPAlgo_MakerVolume mv;
-  mv.SetArguments(args);
-  mv.SetRunParallel(true);
-  mv.SetIntersect(true);
-  mv.SetAvoidInternalShapes(true);  // dangling pieces inside a cell bound nothing
-  if (fuzzy > 0) mv.SetFuzzyValue(fuzzy);
-  const Handle(BooleanBreak) deadline = new BooleanBreak(Deadline::limit(opt.time_limit_s));
-  mv.Perform(deadline->Start());
-  if (mv.HasErrors()) {
-    note = deadline->UserBreak() ? "the boolean arrangement ran out of time"
-                                 : "the boolean arrangement of the extended surfaces failed";
-    return std::nullopt;
+  // The boolean checks its progress indicator's break only between its own stages, not inside
+  // the nested one it runs on the section edges (merging coincident vertices of a hundred
+  // near-coplanar planes there took 14 minutes past a 12-s limit), so it runs in a guarded
+  // child, killed when the limit has passed; each piece's input face comes back with it.
+  const double seconds = opt.time_limit_s > 0 ? opt.time_limit_s : 0;
+  auto make_volume = [&](const TopoDS_Shape&, const std::vector<TopoDS_Shape>& in) {
+    BOPAlgo_MakerVolume mv;
+    TopTools_ListOfShape list;
+    for (const TopoDS_Shape& f : in) list.Append(f);
+    mv.SetArguments(list);
+    mv.SetRunParallel(true);
+    mv.SetIntersect(true);
+    mv.SetAvoidInternalShapes(true);  // dangling pieces inside a cell bound nothing
+    if (fuzzy > 0) mv.SetFuzzyValue(fuzzy);
+    const Handle(BooleanBreak) deadline = new BooleanBreak(Deadline::limit(seconds));
+    mv.Perform(deadline->Start());
+    if (mv.HasErrors())
+      throw std::runtime_error(deadline->UserBreak() ? "it ran out of time"
+                                                     : "the extended surfaces did not arrange");
+    occt::Images r{mv.Shape(), {}};
+    for (TopExp_Explorer e(r.shape, TopAbs_FACE); e.More(); e.Next()) {
+      TopLoc_Location loc;
+      const auto it = a.origin_of_surface.find(BRep_Tool::Surface(TopoDS::Face(e.Current()), loc).get());
+      if (it != a.origin_of_surface.end()) r.images.emplace_back(e.Current(), it->second);
+    }
+    return r;
+  };
+  std::optional<occt::Images> volume;
+  if (seconds > 0) {
+    std::string why;
+    // A second past the limit: the boolean's own break answers first where it can.
+    volume = occt::run_guarded("the boolean arrangement", make_volume, TopoDS_Shape(), args,
+                               seconds + 1, why);
+    if (!volume) {
+      note = why;
+      return std::nullopt;
+    }
+  } else {
+    try {
+      volume = make_volume(TopoDS_Shape(), args);
+    } catch (const std::runtime_error& e) {
+      note = std::string("the boolean arrangement failed: ") + e.what();
+      return std::nullopt;
+    }
   }
-  for (TopExp_Explorer c(mv.Shape(), TopAbs_SOLID); c.More(); c.Next(), ++a.cells)
+  // The pieces' surfaces, read back from the child, stand for their input faces too.
+  TopTools_DataMapOfShapeInteger origin_of_face;
+  for (const auto& [f, k] : volume->images) {
+    origin_of_face.Bind(f, k);
+    TopLoc_Location loc;
+    a.origin_of_surface[BRep_Tool::Surface(TopoDS::Face(f), loc).get()] = k;
+  }
+  for (TopExp_Explorer c(volume->shape, TopAbs_SOLID); c.More(); c.Next(), ++a.cells)
     for (TopExp_Explorer e(c.Current(), TopAbs_FACE); e.More(); e.Next()) {
       const TopoDS_Face f = TopoDS::Face(e.Current());
       if (f.Orientation() != TopAbs_FORWARD && f.Orientation() != TopAbs_REVERSED) continue;
       const int idx = a.pieces.Add(f) - 1;
       if (idx == static_cast<int>(a.occ.size())) {
         a.occ.emplace_back();
-        TopLoc_Location loc;
-        const auto it = a.origin_of_surface.find(BRep_Tool::Surface(f, loc).get());
-        a.origin.push_back(it == a.origin_of_surface.end() ? -1 : it->second);
+        a.origin.push_back(origin_of_face.IsBound(f) ? origin_of_face.Find(f) : -1);
       }
       a.occ[idx].push_back({a.cells, f});
     }
