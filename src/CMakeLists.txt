@@ -6,6 +6,7 @@ c2c_module(io
   SOURCES io/file_buffer.cpp io/cloud_edit.cpp io/read_scan.cpp io/ply_reader.cpp
           io/pcd_reader.cpp io/xyz_reader.cpp io/off_reader.cpp io/obj_reader.cpp
           io/stl_reader.cpp io/write_ply.cpp io/atomic_file.cpp io/labels_file.cpp
+          io/length_unit.cpp
   PUBLIC_DEPS c2c::core
   PRIVATE_DEPS liblzf::liblzf)
 

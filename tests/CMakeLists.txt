@@ -36,6 +36,7 @@ c2c_test(core_test
 c2c_test(io_test
   SOURCES io/ply_test.cpp io/xyz_test.cpp io/pcd_test.cpp io/mesh_formats_test.cpp
           io/read_scan_test.cpp io/malformed_input_test.cpp io/real_scans_test.cpp io/labels_file_test.cpp
+          io/length_unit_test.cpp
   LIBS c2c::io c2c::neigh liblzf::liblzf)
 c2c_test(neigh_test
   SOURCES neigh/knn_test.cpp neigh/normals_test.cpp neigh/scan_stats_test.cpp

@@ -24,7 +24,7 @@ void ScanInput::add_to(CLI::App& cmd) {
                  "Treat the points as a row-major range grid W,H (missing returns: NaN or 0 0 0)");
 }
 
-PointCloud ScanInput::read(const Globals& g) const {
+PointCloud ScanInput::read(const Globals& g, std::string* format) const {
   io::ReadOptions options;
   options.skip_bad_lines = skip_bad_lines;
   if (!grid.empty()) {
@@ -38,6 +38,7 @@ PointCloud ScanInput::read(const Globals& g) const {
   }
   io::ReadReport report;
   PointCloud cloud = io::read_scan(path, options, &report);
+  if (format) *format = report.format;
   for (const std::string& w : report.warnings) info(g, "warning: " + w);
   if (report.skipped_lines > report.warnings.size())
     info(g, "warning: " + std::to_string(report.skipped_lines) + " lines skipped in all");

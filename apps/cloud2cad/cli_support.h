@@ -26,7 +26,8 @@ struct ScanInput {
   bool skip_bad_lines = false;
   std::string grid;  // "W,H"
   void add_to(CLI::App& cmd);
-  PointCloud read(const Globals& g) const;
+  // The scan; `format`, when given, receives ReadReport::format.
+  PointCloud read(const Globals& g, std::string* format = nullptr) const;
 };
 
 // A progress callback that draws a bar on stderr when it is a terminal and says nothing

@@ -15,6 +15,7 @@
 #include "c2c/core/stopwatch.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/io/labels_file.h"
+#include "c2c/io/length_unit.h"
 #include "c2c/io/write_ply.h"
 #include "c2c/neigh/grid_mesh.h"
 #include "c2c/neigh/neighborhoods.h"
@@ -39,11 +40,11 @@ struct ConvertArgs {
   double time_limit = 0;
   std::size_t coarse_points = SegmentOptions{}.coarse_points;
   std::size_t html_points = report::HtmlOptions{}.max_points;
-  std::string unit = "MM";
+  std::string unit;  // empty: inferred (io::infer_unit)
 };
 
-void run_faceted(const Globals& g, const ConvertArgs& a, PointCloud cloud,
-                 const ProgressFn& progress) {
+void run_faceted(const Globals& g, const ConvertArgs& a, const io::LengthUnit& unit,
+                 PointCloud cloud, const ProgressFn& progress) {
   if (!cloud.is_mesh() && cloud.grid) {
     cloud.triangles = triangulate_grid(cloud, grid_graph(cloud));
     verbose(g, "triangulated the " + std::to_string(cloud.grid->width) + " x " +
@@ -52,7 +53,7 @@ void run_faceted(const Globals& g, const ConvertArgs& a, PointCloud cloud,
   }
   const FacetedResult result = build_faceted(cloud, progress);
   WriteShapeOptions options;
-  options.unit = a.unit;
+  options.unit = unit.name;
   write_shape(a.output, result.shape, options, progress);
   info(g, "wrote " + a.output.string() + ": " + std::to_string(result.faces) + " faces, " +
               (result.solid ? "closed solid" : "open shell") +
@@ -61,8 +62,8 @@ void run_faceted(const Globals& g, const ConvertArgs& a, PointCloud cloud,
                                          : ""));
 }
 
-void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cloud,
-                    const ProgressFn& progress, double read_s) {
+void run_primitives(const Globals& g, const ConvertArgs& a, const io::LengthUnit& unit,
+                    const PointCloud& cloud, const ProgressFn& progress, double read_s) {
   ConvertOptions opt;
   opt.segment.time_limit_s = a.time_limit;
   opt.segment.coarse_points = a.coarse_points;
@@ -77,7 +78,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   Stopwatch clock;
   const report::ConversionReport rep0 = conversion_report(r);
   WriteShapeOptions wopt;
-  wopt.unit = a.unit;
+  wopt.unit = unit.name;
   for (int id : r.model_face_ids) {
     const bool known =
         id >= 0 && id < static_cast<int>(rep0.faces.size()) && rep0.faces[id].surface;
@@ -109,7 +110,8 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
   auto absolute = [](const std::filesystem::path& p) {
     return p.empty() || p == "-" ? p.string() : std::filesystem::absolute(p).string();
   };
-  rep.files = {absolute(a.input.path), absolute(a.output), absolute(a.labels), a.unit};
+  rep.files = {absolute(a.input.path), absolute(a.output), absolute(a.labels), unit.name,
+               unit.source};
   if (!a.report.empty() || !a.html.empty()) {
     const ShapeMesh mesh = tessellate(r.model);
     rep.rescan =
@@ -118,7 +120,7 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const PointCloud& cl
     if (!a.report.empty()) write_text(a.report, json.dump(2) + "\n");
     if (!a.html.empty()) {
       const report::HtmlScene scene{a.input.path.filename().string(),
-                                    a.unit,
+                                    unit.name,
                                     cloud.positions,
                                     seg.labels,
                                     seg.residuals,
@@ -154,17 +156,21 @@ void run_convert(const Globals& g, const ConvertArgs& a) {
   cad_format_from_extension(a.output);  // reject a bad extension before any work
   check_outputs({a.output, a.labels, a.report, a.segments_ply, a.html}, {a.input.path}, a.force);
   Stopwatch clock;
-  PointCloud cloud = a.input.read(g);
+  std::string format;
+  PointCloud cloud = a.input.read(g, &format);
   const double read_s = clock.lap();
+  const io::LengthUnit unit =
+      a.unit.empty() ? io::infer_unit(format, cloud) : io::LengthUnit{a.unit, "given"};
+  verbose(g, "coordinates in " + unit.name + ": " + unit.source);
   const ProgressFn progress = progress_bar(g);
   if (a.faceted) {
     if (!a.labels.empty() || !a.report.empty() || !a.segments_ply.empty() || !a.html.empty())
       throw Error(ErrorCode::kUsage,
                   "--labels, --report, --segments-ply and --html need the primitive pipeline (no "
                   "--faceted)");
-    run_faceted(g, a, std::move(cloud), progress);
+    run_faceted(g, a, unit, std::move(cloud), progress);
   } else {
-    run_primitives(g, a, cloud, progress, read_s);
+    run_primitives(g, a, unit, cloud, progress, read_s);
   }
 }
 
@@ -204,8 +210,9 @@ void add_convert_command(CLI::App& app, const Globals& g) {
          "the labels then settled on every point (0: segment every point)")
       ->capture_default_str();
   cmd->add_flag("-f,--force", a->force, "Overwrite the output files if they exist");
-  cmd->add_option("--unit", a->unit, "Length unit of the scan's coordinates (MM, M, INCH, ...)")
-      ->default_val("MM");
+  cmd->add_option("--unit", a->unit,
+                  "Length unit of the scan's coordinates (MM, M, INCH, ...; default: PCD files "
+                  "and scans under 10 units across in M, others in MM)");
   cmd->callback([&g, a] { run_convert(g, *a); });
 }
 

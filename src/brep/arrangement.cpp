@@ -146,7 +146,8 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
     occt::Images r{mv.Shape(), {}};
     for (TopExp_Explorer e(r.shape, TopAbs_FACE); e.More(); e.Next()) {
       TopLoc_Location loc;
-      const auto it = a.origin_of_surface.find(BRep_Tool::Surface(TopoDS::Face(e.Current()), loc).get());
+      const auto it =
+          a.origin_of_surface.find(BRep_Tool::Surface(TopoDS::Face(e.Current()), loc).get());
       if (it != a.origin_of_surface.end()) r.images.emplace_back(e.Current(), it->second);
     }
     return r;

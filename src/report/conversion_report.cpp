@@ -52,7 +52,8 @@ nlohmann::json report_json(const ConversionReport& r) {
   const nlohmann::json files = {{"scan", r.files.scan},
                                 {"model", r.files.model},
                                 {"labels", r.files.labels},
-                                {"unit", r.files.unit}};
+                                {"unit", r.files.unit},
+                                {"unit_source", r.files.unit_source}};
   return {{"points", r.points}, {"spacing", r.spacing},        {"noise", r.noise},
           {"faces", faces},     {"relations", relations},      {"edges", edges},
           {"solid", solid},     {"timings", timings},          {"rescan", rescan},
@@ -150,7 +151,8 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
       return files.has(key) ? files.at(key).text() : std::string();
     };
     r.files = {path("scan"), path("model"), path("labels"),
-               files.has("unit") ? files.at("unit").text() : "MM"};
+               files.has("unit") ? files.at("unit").text() : "MM",
+               files.has("unit_source") ? files.at("unit_source").text() : std::string()};
   }
   if (root.has("model_faces")) {
     const JsonField list = root.at("model_faces");

@@ -58,8 +58,14 @@ TEST(Cli, ConvertFacetedClosedMeshToStepSolid) {
   const ShapeSummary s = read_cad(out).summary();
   EXPECT_EQ(s.faces, 12);
   EXPECT_EQ(s.solids, 1);
-  // 2 x 3 x 4, exact for plane faces; 1e-6 covers the reals as STEP prints them (~13 digits).
-  EXPECT_NEAR(s.volume, 24.0, 1e-6);
+  // 2 x 3 x 4, exact for plane faces, in metres (a scan 5.4 units across, no unit given) read
+  // back in millimetres; 1e-6 relative covers the reals as STEP prints them (~13 digits).
+  EXPECT_NEAR(s.volume, 24.0e9, 24.0e9 * 1e-6);
+  // In the unit given.
+  const CliRun mm =
+      run("convert " + in.string() + " --faceted --unit MM -f -o " + out.string(), dir);
+  ASSERT_EQ(mm.code, 0) << mm.err;
+  EXPECT_NEAR(read_cad(out).summary().volume, 24.0, 24.0 * 1e-6);
 }
 
 TEST(Cli, ConvertFacetedOrganisedExampleKeepsTriangleCount) {

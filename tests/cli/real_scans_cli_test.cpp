@@ -50,6 +50,10 @@ TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rep = nlohmann::json::parse(std::ifstream(report));
   EXPECT_FALSE(rep["faces"].empty());
+  // The real sensors' scans (and the bundled Kinect scene) are in metres, which no file says.
+  if (scan.string().find("/real/") != std::string::npos || scan.stem() == "boxes_kinect") {
+    EXPECT_EQ(rep["files"]["unit"], "M") << rep["files"]["unit_source"];
+  }
   const ShapeSummary s = read_cad(step).summary();
   EXPECT_GT(s.faces, 0);
   if (rep["solid"]["closed"].get<bool>() && rep["solid"]["valid"].get<bool>()) {

@@ -27,7 +27,7 @@ ConversionReport example() {
              ""};
   r.timings = {{"normals", 0.25}, {"segmentation", 1.5}};
   r.rescan.push_back({"inferred", 3, {0, 0, -1}, 5.0, 0, "no point saw it"});
-  r.files = {"/scans/a.ply", "/out/a.step", "/out/a.labels", "M"};
+  r.files = {"/scans/a.ply", "/out/a.step", "/out/a.labels", "M", "given"};
   r.model_faces = {0, 1, 3, -1};
   return r;
 }
@@ -45,6 +45,7 @@ TEST(ConversionReport, ReadsBackWhatItWrote) {
   EXPECT_TRUE(back.faces[3].inferred);
   EXPECT_EQ(back.edges[1].b, -1);
   EXPECT_EQ(back.files.unit, "M");
+  EXPECT_EQ(back.files.unit_source, "given");
   EXPECT_EQ(back.model_faces, r.model_faces);
   EXPECT_EQ(back.timings.size(), 2u);  // "total" is the writer's sum, not a stage
 }

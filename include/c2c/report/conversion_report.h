@@ -61,6 +61,7 @@ struct ScanHint {
 struct ReportFiles {
   std::string scan, model, labels;  // absolute paths; empty when not written
   std::string unit = "MM";
+  std::string unit_source;  // "given" (--unit), or the rule that inferred it (io::infer_unit)
 };
 
 struct ConversionReport {

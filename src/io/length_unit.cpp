@@ -1,0 +1,16 @@
+#include "c2c/io/length_unit.h"
+
+#include <sstream>
+
+namespace c2c::io {
+
+LengthUnit infer_unit(const std::string& format, const PointCloud& cloud) {
+  if (format == "pcd") return {"M", "PCD files are in metres (the PCL convention)"};
+  const double diagonal = bounding_box(cloud.positions).diagonal();
+  std::ostringstream why;
+  why << "the scan is " << diagonal << " units across ("
+      << (diagonal < kMetresBelow ? "under " : "at least ") << kMetresBelow << ")";
+  return {diagonal < kMetresBelow ? "M" : "MM", why.str()};
+}
+
+}  // namespace c2c::io
