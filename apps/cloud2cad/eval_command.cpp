@@ -38,8 +38,10 @@ void run_eval(const Globals& g, const EvalArgs& a) {
   for (const FaceInfo& f : gt.faces) truth.surfaces[f.group] = f.surface;
   const double diagonal = gt.diagonal;
   pred.labels = io::read_labels(a.labels);
+  std::string unit = "MM";  // the scan's, which the solids are compared in
   if (!a.report.empty()) {
     const report::ConversionReport rep = report::read_report(a.report);
+    unit = rep.files.unit;
     for (std::size_t f = 0; f < rep.faces.size(); ++f)
       pred.surfaces[static_cast<int>(f)] = rep.faces[f].surface;
   }
@@ -62,9 +64,9 @@ void run_eval(const Globals& g, const EvalArgs& a) {
   if (!a.solid.empty()) {
     if (a.model.empty())
       throw Error(ErrorCode::kUsage, "--solid needs --model (the original CAD model)");
-    const Shape model =
-        std::filesystem::exists(a.model) ? read_cad(a.model) : synth::build_model(a.model.string());
-    const eval::SolidMetrics sm = eval::compare_solids(model, read_cad(a.solid));
+    const Shape model = std::filesystem::exists(a.model) ? read_cad(a.model, unit)
+                                                         : synth::build_model(a.model.string());
+    const eval::SolidMetrics sm = eval::compare_solids(model, read_cad(a.solid, unit));
     out["solid"] = {
         {"valid", sm.valid},
         {"closed", sm.closed},

@@ -118,23 +118,31 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
                                    std::string& note) {
   Arrangement a;
   std::vector<TopoDS_Shape> args;
+  std::vector<int> face_of_arg;  // the input face each argument extends (some extend to none)
   for (std::size_t i = 0; i < faces.size(); ++i) {
     a.geoms.push_back(occt::geom_surface(faces[i].surface));
     a.origin_of_surface[a.geoms.back().get()] = static_cast<int>(i);
     const TopoDS_Face f = extended_face(faces[i], a.geoms.back(), margin, corners, opt.span_box);
-    if (!f.IsNull()) args.push_back(f);
+    if (f.IsNull()) continue;
+    args.push_back(f);
+    face_of_arg.push_back(static_cast<int>(i));
   }
+  std::vector<int> arg_of_face(faces.size(), -1);
+  for (std::size_t k = 0; k < face_of_arg.size(); ++k)
+    arg_of_face[face_of_arg[k]] = static_cast<int>(k);
   // The boolean checks its progress indicator's break only between its own stages, not inside
   // the nested one it runs on the section edges (merging coincident vertices of a hundred
   // near-coplanar planes there took 14 minutes past a 12-s limit), so it runs in a guarded
-  // child, killed when the limit has passed; each piece's input face comes back with it.
+  // child, killed when the limit has passed; each piece's argument comes back with it. The
+  // child runs it on one thread: the TBB workers OCCT's parallel loops would use do not exist
+  // after a fork.
   const double seconds = opt.time_limit_s > 0 ? opt.time_limit_s : 0;
   auto make_volume = [&](const TopoDS_Shape&, const std::vector<TopoDS_Shape>& in) {
     BOPAlgo_MakerVolume mv;
     TopTools_ListOfShape list;
     for (const TopoDS_Shape& f : in) list.Append(f);
     mv.SetArguments(list);
-    mv.SetRunParallel(true);
+    mv.SetRunParallel(seconds <= 0);
     mv.SetIntersect(true);
     mv.SetAvoidInternalShapes(true);  // dangling pieces inside a cell bound nothing
     if (fuzzy > 0) mv.SetFuzzyValue(fuzzy);
@@ -148,7 +156,8 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
       TopLoc_Location loc;
       const auto it =
           a.origin_of_surface.find(BRep_Tool::Surface(TopoDS::Face(e.Current()), loc).get());
-      if (it != a.origin_of_surface.end()) r.images.emplace_back(e.Current(), it->second);
+      if (it != a.origin_of_surface.end() && arg_of_face[it->second] >= 0)
+        r.images.emplace_back(e.Current(), arg_of_face[it->second]);
     }
     return r;
   };
@@ -173,9 +182,9 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
   // The pieces' surfaces, read back from the child, stand for their input faces too.
   TopTools_DataMapOfShapeInteger origin_of_face;
   for (const auto& [f, k] : volume->images) {
-    origin_of_face.Bind(f, k);
+    origin_of_face.Bind(f, face_of_arg[k]);
     TopLoc_Location loc;
-    a.origin_of_surface[BRep_Tool::Surface(TopoDS::Face(f), loc).get()] = k;
+    a.origin_of_surface[BRep_Tool::Surface(TopoDS::Face(f), loc).get()] = face_of_arg[k];
   }
   for (TopExp_Explorer c(volume->shape, TopAbs_SOLID); c.More(); c.Next(), ++a.cells)
     for (TopExp_Explorer e(c.Current(), TopAbs_FACE); e.More(); e.Next()) {

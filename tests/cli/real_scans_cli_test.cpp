@@ -54,7 +54,8 @@ TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
   if (scan.string().find("/real/") != std::string::npos || scan.stem() == "boxes_kinect") {
     EXPECT_EQ(rep["files"]["unit"], "M") << rep["files"]["unit_source"];
   }
-  const ShapeSummary s = read_cad(step).summary();
+  // Read back in the scan's unit, the report's.
+  const ShapeSummary s = read_cad(step, rep["files"]["unit"].get<std::string>()).summary();
   EXPECT_GT(s.faces, 0);
   if (rep["solid"]["closed"].get<bool>() && rep["solid"]["valid"].get<bool>()) {
     EXPECT_EQ(s.solids, 1) << "the report says one closed valid solid";
