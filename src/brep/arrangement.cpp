@@ -131,7 +131,7 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
   for (std::size_t k = 0; k < face_of_arg.size(); ++k)
     arg_of_face[face_of_arg[k]] = static_cast<int>(k);
   // The boolean checks its progress indicator's break only between its own stages, not inside
-  // the nested one it runs on the section edges (merging coincident vertices of a hundred
+  // the nested one it runs on the section edges (merging coincident vertices of 80
   // near-coplanar planes there took 14 minutes past a 12-s limit), so it runs in a guarded
   // child, killed when the limit has passed; each piece's argument comes back with it. The
   // child runs it on one thread: the TBB workers OCCT's parallel loops would use do not exist
