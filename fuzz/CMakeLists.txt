@@ -15,26 +15,34 @@
 # file.
 add_custom_target(fuzz_targets)  # every target below (the fuzz build preset)
 
-# One run of fuzz_NAME as the CTest test LABEL.NAME: SEED and LENGTH are libFuzzer's flags.
-function(c2c_fuzz_run name label seed length timeout)
+# One run of fuzz_NAME as the CTest test LABEL.NAME: SEED, LENGTH and MEMORY are libFuzzer's flags.
+function(c2c_fuzz_run name label seed length memory timeout)
   set(grown ${CMAKE_CURRENT_BINARY_DIR}/corpus-${label}-${name})  # emptied before each run
   add_test(NAME ${label}.${name}
            COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\" && shift && exec \"$@\"" fuzz ${grown}
-                   $<TARGET_FILE:fuzz_${name}> ${seed} ${length} -timeout=10 -rss_limit_mb=2048
+                   $<TARGET_FILE:fuzz_${name}> ${seed} ${length} -timeout=10 ${memory}
                    -artifact_prefix=${CMAKE_CURRENT_BINARY_DIR}/crash-${name}- -print_final_stats=1
                    ${grown} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   set_tests_properties(${label}.${name} PROPERTIES LABELS ${label} TIMEOUT ${timeout})
 endfunction()
 
+# FORKS: the target forks (read_cad's guarded child). Then libFuzzer runs no RSS-watching thread
+# and limits single allocations instead: clang 14's ASan takes no lock around fork, so a fork
+# while that thread holds an allocator lock (it does as it starts, next to the first input) leaves
+# the child waiting on it for ever, and the input reads as a hang.
 function(c2c_fuzz name source runs)
-  cmake_parse_arguments(F "" "" "DEFINITIONS;LIBS" ${ARGN})
+  cmake_parse_arguments(F "FORKS" "" "DEFINITIONS;LIBS" ${ARGN})
+  set(memory -rss_limit_mb=2048)
+  if(F_FORKS)
+    set(memory -rss_limit_mb=0 -malloc_limit_mb=2048)
+  endif()
   add_executable(fuzz_${name} ${source})
   target_compile_definitions(fuzz_${name} PRIVATE ${F_DEFINITIONS})
   target_link_libraries(fuzz_${name} PRIVATE ${F_LIBS})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   add_dependencies(fuzz_targets fuzz_${name})
-  c2c_fuzz_run(${name} fuzz -seed=1 -runs=${runs} 600)
-  c2c_fuzz_run(${name} fuzz-long -seed=0 -max_total_time=600 900)
+  c2c_fuzz_run(${name} fuzz -seed=1 -runs=${runs} "${memory}" 600)
+  c2c_fuzz_run(${name} fuzz-long -seed=0 -max_total_time=600 "${memory}" 900)
 endfunction()
 
 foreach(format ply pcd xyz off obj stl)
@@ -49,5 +57,5 @@ c2c_fuzz(report json_fuzz.cpp 200000 DEFINITIONS C2C_FUZZ_JSON=1 LIBS c2c::repor
 c2c_fuzz(truth json_fuzz.cpp 200000 DEFINITIONS C2C_FUZZ_JSON=2 LIBS c2c::synth)
 c2c_fuzz(index json_fuzz.cpp 50000 DEFINITIONS C2C_FUZZ_JSON=3 LIBS c2c::retrieve)
 # STEP's 300 inputs take about 30 s, IGES's 1,000 about 50 s.
-c2c_fuzz(step cad_fuzz.cpp 300 DEFINITIONS C2C_FUZZ_EXT=".step" LIBS c2c::brep)
-c2c_fuzz(iges cad_fuzz.cpp 1000 DEFINITIONS C2C_FUZZ_EXT=".iges" LIBS c2c::brep)
+c2c_fuzz(step cad_fuzz.cpp 300 FORKS DEFINITIONS C2C_FUZZ_EXT=".step" LIBS c2c::brep)
+c2c_fuzz(iges cad_fuzz.cpp 1000 FORKS DEFINITIONS C2C_FUZZ_EXT=".iges" LIBS c2c::brep)
