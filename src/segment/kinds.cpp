@@ -3,6 +3,25 @@
 
 namespace c2c::segment_detail {
 
+namespace {
+
+// The sigma of residuals from their median absolute value (1.4826 times it, for a normal law).
+double robust_sigma(std::vector<double> r) {
+  if (r.empty()) return 0;
+  for (double& e : r) e = std::abs(e);
+  const auto mid = r.begin() + std::ptrdiff_t(r.size() / 2);
+  std::nth_element(r.begin(), mid, r.end());
+  return 1.4826 * *mid;
+}
+
+double root_mean_square(const std::vector<double>& r) {
+  double ss = 0;
+  for (double e : r) ss += e * e;
+  return r.empty() ? 0.0 : std::sqrt(ss / double(r.size()));
+}
+
+}  // namespace
+
 void Segmenter::dissolve_explained_faces() {
   std::vector<std::vector<PointId>> members = face_members();
   std::vector<std::size_t> order(faces_.size());
@@ -62,20 +81,35 @@ void Segmenter::dissolve_explained_faces() {
   }
 }
 
+bool Segmenter::bends_beyond_systematic(const std::vector<double>& simpler,
+                                        const std::vector<double>& curved) const {
+  const double a = robust_sigma(simpler), b = robust_sigma(curved);
+  const double bend = std::sqrt(std::max(0.0, a * a - b * b));
+  const double left = std::sqrt(std::max(0.0, b * b - random_noise_ * random_noise_));
+  if (std::getenv("C2C_DBG")) fprintf(stderr, "veto? plane %.5f curved %.5f random %.5f noise %.5f bend %.5f left %.5f n %zu -> %d\n", a, b, random_noise_, noise_, bend, left, curved.size(), int(bend > kSystematicMargin * left));
+  return bend > kSystematicMargin * left;
+}
+
 void Segmenter::settle_kinds() {
   std::vector<std::vector<PointId>> members = face_members();
   for (std::size_t f = 0; f < faces_.size(); ++f) {
     if (members[f].size() < min_face_ || !faces_[f].surface) continue;
     auto s = select(members[f]);
     // A curved face that a plane explains about as well is a plane: a few of its neighbours'
-    // points along the edges of a 6 x 12 mm face bend the choice into a cylinder.
+    // points along the edges of a 6 x 12 mm face bend the choice into a cylinder. So is one whose
+    // bend away from the plane is not clearly more than the systematic error it leaves: that
+    // curvature follows the error's structure, not the shape (a cardboard box side under a depth
+    // camera bends 2.6 mm rms into a 1.4-m cylinder that still misses it by 1.5 mm beyond the
+    // noise). Settled faces only: a region still growing across two surfaces leaves residuals that
+    // read as systematic error. Robust scales (the median absolute residual) keep a few points of
+    // a neighbouring face out of both sides.
     if (s && kind_of(*s) != SurfaceKind::kPlane) {
       const std::vector<Vec3> p = subset(members[f], false);
       const auto plane = fit_plane(p);
-      const double n = double(p.size());
-      double curved = 0;
-      for (const Vec3& x : p) curved += signed_distance(*s, x) * signed_distance(*s, x);
-      if (plane && plane->rms <= kClearlyWorse * std::max(std::sqrt(curved / n), noise_))
+      std::vector<double> curved;
+      for (const Vec3& x : p) curved.push_back(signed_distance(*s, x));
+      if (plane && (plane->rms <= kClearlyWorse * std::max(root_mean_square(curved), noise_) ||
+                    !bends_beyond_systematic(plane->residuals, curved)))
         s = plane->surface;
     }
     if (!s || kind_of(*s) == kind_of(*faces_[f].surface)) continue;

@@ -11,16 +11,29 @@ bool Segmenter::merge_if_explained(int a, int b, const Surface& start) {
   both.insert(both.end(), fb.points.begin(), fb.points.end());
   const auto s = refine(start, both);
   if (!s) return false;
-  std::size_t ok = 0;
-  for (PointId i : both) ok += within(*s, i);
-  if (ok < both.size() * 95 / 100) return false;
-  // ... and explains them about as well as their own surfaces do (or the noise): a cone
-  // through a sphere corner and the ends of its three fillets accepts them all but misses by
-  // 1.2-1.6 times as much; fragments of one surface by under 1.05 times.
+  // One surface explains them when it takes 95% of their points within the tolerance, and
+  // misses them about as well as their own surfaces do (or the noise): a cone through a sphere
+  // corner and the ends of its three fillets accepts them all but misses by 1.2-1.6 times as
+  // much; fragments of one surface by under 1.05 times. Or when it misses them by no more than
+  // twice the systematic error the two leave (what their residuals hold beyond the random noise;
+  // the margin a curved kind must bend beyond, select_surface), the tolerance widened by as
+  // much: each fragment of a surface a depth camera warped follows its own part of the warp,
+  // and one surface over both misses by that much more (a pipe in two cylinders 5 mm apart in
+  // radius, a table top in two planes a degree apart).
   const double n = double(both.size());
-  const double pooled =
-      std::sqrt((sum_squares(*fa.surface, fa.points) + sum_squares(*fb.surface, fb.points)) / n);
-  if (rms(*s, both) > kClearlyWorse * std::max(pooled, noise_)) return false;
+  const double pooled2 =
+      (sum_squares(*fa.surface, fa.points) + sum_squares(*fb.surface, fb.points)) / n;
+  const double union2 = sum_squares(*s, both) / n;
+  const double least2 = std::min(sum_squares(*fa.surface, fa.points) / double(fa.points.size()),
+                                 sum_squares(*fb.surface, fb.points) / double(fb.points.size()));
+  const double systematic = std::sqrt(std::max(0.0, least2 - random_noise_ * random_noise_));
+  const double allowed = kSystematicMargin * systematic;
+  const bool as_well = std::sqrt(union2) <= kClearlyWorse * std::max(std::sqrt(pooled2), noise_);
+  if (!as_well && std::sqrt(std::max(0.0, union2 - pooled2)) > allowed) return false;
+  const double reach = eps_ + (as_well ? 0.0 : allowed);
+  std::size_t ok = 0;
+  for (PointId i : both) ok += std::abs(signed_distance(*s, pts_[i])) <= reach;
+  if (ok < both.size() * 95 / 100) return false;
   fa.surface = s;
   fa.points = std::move(both);
   fb.points.clear();

@@ -65,11 +65,14 @@ double shown_noise(const Segmentation& s, double band) {
   return per_face.back().first;
 }
 
+// One segmentation with `stats`' noise, of a scan whose random error alone is `random_noise`.
 Segmentation segment_once(const PointCloud& cloud, const Neighborhoods& graph,
                           const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
-                          const SegmentOptions& options, const ProgressFn& progress) {
+                          double random_noise, const SegmentOptions& options,
+                          const ProgressFn& progress) {
   const std::size_t n = cloud.size();
-  const Tolerances fine = derive_tolerances(n, stats.spacing, graph_degree(graph), stats, options);
+  Tolerances fine = derive_tolerances(n, stats.spacing, graph_degree(graph), stats, options);
+  fine.random_noise = std::min(fine.random_noise, random_noise);
   if (!options.coarse_points || n <= 2 * options.coarse_points)
     return Segmenter(cloud, graph, normals, fine, options).run(progress);
   // The subsample is segmented with the scan's own distance, angle and noise, with its sizes
@@ -95,6 +98,7 @@ Segmentation segment_once(const PointCloud& cloud, const Neighborhoods& graph,
   t.eps = fine.eps;
   t.cos_max = fine.cos_max;
   t.noise = fine.noise;
+  t.random_noise = fine.random_noise;
   const Segmentation s = Segmenter(sub, coarse.graph, sub_normals, t, sub_options).run(progress);
   return Segmenter(cloud, graph, normals, fine, options).refine_from(s, coarse.cell);
 }
@@ -105,7 +109,9 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
                                 const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
                                 const SegmentOptions& options, const ProgressFn& progress) {
   const Deadline deadline = Deadline::limit(options.time_limit_s);
-  Segmentation s = segment_once(cloud, graph, normals, stats, options, progress);
+  // The random error alone: ideal scans' faces show up to kShowsMore times the local estimate.
+  const double random_noise = kShowsMore * stats.noise;
+  Segmentation s = segment_once(cloud, graph, normals, stats, random_noise, options, progress);
   s.noise = stats.noise;
   if (options.tolerance) return s;
   // Errors that neighbouring points share (a depth camera matches blocks of pixels, and its
@@ -130,7 +136,8 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
     wider.noise *= ratio;
     SegmentOptions rest = options;
     rest.time_limit_s = deadline.option_left(0.1);
-    Segmentation again = segment_once(cloud, graph, normals, wider, rest, progress);
+    Segmentation again =
+        segment_once(cloud, graph, normals, wider, random_noise, rest, progress);
     if (deadline.passed()) break;
     current = wider;
     s = std::move(again);

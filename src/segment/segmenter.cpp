@@ -24,6 +24,7 @@ Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighb
   t.cos_max = std::cos(angle);
   t.min_face = options.min_face_points.value_or(std::max<std::size_t>(30, n / 2000));
   t.noise = std::max(stats.noise, 0.05 * spacing);
+  t.random_noise = t.noise;
   const double r = 5 * stats.noise / spacing;
   t.core_rings = static_cast<int>(std::clamp(std::ceil(1.5 * t.eps / spacing), 3.0, 20.0));
   t.seed_size = options.seed_size.value_or(
@@ -43,6 +44,7 @@ Segmenter::Segmenter(const PointCloud& cloud, const Neighborhoods& graph,
       eps_(tolerances.eps),
       cos_max_(tolerances.cos_max),
       noise_(tolerances.noise),
+      random_noise_(tolerances.random_noise),
       min_face_(tolerances.min_face),
       seed_size_(tolerances.seed_size),
       core_rings_(tolerances.core_rings) {

@@ -29,6 +29,13 @@ constexpr std::size_t kFitPoints = 2048;  // refits use at most this many (strid
 // their own rms, a cone through a sphere corner and three fillet ends misses by 1.2-1.6.
 constexpr double kClearlyWorse = 1.1;
 
+// Systematic error (what a face's residuals hold beyond the random noise: a calibration warp,
+// disparity terraces, a bulging cardboard side) is structure no surface of these kinds explains.
+// A settled curved face must bend away from its plane by over this many times the systematic
+// error it leaves to stay curved, and one surface may miss two fragments by up to this many times
+// theirs more than their own surfaces do.
+constexpr double kSystematicMargin = 2;
+
 // The distance tolerance in noise sigmas (at least a fifth of the spacing: derive_tolerances).
 constexpr double kToleranceSigmas = 3;
 
@@ -40,6 +47,9 @@ struct Tolerances {
   double eps = 0;      // distance tolerance
   double cos_max = 0;  // cosine of the normal-angle tolerance
   double noise = 0;    // sigma the kind choice scores against
+  // Sigma of the scanner's random error alone: the scan's local estimate, which a pass segmenting
+  // with the noise the faces showed widens `noise` beyond (the rest is systematic error).
+  double random_noise = 0;
   std::size_t min_face = 30;
   int seed_size = 30;
   int core_rings = 3;  // border rings left out when a region's kind is decided
@@ -292,6 +302,10 @@ class Segmenter {
   // its final points, all of them now, each face's kind is chosen once more and kept when the
   // new surface explains its points.
   void settle_kinds();
+  // Whether a curved surface's residuals `curved` lie below a simpler one's `simpler` (on the
+  // same points) by more than kSystematicMargin times the systematic error the curved one leaves.
+  bool bends_beyond_systematic(const std::vector<double>& simpler,
+                               const std::vector<double>& curved) const;
 
   // Two walls a few noise sigmas apart (a thin tube's inner and outer wall under noise that the
   // local fits, straddling both, read as twice what it is) grow into one face whose surface runs
@@ -321,7 +335,7 @@ class Segmenter {
   const std::vector<Rgb>* colors_ = nullptr;  // the scan's colours, with the colour cue
   // With the colour cue: colours averaged over each neighbourhood
   std::vector<Eigen::Vector3f> colour_;
-  const double eps_, cos_max_, noise_;
+  const double eps_, cos_max_, noise_, random_noise_;
   const std::size_t min_face_;
   const int seed_size_;
   const int core_rings_;
