@@ -21,6 +21,7 @@
 #include <TopoDS_Edge.hxx>
 #include <TopoDS_Shell.hxx>
 #include <TopoDS_Solid.hxx>
+#include <TopoDS_Vertex.hxx>
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -223,6 +224,23 @@ Merged merge_and_repair(const Boundary& b, const SolidOptions& opt, SolidResult&
   return m;
 }
 
+// 5b. OCCT accepts edges and vertices of any tolerance, but a shape whose edges meet only within
+// more than the scan's point spacing (a near-tangent intersection the boolean closed by widening
+// them: 11 mm on a 70-mm part) is no exact solid, and other programs read it back as a
+// different one (FreeCAD's STEP import: 3% more volume): it is not called valid.
+void hold_tolerances(const TopoDS_Shape& shape, const SolidOptions& opt, SolidResult& out) {
+  double worst = 0;
+  for (TopExp_Explorer e(shape, TopAbs_VERTEX); e.More(); e.Next())
+    worst = std::max(worst, BRep_Tool::Tolerance(TopoDS::Vertex(e.Current())));
+  for (TopExp_Explorer e(shape, TopAbs_EDGE); e.More(); e.Next())
+    worst = std::max(worst, BRep_Tool::Tolerance(TopoDS::Edge(e.Current())));
+  const double spacing = 1 / std::sqrt(opt.density);
+  if (!out.valid || worst <= spacing) return;
+  out.valid = false;
+  out.repair += std::string(out.repair.empty() ? "" : "; ") + "its edges meet only within " +
+                std::to_string(worst) + ", over the point spacing " + std::to_string(spacing);
+}
+
 // 6. The result's faces: the input face each lies on and the share of its expected points
 // found on it.
 std::vector<SolidResultFace> result_faces(const Merged& m, const Boundary& b, const Arrangement& a,
@@ -338,6 +356,7 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
     }
     make_shells(b);
     const Merged m = merge_and_repair(b, opt, out);
+    hold_tolerances(m.shape, opt, out);
     out.closed = b.closed;
     out.shape = make_shape(m.shape);
     out.faces = result_faces(m, b, *a, ev, faces, 1e-6 * diagonal, opt);

@@ -73,10 +73,26 @@ std::optional<std::string> degenerate_for(const Surface& s, double extent) {
   if (const auto* t = std::get_if<Torus>(&s)) {
     if (t->minor_radius > t->major_radius)
       return std::string("torus tube radius over its major radius (a spindle)");
-    return flat("torus tube", t->minor_radius);
+    if (auto tube = flat("torus tube", t->minor_radius)) return tube;
+    return flat("torus major", t->major_radius);  // a cylinder bent by a few sigmas
   }
   return std::nullopt;
 }
+
+namespace {
+
+// The winner on a subset, refined on every point from where the subset left it; a refinement that
+// drifts into a degenerate surface (a cone past 80 degrees) is not kept when `hold` says so.
+FitResult on_every_point(const FitResult& winner, std::span<const Eigen::Vector3d> points,
+                         const SelectOptions& options, bool hold, double extent) {
+  if (options.method != FitMethod::kGeometric) return make_result(winner.surface, points);
+  auto refined = refine_geometric(winner.surface, points, options.geometric);
+  if (!refined || (hold && degenerate_for(refined->surface, extent)))
+    return make_result(winner.surface, points);
+  return std::move(*refined);
+}
+
+}  // namespace
 
 std::optional<Selection> select_surface(const FitInput& full, const SelectOptions& options) {
   // The subset the kinds are compared on.
@@ -184,18 +200,9 @@ std::optional<Selection> select_surface(const FitInput& full, const SelectOption
   for (std::size_t i = best + 1; i < sel.candidates.size(); ++i)
     if (sel.scores[i] < sel.scores[best] && sel.vetoes[i].empty()) best = i;
   sel.best = sel.candidates[best];
-  if (in.points.size() != total) {
-    if (options.method == FitMethod::kGeometric) {
-      // Refine the winner on every point, from where the subset left it.
-      auto refined = refine_geometric(sel.best.surface, full.points, options.geometric);
-      if (refined)
-        sel.best = std::move(*refined);
-      else
-        sel.best = make_result(sel.best.surface, full.points);
-    } else {
-      sel.best = make_result(sel.best.surface, full.points);
-    }
-  }
+  if (in.points.size() != total)
+    sel.best = on_every_point(sel.best, full.points, options,
+                              options.reject_degenerate && sel.vetoes[best].empty(), extent);
   return sel;
 }
 

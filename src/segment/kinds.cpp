@@ -86,7 +86,6 @@ bool Segmenter::bends_beyond_systematic(const std::vector<double>& simpler,
   const double a = robust_sigma(simpler), b = robust_sigma(curved);
   const double bend = std::sqrt(std::max(0.0, a * a - b * b));
   const double left = std::sqrt(std::max(0.0, b * b - random_noise_ * random_noise_));
-  if (std::getenv("C2C_DBG")) fprintf(stderr, "veto? plane %.5f curved %.5f random %.5f noise %.5f bend %.5f left %.5f n %zu -> %d\n", a, b, random_noise_, noise_, bend, left, curved.size(), int(bend > kSystematicMargin * left));
   return bend > kSystematicMargin * left;
 }
 
@@ -112,14 +111,18 @@ void Segmenter::settle_kinds() {
                     !bends_beyond_systematic(plane->residuals, curved)))
         s = plane->surface;
     }
-    if (!s || kind_of(*s) == kind_of(*faces_[f].surface)) continue;
+    // A degenerate surface (a seed's, kept through growth) is chosen again even when the kind
+    // stays.
+    const double extent = extent_of(members[f]);
+    const bool degenerate = degenerate_for(*faces_[f].surface, extent).has_value();
+    if (!s || (kind_of(*s) == kind_of(*faces_[f].surface) && !degenerate)) continue;
     if (auto r = refine(*s, members[f])) s = r;
     std::size_t ok = 0;
     for (PointId i : members[f]) ok += within(*s, i);
     if (ok < most_of(members[f].size())) continue;
     // A kind with more curvature must also explain the points clearly better than the old
     // kind refitted on them (a fillet whose ends reach into its sphere corners is no cone).
-    if (curvature_rank(kind_of(*s)) > curvature_rank(kind_of(*faces_[f].surface))) {
+    if (!degenerate && curvature_rank(kind_of(*s)) > curvature_rank(kind_of(*faces_[f].surface))) {
       const auto old = refine(*faces_[f].surface, members[f]);
       if (old && rms(*old, members[f]) <= kClearlyWorse * std::max(rms(*s, members[f]), noise_)) {
         faces_[f].surface = old;

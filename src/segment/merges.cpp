@@ -10,27 +10,32 @@ bool Segmenter::merge_if_explained(int a, int b, const Surface& start) {
   std::vector<PointId> both = fa.points;
   both.insert(both.end(), fb.points.begin(), fb.points.end());
   const auto s = refine(start, both);
-  if (!s) return false;
+  if (!s || degenerate_for(*s, extent_of(both))) return false;
   // One surface explains them when it takes 95% of their points within the tolerance, and
   // misses them about as well as their own surfaces do (or the noise): a cone through a sphere
   // corner and the ends of its three fillets accepts them all but misses by 1.2-1.6 times as
-  // much; fragments of one surface by under 1.05 times. Or when it misses them by no more than
-  // twice the systematic error the two leave (what their residuals hold beyond the random noise;
-  // the margin a curved kind must bend beyond, select_surface), the tolerance widened by as
-  // much: each fragment of a surface a depth camera warped follows its own part of the warp,
-  // and one surface over both misses by that much more (a pipe in two cylinders 5 mm apart in
-  // radius, a table top in two planes a degree apart).
+  // much; fragments of one surface by under 1.05 times. Or when, on each fragment's points, it
+  // misses by no more than kSystematicMargin times the systematic error both fragments' own
+  // surfaces leave (what their residuals hold beyond the random noise), the tolerance widened by
+  // as much: each fragment of a surface a depth camera warped follows its own part of the warp,
+  // and one surface over both misses each by that much more (a pipe in two cylinders 5 mm apart
+  // in radius, a table top in two planes a degree apart). Each fragment on its own points, so
+  // that a fillet's misfit is not averaged away over the large plane beside it.
   const double n = double(both.size());
-  const double pooled2 =
-      (sum_squares(*fa.surface, fa.points) + sum_squares(*fb.surface, fb.points)) / n;
-  const double union2 = sum_squares(*s, both) / n;
-  const double least2 = std::min(sum_squares(*fa.surface, fa.points) / double(fa.points.size()),
-                                 sum_squares(*fb.surface, fb.points) / double(fb.points.size()));
-  const double systematic = std::sqrt(std::max(0.0, least2 - random_noise_ * random_noise_));
-  const double allowed = kSystematicMargin * systematic;
-  const bool as_well = std::sqrt(union2) <= kClearlyWorse * std::max(std::sqrt(pooled2), noise_);
-  if (!as_well && std::sqrt(std::max(0.0, union2 - pooled2)) > allowed) return false;
-  const double reach = eps_ + (as_well ? 0.0 : allowed);
+  const double own_a = sum_squares(*fa.surface, fa.points),
+               own_b = sum_squares(*fb.surface, fb.points);
+  const double pooled2 = (own_a + own_b) / n;
+  const bool as_well = rms(*s, both) <= kClearlyWorse * std::max(std::sqrt(pooled2), noise_);
+  double allowed = 0;
+  if (!as_well) {
+    const double na = double(fa.points.size()), nb = double(fb.points.size());
+    const double systematic2 = std::min(own_a / na, own_b / nb) - random_noise_ * random_noise_;
+    const double extra2 = std::max(sum_squares(*s, fa.points) - own_a, 0.0) / na;
+    const double extra2b = std::max(sum_squares(*s, fb.points) - own_b, 0.0) / nb;
+    allowed = kSystematicMargin * std::sqrt(std::max(0.0, systematic2));
+    if (std::sqrt(std::max(extra2, extra2b)) > allowed) return false;
+  }
+  const double reach = eps_ + allowed;
   std::size_t ok = 0;
   for (PointId i : both) ok += std::abs(signed_distance(*s, pts_[i])) <= reach;
   if (ok < both.size() * 95 / 100) return false;

@@ -136,8 +136,7 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
     wider.noise *= ratio;
     SegmentOptions rest = options;
     rest.time_limit_s = deadline.option_left(0.1);
-    Segmentation again =
-        segment_once(cloud, graph, normals, wider, random_noise, rest, progress);
+    Segmentation again = segment_once(cloud, graph, normals, wider, random_noise, rest, progress);
     if (deadline.passed()) break;
     current = wider;
     s = std::move(again);

@@ -112,11 +112,7 @@ std::optional<Selection> Segmenter::selection(const std::vector<PointId>& ids, b
     opt.kinds = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder};
     opt.reject_degenerate = false;
   }
-  if (whole && !whole->empty()) {
-    Vec3 lo = pts_[whole->front()], hi = lo;
-    for (PointId i : *whole) lo = lo.cwiseMin(pts_[i]), hi = hi.cwiseMax(pts_[i]);
-    opt.extent = (hi - lo).norm();
-  }
+  if (whole && !whole->empty()) opt.extent = extent_of(*whole);
   return select_surface({p, n}, opt);
 }
 
@@ -165,6 +161,10 @@ std::optional<Surface> Segmenter::refine(const Surface& s, const std::vector<Poi
   opt.max_iterations = 20;
   const auto r = refine_geometric(s, p, opt);
   if (!r) return std::nullopt;
+  // A refit may not drift into a surface no designer would draw for these points (a cone past
+  // 80 degrees, a torus into a spindle) that it did not start from.
+  const double extent = extent_of(ids);
+  if (degenerate_for(r->surface, extent) && !degenerate_for(s, extent)) return std::nullopt;
   return r->surface;
 }
 

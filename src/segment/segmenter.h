@@ -198,6 +198,14 @@ class Segmenter {
     return l >= 0 && faces_[l].surface ? &*faces_[l].surface : nullptr;
   }
 
+  // The diagonal of the points' bounding box.
+  double extent_of(const std::vector<PointId>& ids) const {
+    if (ids.empty()) return 0;
+    Vec3 lo = pts_[ids.front()], hi = lo;
+    for (PointId i : ids) lo = lo.cwiseMin(pts_[i]), hi = hi.cwiseMax(pts_[i]);
+    return (hi - lo).norm();
+  }
+
   std::vector<Vec3> subset(const std::vector<PointId>& ids, bool normals) const {
     std::vector<Vec3> out;
     const std::size_t n = ids.size(), m = std::min(n, kFitPoints);

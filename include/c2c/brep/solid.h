@@ -60,7 +60,7 @@ struct MassProperties {
 struct SolidResult {
   Shape shape;  // the solid (a compound when the inside cells form several), or null
   bool closed = false;
-  bool valid = false;  // BRepCheck_Analyzer accepts it
+  bool valid = false;  // BRepCheck_Analyzer accepts it, its edges meeting within the point spacing
   std::string repair;  // what ShapeFix changed after the exact construction; empty when nothing
   std::string note;    // why no solid was made, when none was
   int cells = 0, inside_cells = 0;

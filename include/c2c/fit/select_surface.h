@@ -61,8 +61,9 @@ struct Selection {
 // Why `s` is a surface no designer would draw for points spanning `extent` (the diagonal of their
 // bounding box), or nullopt: a sphere or cylinder of radius over ten times the extent (a plane
 // bent by a few sigmas), a cone within 1 degree of a cylinder or 10 degrees of a plane, a torus
-// whose tube is wider than its major radius (a self-intersecting spindle) or over ten times the
-// extent.
+// whose tube is wider than its major radius (a self-intersecting spindle) or whose tube or major
+// radius is over ten times the extent (a cylinder bent by a few sigmas). select_surface keeps its
+// winner's refinement on all the points only when that is not degenerate either.
 std::optional<std::string> degenerate_for(const Surface& s, double extent);
 
 std::optional<Selection> select_surface(const FitInput& in, const SelectOptions& options = {});
