@@ -299,6 +299,7 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
       rf.points = seg.faces[f].points.size();
       rf.rms = seg.faces[f].rms;
       rf.max_error = seg.faces[f].max_error;
+      rf.kind_rule = seg.faces[f].kind_rule;
     }
     rf.area = r.faces[f].area;
     rf.inferred = r.faces[f].inferred;

@@ -10,15 +10,17 @@ nlohmann::json report_json(const ConversionReport& r) {
   nlohmann::json faces = nlohmann::json::array();
   for (std::size_t i = 0; i < r.faces.size(); ++i) {
     const ReportFace& f = r.faces[i];
-    faces.push_back(
-        {{"id", i},
-         {"type", f.surface ? kind_name(kind_of(*f.surface)) : "unknown"},
-         {"params", f.surface ? surface_params_json(*f.surface) : nlohmann::json::object()},
-         {"points", f.points},
-         {"rms", f.rms},
-         {"max_error", f.max_error},
-         {"area", f.area},
-         {"inferred", f.inferred}});
+    nlohmann::json face = {
+        {"id", i},
+        {"type", f.surface ? kind_name(kind_of(*f.surface)) : "unknown"},
+        {"params", f.surface ? surface_params_json(*f.surface) : nlohmann::json::object()},
+        {"points", f.points},
+        {"rms", f.rms},
+        {"max_error", f.max_error},
+        {"area", f.area},
+        {"inferred", f.inferred}};
+    if (!f.kind_rule.empty()) face["kind_rule"] = f.kind_rule;
+    faces.push_back(std::move(face));
   }
   nlohmann::json timings = nlohmann::json::object();
   double total = 0;
@@ -98,6 +100,7 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
     if (f.has("max_error")) face.max_error = f.at("max_error").number(0);
     if (f.has("area")) face.area = f.at("area").number(0);
     if (f.has("inferred")) face.inferred = f.at("inferred").boolean();
+    if (f.has("kind_rule")) face.kind_rule = f.at("kind_rule").text();
     r.faces.push_back(std::move(face));
   }
   if (root.has("relations")) {

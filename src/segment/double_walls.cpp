@@ -62,7 +62,7 @@ void Segmenter::split_double_walls() {
     const Clusters c = two_means(residuals(*a));
     if (!(c.hi - c.lo > 0.5 * eps_) || !c.valley) continue;
     const int other = static_cast<int>(faces_.size());
-    faces_.push_back(SegmentFace{b, {}, 0.0, 0.0});
+    faces_.push_back(SegmentFace{b, {}, 0.0, 0.0, faces_[f].kind_rule});
     faces_[f].surface = a;
     for (std::size_t k = 0; k < ids.size(); ++k) label_[ids[k]] = in_b[k] ? other : int(f);
   }

@@ -14,6 +14,17 @@ double robust_sigma(std::vector<double> r) {
   return 1.4826 * *mid;
 }
 
+// Why the selection's winner won: it scored lowest, or a kind that scored lower was vetoed.
+std::string decided_by(const Selection& sel) {
+  std::size_t lowest = 0;
+  for (std::size_t i = 1; i < sel.scores.size(); ++i)
+    if (sel.scores[i] < sel.scores[lowest]) lowest = i;
+  if (sel.scores.empty() || kind_of(sel.candidates[lowest].surface) == kind_of(sel.best.surface))
+    return "the lowest score against the noise (BIC)";
+  return "a " + kind_name(kind_of(sel.candidates[lowest].surface)) +
+         " scored lower but was vetoed: " + sel.vetoes[lowest];
+}
+
 double root_mean_square(const std::vector<double>& r) {
   double ss = 0;
   for (double e : r) ss += e * e;
@@ -93,7 +104,10 @@ void Segmenter::settle_kinds() {
   std::vector<std::vector<PointId>> members = face_members();
   for (std::size_t f = 0; f < faces_.size(); ++f) {
     if (members[f].size() < min_face_ || !faces_[f].surface) continue;
-    auto s = select(members[f]);
+    const auto sel = selection(members[f], false);
+    std::optional<Surface> s;
+    std::string rule;
+    if (sel) s = sel->best.surface, rule = decided_by(*sel);
     // A curved face that a plane explains about as well is a plane: a few of its neighbours'
     // points along the edges of a 6 x 12 mm face bend the choice into a cylinder. So is one whose
     // bend away from the plane is not clearly more than the systematic error it leaves: that
@@ -107,29 +121,43 @@ void Segmenter::settle_kinds() {
       const auto plane = fit_plane(p);
       std::vector<double> curved;
       for (const Vec3& x : p) curved.push_back(signed_distance(*s, x));
-      if (plane && (plane->rms <= kClearlyWorse * std::max(root_mean_square(curved), noise_) ||
-                    !bends_beyond_systematic(plane->residuals, curved)))
-        s = plane->surface;
+      const std::string from = "a " + kind_name(kind_of(*s));
+      if (plane && plane->rms <= kClearlyWorse * std::max(root_mean_square(curved), noise_))
+        s = plane->surface, rule = "a plane explains the points about as well as " + from;
+      else if (plane && !bends_beyond_systematic(plane->residuals, curved))
+        s = plane->surface, rule = from + " bends from the plane by under " +
+                                   std::to_string(int(kSystematicMargin)) +
+                                   " times the systematic error it leaves";
     }
     // A degenerate surface (a seed's, kept through growth) is chosen again even when the kind
     // stays.
     const double extent = extent_of(members[f]);
     const bool degenerate = degenerate_for(*faces_[f].surface, extent).has_value();
-    if (!s || (kind_of(*s) == kind_of(*faces_[f].surface) && !degenerate)) continue;
+    if (!s) continue;
+    if (kind_of(*s) == kind_of(*faces_[f].surface) && !degenerate) {
+      faces_[f].kind_rule = rule;
+      continue;
+    }
     if (auto r = refine(*s, members[f])) s = r;
     std::size_t ok = 0;
     for (PointId i : members[f]) ok += within(*s, i);
-    if (ok < most_of(members[f].size())) continue;
+    const std::string kept = "kept: a " + kind_name(kind_of(*s));
+    if (ok < most_of(members[f].size())) {
+      faces_[f].kind_rule = kept + " would not take most of its points";
+      continue;
+    }
     // A kind with more curvature must also explain the points clearly better than the old
     // kind refitted on them (a fillet whose ends reach into its sphere corners is no cone).
     if (!degenerate && curvature_rank(kind_of(*s)) > curvature_rank(kind_of(*faces_[f].surface))) {
       const auto old = refine(*faces_[f].surface, members[f]);
       if (old && rms(*old, members[f]) <= kClearlyWorse * std::max(rms(*s, members[f]), noise_)) {
         faces_[f].surface = old;
+        faces_[f].kind_rule = kept + " would not explain the points clearly better";
         continue;
       }
     }
     faces_[f].surface = s;
+    faces_[f].kind_rule = rule;
     for (PointId i : members[f])
       if (!within(*s, i)) label_[i] = -1;
   }

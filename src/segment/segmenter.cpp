@@ -88,7 +88,8 @@ Segmentation Segmenter::run(const ProgressFn& progress) {
 }
 
 Segmentation Segmenter::refine_from(const Segmentation& coarse, const std::vector<PointId>& cell) {
-  for (const SegmentFace& f : coarse.faces) faces_.push_back(SegmentFace{f.surface, {}, 0.0, 0.0});
+  for (const SegmentFace& f : coarse.faces)
+    faces_.push_back(SegmentFace{f.surface, {}, 0.0, 0.0, f.kind_rule});
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pts_.size(), 4096), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
       const int l = coarse.labels[cell[i]];
@@ -188,7 +189,8 @@ Segmentation Segmenter::finish() {
   for (std::size_t f = 0; f < faces_.size(); ++f) {
     if (members[f].size() < min_face_) continue;
     remap[f] = static_cast<int>(out.faces.size());
-    out.faces.push_back(SegmentFace{faces_[f].surface, std::move(members[f]), 0.0, 0.0});
+    out.faces.push_back(
+        SegmentFace{faces_[f].surface, std::move(members[f]), 0.0, 0.0, faces_[f].kind_rule});
   }
   out.labels.assign(pts_.size(), -1);
   out.residuals.assign(pts_.size(), 0);

@@ -17,7 +17,8 @@ ConversionReport example() {
   r.spacing = 0.5;
   r.noise = 0.01;
   r.faces.push_back({Plane{{0, 0, 1}, {0, 0, 1}}, 600, 0.01, 0.05, 100.0, false});
-  r.faces.push_back({Cylinder{{0, 0, 0}, {0, 0, 1}, 5.0}, 500, 0.02, 0.07, 80.0, false});
+  r.faces.push_back({Cylinder{{0, 0, 0}, {0, 0, 1}, 5.0}, 500, 0.02, 0.07, 80.0, false,
+                     "the lowest score against the noise (BIC)"});
   r.faces.push_back({std::nullopt, 34, 0, 0, 0, false});
   r.faces.push_back({Plane{{0, 0, -1}, {0, 0, -1}}, 0, 0, 0, 100.0, true});
   r.relations.push_back({"perpendicular", 0, 1, 0.001});
@@ -41,6 +42,8 @@ TEST(ConversionReport, ReadsBackWhatItWrote) {
   ASSERT_EQ(back.faces.size(), 4u);
   ASSERT_TRUE(back.faces[1].surface);
   EXPECT_EQ(std::get<Cylinder>(*back.faces[1].surface).radius, 5.0);
+  EXPECT_EQ(back.faces[1].kind_rule, "the lowest score against the noise (BIC)");
+  EXPECT_TRUE(back.faces[0].kind_rule.empty());
   EXPECT_FALSE(back.faces[2].surface);
   EXPECT_TRUE(back.faces[3].inferred);
   EXPECT_EQ(back.edges[1].b, -1);

@@ -21,6 +21,7 @@ struct ReportFace {
   double max_error = 0;
   double area = 0;
   bool inferred = false;
+  std::string kind_rule;  // SegmentFace::kind_rule; empty for unknown and inferred faces
 };
 
 struct SolidReport {
