@@ -27,6 +27,7 @@
 #include <map>
 #include <numbers>
 #include <optional>
+#include <sstream>
 
 #include "arrangement.h"
 #include "c2c/core/deadline.h"
@@ -225,20 +226,24 @@ Merged merge_and_repair(const Boundary& b, const SolidOptions& opt, SolidResult&
 }
 
 // 5b. OCCT accepts edges and vertices of any tolerance, but a shape whose edges meet only within
-// more than the scan's point spacing (a near-tangent intersection the boolean closed by widening
-// them: 11 mm on a 70-mm part) is no exact solid, and other programs read it back as a
-// different one (FreeCAD's STEP import: 3% more volume): it is not called valid.
+// more than the scan's point spacing (the one the density implies, 1 / sqrt(density)) (a
+// near-tangent intersection the boolean closed by widening them: 11 mm on a 70-mm part) is no exact
+// solid, and other programs read it back as a different one (FreeCAD's STEP import: 3% more
+// volume): it is not called valid.
 void hold_tolerances(const TopoDS_Shape& shape, const SolidOptions& opt, SolidResult& out) {
+  if (!out.valid) return;
   double worst = 0;
   for (TopExp_Explorer e(shape, TopAbs_VERTEX); e.More(); e.Next())
     worst = std::max(worst, BRep_Tool::Tolerance(TopoDS::Vertex(e.Current())));
   for (TopExp_Explorer e(shape, TopAbs_EDGE); e.More(); e.Next())
     worst = std::max(worst, BRep_Tool::Tolerance(TopoDS::Edge(e.Current())));
-  const double spacing = 1 / std::sqrt(opt.density);
-  if (!out.valid || worst <= spacing) return;
+  const double spacing = 1 / std::sqrt(opt.density);  // the spacing the density implies
+  if (worst <= spacing) return;
   out.valid = false;
-  out.repair += std::string(out.repair.empty() ? "" : "; ") + "its edges meet only within " +
-                std::to_string(worst) + ", over the point spacing " + std::to_string(spacing);
+  std::ostringstream why;
+  why << "not valid: its edges meet only within " << worst << ", over the point spacing "
+      << spacing;
+  out.repair += (out.repair.empty() ? "" : "; ") + why.str();
 }
 
 // 6. The result's faces: the input face each lies on and the share of its expected points

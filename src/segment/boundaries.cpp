@@ -97,7 +97,7 @@ void Segmenter::mark_unknown_regions() {
           region.push_back(q);
         }
     if (region.size() >= 2 * min_face_) {
-      faces_.push_back(SegmentFace{std::nullopt, region, 0.0, 0.0});
+      faces_.push_back(SegmentFace{std::nullopt, region, 0.0, 0.0, {}});
     } else {
       for (PointId i : region) label_[i] = -2;  // visited, stays unassigned
     }

@@ -19,7 +19,11 @@ std::string decided_by(const Selection& sel) {
   std::size_t lowest = 0;
   for (std::size_t i = 1; i < sel.scores.size(); ++i)
     if (sel.scores[i] < sel.scores[lowest]) lowest = i;
-  if (sel.scores.empty() || kind_of(sel.candidates[lowest].surface) == kind_of(sel.best.surface))
+  if (sel.scores.empty()) return "the only kind fitted";
+  for (std::size_t i = 0; i < sel.candidates.size(); ++i)
+    if (kind_of(sel.candidates[i].surface) == kind_of(sel.best.surface) && !sel.vetoes[i].empty())
+      return "every kind was vetoed; the first fitted stands";
+  if (kind_of(sel.candidates[lowest].surface) == kind_of(sel.best.surface))
     return "the lowest score against the noise (BIC)";
   return "a " + kind_name(kind_of(sel.candidates[lowest].surface)) +
          " scored lower but was vetoed: " + sel.vetoes[lowest];
@@ -129,11 +133,14 @@ void Segmenter::settle_kinds() {
                                    std::to_string(int(kSystematicMargin)) +
                                    " times the systematic error it leaves";
     }
+    if (!s) {
+      faces_[f].kind_rule = "kept: no kind could be fitted to its final points";
+      continue;
+    }
     // A degenerate surface (a seed's, kept through growth) is chosen again even when the kind
     // stays.
     const double extent = extent_of(members[f]);
     const bool degenerate = degenerate_for(*faces_[f].surface, extent).has_value();
-    if (!s) continue;
     if (kind_of(*s) == kind_of(*faces_[f].surface) && !degenerate) {
       faces_[f].kind_rule = rule;
       continue;
@@ -141,7 +148,8 @@ void Segmenter::settle_kinds() {
     if (auto r = refine(*s, members[f])) s = r;
     std::size_t ok = 0;
     for (PointId i : members[f]) ok += within(*s, i);
-    const std::string kept = "kept: a " + kind_name(kind_of(*s));
+    const std::string kept = "kept as a " + kind_name(kind_of(*faces_[f].surface)) +
+                             (degenerate ? " (degenerate)" : "") + ": a " + kind_name(kind_of(*s));
     if (ok < most_of(members[f].size())) {
       faces_[f].kind_rule = kept + " would not take most of its points";
       continue;

@@ -3,7 +3,7 @@
 
 namespace c2c::segment_detail {
 
-bool Segmenter::merge_if_explained(int a, int b, const Surface& start) {
+bool Segmenter::merge_if_explained(int a, int b, const Surface& start, std::string rule) {
   SegmentFace& fa = faces_[a];
   SegmentFace& fb = faces_[b];
   if (colours_differ(fa.points, fb.points)) return false;
@@ -15,11 +15,11 @@ bool Segmenter::merge_if_explained(int a, int b, const Surface& start) {
   // misses them about as well as their own surfaces do (or the noise): a cone through a sphere
   // corner and the ends of its three fillets accepts them all but misses by 1.2-1.6 times as
   // much; fragments of one surface by under 1.05 times. Or when, on each fragment's points, it
-  // misses by no more than kSystematicMargin times the systematic error both fragments' own
-  // surfaces leave (what their residuals hold beyond the random noise), the tolerance widened by
-  // as much: each fragment of a surface a depth camera warped follows its own part of the warp,
-  // and one surface over both misses each by that much more (a pipe in two cylinders 5 mm apart
-  // in radius, a table top in two planes a degree apart). Each fragment on its own points, so
+  // misses by no more than kSystematicMargin times the smaller systematic error of the two
+  // fragments' own surfaces (what their residuals hold beyond the random noise), the tolerance
+  // widened by as much: each fragment of a surface a depth camera warped follows its own part of
+  // the warp, and one surface over both misses each by that much more (a pipe in two cylinders 5 mm
+  // apart in radius, a table top in two planes a degree apart). Each fragment on its own points, so
   // that a fillet's misfit is not averaged away over the large plane beside it.
   const double n = double(both.size());
   const double own_a = sum_squares(*fa.surface, fa.points),
@@ -40,6 +40,7 @@ bool Segmenter::merge_if_explained(int a, int b, const Surface& start) {
   for (PointId i : both) ok += std::abs(signed_distance(*s, pts_[i])) <= reach;
   if (ok < both.size() * 95 / 100) return false;
   fa.surface = s;
+  fa.kind_rule = std::move(rule);
   fa.points = std::move(both);
   fb.points.clear();
   for (PointId i : fa.points) label_[i] = a;
@@ -71,7 +72,7 @@ void Segmenter::merge_faces() {
         for (const Vec3& p : sample)
           near += std::abs(signed_distance(*faces_[host].surface, p)) <= eps_;
         if (near < sample.size() * 8 / 10) continue;
-        merged = merge_if_explained(host, guest, *faces_[host].surface);
+        merged = merge_if_explained(host, guest, *faces_[host].surface, faces_[host].kind_rule);
       }
   }
 }
@@ -116,12 +117,14 @@ void Segmenter::merge_fragments() {
       // tangent sphere turns no cylinder into a torus); fragments among themselves may be any.
       const SegmentFace& larger = fa.points.size() >= fb.points.size() ? fa : fb;
       std::optional<Surface> start = larger.surface;
+      std::string rule = larger.kind_rule;
       if (larger.points.size() <= small) {
         std::vector<PointId> both = fa.points;
         both.insert(both.end(), fb.points.begin(), fb.points.end());
         start = select(both);
+        rule = "the lowest score over two fragments joined";
       }
-      if (start && merge_if_explained(ab.first, ab.second, *start)) {
+      if (start && merge_if_explained(ab.first, ab.second, *start, std::move(rule))) {
         merged = true;
         break;
       }

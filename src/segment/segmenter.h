@@ -247,8 +247,8 @@ class Segmenter {
   std::optional<SegmentFace> grow_from(PointId seed, std::vector<char>& tried);
 
   // Faces a and b become face a when one surface, refined from `start` over both, accepts 95%
-  // of their points ...
-  bool merge_if_explained(int a, int b, const Surface& start);
+  // of their points ...; face a then says `rule` gave it its kind.
+  bool merge_if_explained(int a, int b, const Surface& start, std::string rule);
 
   // Faces that one surface explains (adjacent or not) become one face.
   void merge_faces();

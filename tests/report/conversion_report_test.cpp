@@ -16,11 +16,11 @@ ConversionReport example() {
   r.points = 1234;
   r.spacing = 0.5;
   r.noise = 0.01;
-  r.faces.push_back({Plane{{0, 0, 1}, {0, 0, 1}}, 600, 0.01, 0.05, 100.0, false});
+  r.faces.push_back({Plane{{0, 0, 1}, {0, 0, 1}}, 600, 0.01, 0.05, 100.0, false, ""});
   r.faces.push_back({Cylinder{{0, 0, 0}, {0, 0, 1}, 5.0}, 500, 0.02, 0.07, 80.0, false,
                      "the lowest score against the noise (BIC)"});
-  r.faces.push_back({std::nullopt, 34, 0, 0, 0, false});
-  r.faces.push_back({Plane{{0, 0, -1}, {0, 0, -1}}, 0, 0, 0, 100.0, true});
+  r.faces.push_back({std::nullopt, 34, 0, 0, 0, false, ""});
+  r.faces.push_back({Plane{{0, 0, -1}, {0, 0, -1}}, 0, 0, 0, 100.0, true, ""});
   r.relations.push_back({"perpendicular", 0, 1, 0.001});
   r.edges.push_back({0, 1, "exact", 31.4});
   r.edges.push_back({1, -1, "approximate", 3.0});
@@ -43,7 +43,7 @@ TEST(ConversionReport, ReadsBackWhatItWrote) {
   ASSERT_TRUE(back.faces[1].surface);
   EXPECT_EQ(std::get<Cylinder>(*back.faces[1].surface).radius, 5.0);
   EXPECT_EQ(back.faces[1].kind_rule, "the lowest score against the noise (BIC)");
-  EXPECT_TRUE(back.faces[0].kind_rule.empty());
+  EXPECT_FALSE(report_json(r)["faces"][0].contains("kind_rule"));  // written only when known
   EXPECT_FALSE(back.faces[2].surface);
   EXPECT_TRUE(back.faces[3].inferred);
   EXPECT_EQ(back.edges[1].b, -1);
@@ -102,6 +102,8 @@ TEST(ConversionReport, DamageIsAFormatErrorNamingTheField) {
        },
        "r.json.solid.centroid: is not [x, y, z]"},
       {[](nlohmann::json& j) { j["files"]["scan"] = 12; }, "r.json.files.scan: is not a string"},
+      {[](nlohmann::json& j) { j["faces"][1]["kind_rule"] = 3; },
+       "r.json.faces[1].kind_rule: is not a string"},
       {[](nlohmann::json& j) { j["points"] = -1; }, "r.json.points: -1 is not in"},
       {[](nlohmann::json& j) { j["points"] = 18446744073709551615ull; },
        "r.json.points: 18446744073709551615 is over"},

@@ -77,16 +77,17 @@ TEST(Segmentation, CounterboreFacesKindsAndParameters) {
   EXPECT_EQ(kinds[SurfaceKind::kPlane], 7);
   EXPECT_EQ(kinds[SurfaceKind::kCylinder], 2);
   // Every face with a surface says which rule gave it its kind. On an ideal scan the planes score
-  // lowest; a bore may be a cylinder because the cone that scored lower is one in disguise.
+  // lowest; a bore may be a cylinder because the cone that scored lower is degenerate.
   for (const auto& f : r.seg.faces) {
     if (!f.surface) continue;
     EXPECT_FALSE(f.kind_rule.empty()) << kind_name(kind_of(*f.surface));
     if (f.points.size() <= 300) continue;
-    if (kind_of(*f.surface) == SurfaceKind::kPlane)
+    if (kind_of(*f.surface) == SurfaceKind::kPlane) {
       EXPECT_EQ(f.kind_rule, "the lowest score against the noise (BIC)");
-    else if (f.kind_rule != "the lowest score against the noise (BIC)")
+    } else if (f.kind_rule != "the lowest score against the noise (BIC)") {
       EXPECT_EQ(f.kind_rule,
                 "a cone scored lower but was vetoed: cone half-angle under 1 degree (a cylinder)");
+    }
   }
 }
 

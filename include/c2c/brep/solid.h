@@ -60,8 +60,10 @@ struct MassProperties {
 struct SolidResult {
   Shape shape;  // the solid (a compound when the inside cells form several), or null
   bool closed = false;
-  bool valid = false;  // BRepCheck_Analyzer accepts it, its edges meeting within the point spacing
-  std::string repair;  // what ShapeFix changed after the exact construction; empty when nothing
+  // BRepCheck_Analyzer accepts it, and its edges meet within the point spacing the density
+  // implies (1 / sqrt(density): about twice the median nearest-neighbour spacing at convert's)
+  bool valid = false;
+  std::string repair;  // what the repair changed, or why the construction is not valid; or empty
   std::string note;    // why no solid was made, when none was
   int cells = 0, inside_cells = 0;
   double explained = 0;   // fraction of the faces' points that lie on the solid's boundary

@@ -30,9 +30,10 @@ struct SegmentFace {
   std::vector<PointId> points;
   double rms = 0;
   double max_error = 0;
-  // Which rule gave the surface its kind (the kinds settled on the face's final points): the
-  // lowest score, a veto on a kind that scored lower, a plane explaining the points about as
-  // well, a bend within the systematic error, or the old kind kept. Empty for unknown regions.
+  // Which rule gave the surface its kind, as the kinds were last settled on the face's points
+  // (on the coarse route, the subsample's): the lowest score, a veto on a kind that scored
+  // lower, a plane explaining the points about as well, a bend within the systematic error, or
+  // the old kind kept. Empty for unknown regions.
   std::string kind_rule;
 };
 
