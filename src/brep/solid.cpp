@@ -226,10 +226,9 @@ Merged merge_and_repair(const Boundary& b, const SolidOptions& opt, SolidResult&
 }
 
 // 5b. OCCT accepts edges and vertices of any tolerance, but a shape whose edges meet only within
-// more than the scan's point spacing (the one the density implies, 1 / sqrt(density)) (a
-// near-tangent intersection the boolean closed by widening them: 11 mm on a 70-mm part) is no exact
-// solid, and other programs read it back as a different one (FreeCAD's STEP import: 3% more
-// volume): it is not called valid.
+// more than the scan's point spacing (1 / sqrt(density)) is no exact solid (a near-tangent
+// intersection the boolean closed by widening them: 11 mm on a 70-mm part), and other programs read
+// it back as a different one (FreeCAD's STEP import: 3% more volume): it is not called valid.
 void hold_tolerances(const TopoDS_Shape& shape, const SolidOptions& opt, SolidResult& out) {
   if (!out.valid) return;
   double worst = 0;

@@ -29,12 +29,6 @@ std::string decided_by(const Selection& sel) {
          " scored lower but was vetoed: " + sel.vetoes[lowest];
 }
 
-double root_mean_square(const std::vector<double>& r) {
-  double ss = 0;
-  for (double e : r) ss += e * e;
-  return r.empty() ? 0.0 : std::sqrt(ss / double(r.size()));
-}
-
 }  // namespace
 
 void Segmenter::dissolve_explained_faces() {
@@ -123,12 +117,11 @@ void Segmenter::settle_kinds() {
     if (s && kind_of(*s) != SurfaceKind::kPlane) {
       const std::vector<Vec3> p = subset(members[f], false);
       const auto plane = fit_plane(p);
-      std::vector<double> curved;
-      for (const Vec3& x : p) curved.push_back(signed_distance(*s, x));
+      const FitResult curved = make_result(*s, p);
       const std::string from = "a " + kind_name(kind_of(*s));
-      if (plane && plane->rms <= kClearlyWorse * std::max(root_mean_square(curved), noise_))
+      if (plane && plane->rms <= kClearlyWorse * std::max(curved.rms, noise_))
         s = plane->surface, rule = "a plane explains the points about as well as " + from;
-      else if (plane && !bends_beyond_systematic(plane->residuals, curved))
+      else if (plane && !bends_beyond_systematic(plane->residuals, curved.residuals))
         s = plane->surface, rule = from + " bends from the plane by under " +
                                    std::to_string(int(kSystematicMargin)) +
                                    " times the systematic error it leaves";
