@@ -45,7 +45,7 @@ function(c2c_fuzz name source runs)
   c2c_fuzz_run(${name} fuzz-long -seed=0 -max_total_time=600 "${memory}" 900)
 endfunction()
 
-foreach(format ply pcd xyz off obj stl)
+foreach(format ply pcd las xyz off obj stl)
   set(file "fuzz.${format}")
   if(format STREQUAL "xyz")
     set(file "fuzz.pts")  # the PTS conventions (a count line, intensity before colour) too

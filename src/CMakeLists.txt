@@ -6,7 +6,7 @@ c2c_module(io
   SOURCES io/file_buffer.cpp io/cloud_edit.cpp io/read_scan.cpp io/ply_reader.cpp
           io/pcd_reader.cpp io/xyz_reader.cpp io/off_reader.cpp io/obj_reader.cpp
           io/stl_reader.cpp io/write_ply.cpp io/atomic_file.cpp io/labels_file.cpp
-          io/length_unit.cpp
+          io/length_unit.cpp io/las_reader.cpp
   PUBLIC_DEPS c2c::core
   PRIVATE_DEPS liblzf::liblzf)
 
@@ -83,6 +83,6 @@ c2c_module(retrieve
   PRIVATE_DEPS c2c::neigh c2c::io nlohmann_json::nlohmann_json)
 
 c2c_module(pipeline
-  SOURCES pipeline/convert.cpp
-  PUBLIC_DEPS c2c::segment c2c::snap c2c::brep c2c::report
-  PRIVATE_DEPS c2c::neigh)
+  SOURCES pipeline/convert.cpp pipeline/outputs.cpp pipeline/fit_points.cpp
+  PUBLIC_DEPS c2c::segment c2c::snap c2c::brep c2c::report c2c::io c2c::retrieve
+  PRIVATE_DEPS c2c::neigh c2c::export)

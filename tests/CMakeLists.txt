@@ -34,7 +34,7 @@ c2c_test(core_test
           core/deadline_test.cpp
   LIBS c2c::core)
 c2c_test(io_test
-  SOURCES io/ply_test.cpp io/xyz_test.cpp io/pcd_test.cpp io/mesh_formats_test.cpp
+  SOURCES io/ply_test.cpp io/xyz_test.cpp io/pcd_test.cpp io/las_test.cpp io/mesh_formats_test.cpp
           io/read_scan_test.cpp io/malformed_input_test.cpp io/real_scans_test.cpp io/labels_file_test.cpp
           io/length_unit_test.cpp
   LIBS c2c::io c2c::neigh liblzf::liblzf)

@@ -9,14 +9,14 @@
 #include <sstream>
 
 #include "c2c/core/error.h"
-#include "c2c/io/atomic_file.h"
 #include "c2c/io/read_scan.h"
 
 namespace c2c::cli {
 
 void ScanInput::add_to(CLI::App& cmd) {
-  cmd.add_option("scan", path,
-                 "Scan file: PLY, PCD, XYZ/PTS/CSV/TXT, OFF, OBJ or STL (- for standard input)")
+  cmd.add_option(
+         "scan", path,
+         "Scan file: PLY, PCD, LAS, XYZ/PTS/CSV/TXT, OFF, OBJ or STL (- for standard input)")
       ->required();
   cmd.add_flag("--skip-bad-lines", skip_bad_lines,
                "In text scans, skip lines that do not parse (each is reported) instead of failing");
@@ -83,47 +83,6 @@ void info(const Globals& g, const std::string& message) {
 
 void verbose(const Globals& g, const std::string& message) {
   if (g.verbose && !g.quiet) std::cerr << message << '\n';
-}
-
-namespace {
-
-void check_output(const std::filesystem::path& out,
-                  const std::vector<std::filesystem::path>& inputs, bool force) {
-  std::error_code ec;
-  for (const auto& in : inputs)
-    if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, in, ec))
-      throw Error(ErrorCode::kExists, out.string() + ": is an input; refusing to overwrite it");
-  if (!force && std::filesystem::exists(out, ec))
-    throw Error(ErrorCode::kExists, out.string() + ": already exists (use --force to overwrite)");
-  const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(dir, ec))
-    throw Error(ErrorCode::kIo, out.string() + ": folder " + dir.string() + " does not exist");
-}
-
-}  // namespace
-
-void check_outputs(const std::vector<std::filesystem::path>& outs,
-                   const std::vector<std::filesystem::path>& inputs, bool force) {
-  std::vector<std::filesystem::path> seen;
-  for (const auto& out : outs) {
-    if (out.empty()) continue;
-    std::error_code ec;
-    std::filesystem::path canonical =
-        std::filesystem::weakly_canonical(std::filesystem::absolute(out), ec);
-    if (ec)
-      canonical = std::filesystem::absolute(out).lexically_normal();  // a folder we may not read
-    if (std::find(seen.begin(), seen.end(), canonical) != seen.end())
-      throw Error(ErrorCode::kUsage, out.string() + ": named for two outputs");
-    seen.push_back(canonical);
-  }
-  for (const auto& out : outs)
-    if (!out.empty()) check_output(out, inputs, force);
-}
-
-void write_text(const std::filesystem::path& path, const std::string& text) {
-  io::AtomicFile out(path);
-  out.stream() << text;
-  out.commit();
 }
 
 }  // namespace c2c::cli

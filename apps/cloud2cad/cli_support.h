@@ -1,5 +1,6 @@
 // What every cloud2cad subcommand shares: global flags, terminal progress, messages, reading a
-// scan with the common reader flags, and the rule that outputs never overwrite without --force.
+// scan with the common reader flags; the rule that outputs never overwrite without --force
+// (io/atomic_file.h).
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -10,6 +11,7 @@
 
 #include "c2c/core/point_cloud.h"
 #include "c2c/core/progress.h"
+#include "c2c/io/atomic_file.h"
 #include "c2c/io/read_options.h"
 
 namespace c2c::cli {
@@ -37,13 +39,7 @@ ProgressFn progress_bar(const Globals& g);
 void info(const Globals& g, const std::string& message);     // shown unless --quiet
 void verbose(const Globals& g, const std::string& message);  // shown with --verbose
 
-// Throws c2c::Error(kExists) when one of `outs` (empty paths are not asked for) exists and force
-// is false, or is one of the inputs (whatever force says); kUsage when two of them name one file;
-// kIo when a folder is missing.
-void check_outputs(const std::vector<std::filesystem::path>& outs,
-                   const std::vector<std::filesystem::path>& inputs, bool force);
-
-// Writes `text` to `path` through a temporary file (no partial file on failure).
-void write_text(const std::filesystem::path& path, const std::string& text);
+using io::check_outputs;
+using io::write_text;
 
 }  // namespace c2c::cli

@@ -4,24 +4,17 @@
 // faces), or with --faceted the seed's first milestone: the scan's triangles (or a triangulated
 // range grid) as planar faces, a solid when the mesh is closed.
 #include <chrono>
-#include <iostream>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "c2c/brep/faceted.h"
-#include "c2c/brep/tessellation.h"
 #include "c2c/core/error.h"
-#include "c2c/core/palette.h"
 #include "c2c/core/stopwatch.h"
 #include "c2c/export/write_shape.h"
-#include "c2c/io/labels_file.h"
 #include "c2c/io/length_unit.h"
-#include "c2c/io/write_ply.h"
 #include "c2c/neigh/grid_mesh.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/pipeline/convert.h"
-#include "c2c/report/html_report.h"
-#include "c2c/report/scan_hints.h"
+#include "c2c/pipeline/outputs.h"
 #include "commands.h"
 
 namespace c2c::cli {
@@ -75,61 +68,10 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const io::LengthUnit
   opt.solid = !a.no_solid;
   ConvertResult r = convert_scan(cloud, opt, progress);
   r.timings.insert(r.timings.begin(), {"read", read_s});
-  Stopwatch clock;
-  const report::ConversionReport rep0 = conversion_report(r);
-  WriteShapeOptions wopt;
-  wopt.unit = unit.name;
-  for (int id : r.model_face_ids) {
-    const bool known =
-        id >= 0 && id < static_cast<int>(rep0.faces.size()) && rep0.faces[id].surface;
-    wopt.face_names.push_back(
-        "F" + std::to_string(id) + " " +
-        (known ? kind_name(kind_of(*rep0.faces[id].surface)) : std::string("unknown")) +
-        (known && rep0.faces[id].inferred ? " (inferred)" : ""));
-  }
-  write_shape(a.output, r.model, wopt, progress);
-  r.timings.emplace_back("export", clock.lap());
+  const report::ConversionReport rep = write_conversion(
+      cloud, r, unit, a.input.path,
+      {a.output, a.labels, a.report, a.segments_ply, a.html, a.html_points}, progress);
   const Segmentation& seg = r.segmentation;
-  if (!a.labels.empty()) io::write_labels(a.labels, seg.labels);
-  if (!a.segments_ply.empty()) {
-    PointCloud s;
-    s.positions = cloud.positions;
-    s.normals = r.normals;
-    s.grid = cloud.grid;
-    s.colors.reserve(cloud.size());
-    auto& face = s.attributes["face"];
-    for (int l : seg.labels) {
-      face.push_back(l);
-      s.colors.push_back(to_rgb(face_colour(l)));
-    }
-    s.attributes["residual"] = seg.residuals;
-    io::write_ply(a.segments_ply, s);
-  }
-  report::ConversionReport rep = conversion_report(r);
-  // Absolute paths, so that the report finds its files from anywhere ("-", standard input, stays).
-  auto absolute = [](const std::filesystem::path& p) {
-    return p.empty() || p == "-" ? p.string() : std::filesystem::absolute(p).string();
-  };
-  rep.files = {absolute(a.input.path), absolute(a.output), absolute(a.labels), unit.name,
-               unit.source};
-  if (!a.report.empty() || !a.html.empty()) {
-    const ShapeMesh mesh = tessellate(r.model);
-    rep.rescan =
-        report::scan_hints(cloud.positions, seg.labels, seg.residuals, rep, mesh, r.model_face_ids);
-    const nlohmann::json json = report::report_json(rep);
-    if (!a.report.empty()) write_text(a.report, json.dump(2) + "\n");
-    if (!a.html.empty()) {
-      const report::HtmlScene scene{a.input.path.filename().string(),
-                                    unit.name,
-                                    cloud.positions,
-                                    seg.labels,
-                                    seg.residuals,
-                                    &mesh,
-                                    r.model_face_ids,
-                                    cloud.scanner_position()};
-      write_text(a.html, report::html_report(json, scene, {a.html_points}));
-    }
-  }
   std::size_t assigned = 0, unknown = 0, unknown_faces = 0;
   for (int l : seg.labels) {
     assigned += l >= 0;
@@ -210,9 +152,10 @@ void add_convert_command(CLI::App& app, const Globals& g) {
          "the labels then settled on every point (0: segment every point)")
       ->capture_default_str();
   cmd->add_flag("-f,--force", a->force, "Overwrite the output files if they exist");
-  cmd->add_option("--unit", a->unit,
-                  "Length unit of the scan's coordinates (MM, M, INCH, ...; default: PCD files "
-                  "and scans under 10 units across in M, others in MM)");
+  cmd->add_option(
+      "--unit", a->unit,
+      "Length unit of the scan's coordinates (MM, M, INCH, ...; default: PCD and LAS files "
+      "and scans under 10 units across in M, others in MM)");
   cmd->callback([&g, a] { run_convert(g, *a); });
 }
 

@@ -1,7 +1,6 @@
 // cloud2cad index DIR -o LIBRARY: describes every STEP/IGES/BREP model under DIR for model
 // search (retrieve/model_index.h). An existing LIBRARY is brought up to date: only models whose
 // files changed are read again.
-#include "c2c/core/error.h"
 #include "c2c/core/stopwatch.h"
 #include "c2c/retrieve/model_index.h"
 #include "commands.h"
@@ -15,18 +14,9 @@ struct IndexArgs {
 };
 
 void run_index(const Globals& g, const IndexArgs& a) {
-  retrieve::ModelIndex index;
-  if (std::filesystem::exists(a.output)) {
-    index = retrieve::load_index(
-        a.output);  // refuses a file that is not an index: it is not ours to replace
-    verbose(g, a.output.string() + ": " + std::to_string(index.models.size()) +
-                   " models indexed before");
-  } else {
-    check_outputs({a.output}, {a.dir}, false);
-  }
   Stopwatch clock;
-  const retrieve::IndexUpdate u = retrieve::update_index(index, a.dir, progress_bar(g));
-  retrieve::save_index(index, a.output);
+  retrieve::ModelIndex index;
+  const retrieve::IndexUpdate u = retrieve::index_folder(index, a.dir, a.output, progress_bar(g));
   const double s = clock.lap();
   const int read = u.added + u.updated;
   info(g, "indexed " + std::to_string(index.models.size()) + " models into " + a.output.string() +

@@ -25,15 +25,6 @@ struct SearchArgs {
   bool json = false;
 };
 
-// The query from a scan: segmentation and snapping, no solid.
-retrieve::Query query_from_scan(const Globals& g, const PointCloud& cloud) {
-  ConvertOptions opt;
-  opt.solid = false;
-  const ConvertResult r = convert_scan(cloud, opt, progress_bar(g));
-  return retrieve::make_query(cloud.positions, r.normals, r.segmentation.labels, r.label_surfaces(),
-                              r.stats.spacing, r.stats.noise, cloud.scanner_position());
-}
-
 // The query from report.json: its faces, and the scan and labels it records.
 retrieve::Query query_from_report(const Globals& g, const std::filesystem::path& path) {
   const report::ConversionReport rep = report::read_report(path);
@@ -54,19 +45,13 @@ retrieve::Query query_from_report(const Globals& g, const std::filesystem::path&
                               rep.noise, cloud.scanner_position());
 }
 
-nlohmann::json pose_json(const Eigen::Isometry3d& T) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
-  return rows;
-}
-
 void run_search(const Globals& g, const SearchArgs& a) {
   const retrieve::ModelIndex index = retrieve::load_index(a.library);
   Stopwatch clock;
   std::string ext = a.scan.path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const retrieve::Query q =
-      ext == ".json" ? query_from_report(g, a.scan.path) : query_from_scan(g, a.scan.read(g));
+  const retrieve::Query q = ext == ".json" ? query_from_report(g, a.scan.path)
+                                           : scan_query(a.scan.read(g), progress_bar(g));
   const double segmentation_s = clock.lap();
   retrieve::SearchOptions opt;
   opt.k = a.k;
@@ -74,32 +59,10 @@ void run_search(const Globals& g, const SearchArgs& a) {
   const double search_s = clock.lap();
 
   if (a.json) {
-    nlohmann::json results = nlohmann::json::array();
-    for (const retrieve::Match& m : r.results) {
-      nlohmann::json faces = nlohmann::json::array();
-      for (const auto& f : m.faces)
-        faces.push_back({{"scan_faces", f.scan_faces}, {"model_faces", f.model_faces}});
-      nlohmann::json alternatives = nlohmann::json::array();
-      for (const auto& p : m.alternatives) alternatives.push_back(pose_json(p));
-      results.push_back({{"path", m.path},
-                         {"score", m.score},
-                         {"coverage", m.coverage},
-                         {"model_coverage", m.model_coverage},
-                         {"rms", m.rms},
-                         {"pose", pose_json(m.pose)},
-                         {"faces", faces},
-                         {"ambiguous", m.ambiguous},
-                         {"ambiguity", m.ambiguity},
-                         {"alternatives", alternatives}});
-    }
-    std::cout << nlohmann::json{{"results", results},
-                                {"models", r.models},
-                                {"candidates", r.candidates},
-                                {"scan_surfaces", q.features.size()},
-                                {"timings",
-                                 {{"segmentation", segmentation_s}, {"search", search_s}}}}
-                     .dump(2)
-              << '\n';
+    nlohmann::json j = retrieve::search_json(r);
+    j["scan_surfaces"] = q.features.size();
+    j["timings"] = {{"segmentation", segmentation_s}, {"search", search_s}};
+    std::cout << j.dump(2) << '\n';
     return;
   }
   std::ostringstream out;

@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -57,6 +58,50 @@ void AtomicFile::commit() {
   if (ec)
     throw Error(ErrorCode::kIo, target_.string() + ": cannot rename into place: " + ec.message());
   committed_ = true;
+}
+
+namespace {
+
+void check_output(const std::filesystem::path& out,
+                  const std::vector<std::filesystem::path>& inputs, bool force,
+                  std::string_view force_name) {
+  std::error_code ec;
+  for (const auto& in : inputs)
+    if (std::filesystem::exists(out, ec) && std::filesystem::equivalent(out, in, ec))
+      throw Error(ErrorCode::kExists, out.string() + ": is an input; refusing to overwrite it");
+  if (!force && std::filesystem::exists(out, ec))
+    throw Error(ErrorCode::kExists, out.string() + ": already exists (use " +
+                                        std::string(force_name) + " to overwrite)");
+  const auto dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(dir, ec))
+    throw Error(ErrorCode::kIo, out.string() + ": folder " + dir.string() + " does not exist");
+}
+
+}  // namespace
+
+void check_outputs(const std::vector<std::filesystem::path>& outs,
+                   const std::vector<std::filesystem::path>& inputs, bool force,
+                   std::string_view force_name) {
+  std::vector<std::filesystem::path> seen;
+  for (const auto& out : outs) {
+    if (out.empty()) continue;
+    std::error_code ec;
+    std::filesystem::path canonical =
+        std::filesystem::weakly_canonical(std::filesystem::absolute(out), ec);
+    if (ec)
+      canonical = std::filesystem::absolute(out).lexically_normal();  // a folder we may not read
+    if (std::find(seen.begin(), seen.end(), canonical) != seen.end())
+      throw Error(ErrorCode::kUsage, out.string() + ": named for two outputs");
+    seen.push_back(canonical);
+  }
+  for (const auto& out : outs)
+    if (!out.empty()) check_output(out, inputs, force, force_name);
+}
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  AtomicFile out(path);
+  out.stream() << text;
+  out.commit();
 }
 
 }  // namespace c2c::io

@@ -214,10 +214,8 @@ std::string decompress_body(const std::filesystem::path& path, std::string_view 
                             const Header& h, std::size_t n) {
   std::string decompressed;
   if (body.size() < 8) throw_format_error(path, 0, "binary_compressed body is truncated");
-  const auto csize =
-      detail::load<std::uint32_t>(body.data(), std::endian::native == std::endian::big);
-  const auto usize =
-      detail::load<std::uint32_t>(body.data() + 4, std::endian::native == std::endian::big);
+  const auto csize = detail::load_le<std::uint32_t>(body.data());
+  const auto usize = detail::load_le<std::uint32_t>(body.data() + 4);
   if (std::uint64_t(usize) != std::uint64_t(n) * h.point_step)
     throw_format_error(path, 0,
                        "binary_compressed: uncompressed size " + std::to_string(usize) +

@@ -12,6 +12,8 @@ std::string format_name(ScanFormat f) {
       return "ply";
     case ScanFormat::kPcd:
       return "pcd";
+    case ScanFormat::kLas:
+      return "las";
     case ScanFormat::kXyz:
       return "xyz";
     case ScanFormat::kOff:
@@ -77,6 +79,7 @@ ScanFormat detect_format(const std::filesystem::path& path, std::string_view hea
   if (head.starts_with("ply\n") || head.starts_with("ply\r\n")) return ScanFormat::kPly;
   if (head.starts_with("# .PCD") || head.starts_with("VERSION") || head.starts_with("FIELDS"))
     return ScanFormat::kPcd;
+  if (head.starts_with("LASF")) return ScanFormat::kLas;
   for (std::string_view m : {"OFF", "COFF", "NOFF", "CNOFF", "NCOFF"})
     if (head.starts_with(m) && head.size() > m.size() &&
         std::isspace(static_cast<unsigned char>(head[m.size()])))
@@ -85,9 +88,11 @@ ScanFormat detect_format(const std::filesystem::path& path, std::string_view hea
     return ScanFormat::kStl;
   const std::string ext = detail::lower(path.extension().string());
   if (ext == ".stl") return ScanFormat::kStl;
+  if (ext == ".las" || ext == ".laz") return ScanFormat::kLas;
   if (!mostly_text(head.substr(0, 4096))) {
-    throw Error(ErrorCode::kFormat,
-                path.string() + ": unknown format (binary content that is not PLY, PCD or STL)");
+    throw Error(
+        ErrorCode::kFormat,
+        path.string() + ": unknown format (binary content that is not PLY, PCD, LAS or STL)");
   }
   if (ext == ".obj") return ScanFormat::kObj;
   if (ext == ".ply") return ScanFormat::kPly;
@@ -98,8 +103,9 @@ ScanFormat detect_format(const std::filesystem::path& path, std::string_view hea
     return ScanFormat::kXyz;
   if (has_obj_lines(head)) return ScanFormat::kObj;
   if (starts_numeric(head)) return ScanFormat::kXyz;
-  throw Error(ErrorCode::kFormat,
-              path.string() + ": unknown format (expected PLY, PCD, XYZ/PTS/CSV, OFF, OBJ or STL)");
+  throw Error(
+      ErrorCode::kFormat,
+      path.string() + ": unknown format (expected PLY, PCD, LAS, XYZ/PTS/CSV, OFF, OBJ or STL)");
 }
 
 PointCloud read_scan(const std::filesystem::path& path, const ReadOptions& options,
@@ -115,6 +121,9 @@ PointCloud read_scan(const std::filesystem::path& path, const ReadOptions& optio
       break;
     case ScanFormat::kPcd:
       cloud = parse_pcd(path, data, options, rep);
+      break;
+    case ScanFormat::kLas:
+      cloud = parse_las(path, data, options, rep);
       break;
     case ScanFormat::kXyz:
       cloud = parse_xyz(path, data, options, rep);

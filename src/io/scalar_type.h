@@ -48,6 +48,12 @@ T load(const char* p, bool swap) {
   return v;
 }
 
+// A little-endian value at p (LAS, binary STL, the sizes of a compressed PCD body).
+template <typename T>
+T load_le(const char* p) {
+  return load<T>(p, std::endian::native == std::endian::big);
+}
+
 // Decodes one value of type s at p; swap is true when the data's byte order differs from ours.
 inline double decode(Scalar s, const char* p, bool swap) {
   switch (s) {

@@ -43,8 +43,7 @@ class Welder {
 
 bool is_binary_stl(std::string_view data) {
   if (data.size() < 84) return false;
-  const auto n =
-      detail::load<std::uint32_t>(data.data() + 80, std::endian::native == std::endian::big);
+  const auto n = detail::load_le<std::uint32_t>(data.data() + 80);
   return data.size() == 84 + std::uint64_t(n) * 50;
 }
 
@@ -57,14 +56,13 @@ PointCloud parse_stl(const std::filesystem::path& path, std::string_view data,
   Welder welder(cloud);
   std::vector<PointId> tri(3);
   if (is_binary_stl(data)) {
-    const bool swap = std::endian::native == std::endian::big;
-    const auto n = detail::load<std::uint32_t>(data.data() + 80, swap);
+    const auto n = detail::load_le<std::uint32_t>(data.data() + 80);
     cloud.triangles.reserve(n);
     for (std::uint32_t f = 0; f < n; ++f) {
       const char* rec = data.data() + 84 + std::size_t(f) * 50;
       for (int c = 0; c < 3; ++c) {
         Eigen::Vector3d p;
-        for (int k = 0; k < 3; ++k) p[k] = detail::load<float>(rec + 12 + 12 * c + 4 * k, swap);
+        for (int k = 0; k < 3; ++k) p[k] = detail::load_le<float>(rec + 12 + 12 * c + 4 * k);
         if (!p.allFinite())
           throw_format_error(path, 0, "facet " + std::to_string(f) + ": non-finite coordinate");
         tri[c] = welder.add(p);
@@ -77,8 +75,7 @@ PointCloud parse_stl(const std::filesystem::path& path, std::string_view data,
         data.starts_with("solid") && (data.find("facet") != std::string_view::npos ||
                                       data.find("endsolid") != std::string_view::npos);
     if (!ascii && data.size() >= 84) {
-      const auto n =
-          detail::load<std::uint32_t>(data.data() + 80, std::endian::native == std::endian::big);
+      const auto n = detail::load_le<std::uint32_t>(data.data() + 80);
       throw_format_error(path, 0,
                          "binary STL of " + std::to_string(data.size()) + " bytes, but its " +
                              std::to_string(n) + " facets need " +

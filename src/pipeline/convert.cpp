@@ -327,4 +327,12 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
   return rep;
 }
 
+retrieve::Query scan_query(const PointCloud& cloud, const ProgressFn& progress) {
+  ConvertOptions opt;
+  opt.solid = false;
+  const ConvertResult r = convert_scan(cloud, opt, progress);
+  return retrieve::make_query(cloud.positions, r.normals, r.segmentation.labels, r.label_surfaces(),
+                              r.stats.spacing, r.stats.noise, cloud.scanner_position());
+}
+
 }  // namespace c2c

@@ -323,6 +323,19 @@ IndexUpdate update_index(ModelIndex& index, const std::filesystem::path& dir,
   return u;
 }
 
+IndexUpdate index_folder(ModelIndex& index, const std::filesystem::path& dir,
+                         const std::filesystem::path& library, const ProgressFn& progress) {
+  if (std::filesystem::exists(library))
+    index = load_index(library);
+  else {
+    io::check_outputs({library}, {dir}, false);
+    index = {};
+  }
+  const IndexUpdate update = update_index(index, dir, progress);
+  save_index(index, library);
+  return update;
+}
+
 void save_index(const ModelIndex& index, const std::filesystem::path& path) {
   nlohmann::json models = nlohmann::json::array();
   for (const IndexedModel& m : index.models) models.push_back(model_json(m));

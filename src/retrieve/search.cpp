@@ -187,4 +187,36 @@ SearchResult search(const ModelIndex& index, const Query& q, const SearchOptions
   return result;
 }
 
+namespace {
+
+nlohmann::json pose_json(const Eigen::Isometry3d& T) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
+  return rows;
+}
+
+}  // namespace
+
+nlohmann::json search_json(const SearchResult& result) {
+  nlohmann::json results = nlohmann::json::array();
+  for (const Match& m : result.results) {
+    nlohmann::json faces = nlohmann::json::array();
+    for (const auto& f : m.faces)
+      faces.push_back({{"scan_faces", f.scan_faces}, {"model_faces", f.model_faces}});
+    nlohmann::json alternatives = nlohmann::json::array();
+    for (const auto& p : m.alternatives) alternatives.push_back(pose_json(p));
+    results.push_back({{"path", m.path},
+                       {"score", m.score},
+                       {"coverage", m.coverage},
+                       {"model_coverage", m.model_coverage},
+                       {"rms", m.rms},
+                       {"pose", pose_json(m.pose)},
+                       {"faces", faces},
+                       {"ambiguous", m.ambiguous},
+                       {"ambiguity", m.ambiguity},
+                       {"alternatives", alternatives}});
+  }
+  return {{"results", results}, {"models", result.models}, {"candidates", result.candidates}};
+}
+
 }  // namespace c2c::retrieve

@@ -17,6 +17,12 @@ TEST(LengthUnit, PcdFilesAreInMetresWhateverTheirExtent) {
   EXPECT_NE(u.source.find("PCD"), std::string::npos) << u.source;
 }
 
+TEST(LengthUnit, LasFilesAreInMetresWhateverTheirExtent) {
+  const io::LengthUnit u = io::infer_unit("las", box(5000));
+  EXPECT_EQ(u.name, "M");
+  EXPECT_NE(u.source.find("LAS"), std::string::npos) << u.source;
+}
+
 TEST(LengthUnit, OtherScansByTheirExtent) {
   // A 1.7-m depth-camera scene and a 1.7-mm one; a 60-mm part just either side of 10 units.
   EXPECT_EQ(io::infer_unit("ply", box(1)).name, "M");

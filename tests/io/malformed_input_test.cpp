@@ -7,6 +7,7 @@
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/neigh/scan_stats.h"
+#include "las_writer.h"
 #include "test_util.h"
 
 namespace c2c {
@@ -28,6 +29,14 @@ std::string floats(std::initializer_list<float> v) {
   std::string s;
   for (float f : v) s += test::bytes_of(f);
   return s;
+}
+
+// A LAS 1.2 file of three format-0 points, `cut` bytes short, its header promising `count`.
+std::string las(std::uint32_t count, std::size_t cut) {
+  std::string b = test::las_bytes(std::vector<test::LasPoint>(3), {});
+  test::put_le(b, test::kLasLegacyCountAt, count);
+  b.resize(b.size() - cut);
+  return b;
 }
 
 std::vector<Case> cases() {
@@ -69,6 +78,16 @@ std::vector<Case> cases() {
            floats({1, 2, 3}),
        ErrorCode::kFormat,
        {"truncated"}},
+      {"LasPointsPastTheEnd",
+       "t.las",
+       las(3, 7),
+       ErrorCode::kFormat,
+       {"byte offset 227", "promises 3 points of 20 bytes, 2 fit", "truncated"}},
+      {"HugeLasCountOnTinyFile",
+       "huge.las",
+       las(2000000000, 0),
+       ErrorCode::kFormat,
+       {"promises 2000000000 points", "truncated"}},
       {"NonNumericToken",
        "n.xyz",
        "1 2 3\n4 five 6\n",

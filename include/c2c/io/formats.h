@@ -21,6 +21,12 @@ PointCloud parse_ply(const std::filesystem::path& path, std::string_view data,
 PointCloud parse_pcd(const std::filesystem::path& path, std::string_view data,
                      const ReadOptions& options, ReadReport& report);
 
+// LAS 1.0 to 1.4 (ASPRS lidar), point data record formats 0 to 10: positions, intensities, RGB,
+// and classification, return number, number of returns, scanner channel, GPS time, user data and
+// point source id as attributes. Compressed LAS (LAZ) is refused.
+PointCloud parse_las(const std::filesystem::path& path, std::string_view data,
+                     const ReadOptions& options, ReadReport& report);
+
 // Delimited text: XYZ, PTS (count line, x y z intensity r g b), CSV and TXT, with or without a
 // header line naming the columns.
 PointCloud parse_xyz(const std::filesystem::path& path, std::string_view data,

@@ -18,9 +18,9 @@ struct LengthUnit {
 // metres is 0.3 to 10 m.
 constexpr double kMetresBelow = 10;
 
-// `format` is ReadReport::format. PCD files are in metres (PCL's and ROS's convention); any
-// other scan is in metres when its bounding box's diagonal is under kMetresBelow, else in
-// millimetres.
+// `format` is ReadReport::format. PCD files are in metres (PCL's and ROS's convention), LAS files
+// too (georeferenced lidar is in metres or feet, metres the common case); any other scan is in
+// metres when its bounding box's diagonal is under kMetresBelow, else in millimetres.
 LengthUnit infer_unit(const std::string& format, const PointCloud& cloud);
 
 }  // namespace c2c::io

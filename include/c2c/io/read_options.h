@@ -23,7 +23,7 @@ struct ReadOptions {
 };
 
 struct ReadReport {
-  std::string format;               // "ply", "pcd", "xyz", "off", "obj", "stl"
+  std::string format;               // "ply", "pcd", "las", "xyz", "off", "obj", "stl"
   std::size_t missing_returns = 0;  // grid cells / NaN points that are not points
   std::size_t skipped_lines = 0;
   std::size_t degenerate_faces = 0;   // polygons with repeated vertices, dropped

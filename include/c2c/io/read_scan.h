@@ -1,5 +1,5 @@
 // read_scan: opens any supported scan file, detecting its format from its content first and its
-// extension second. Point clouds: PLY, PCD, XYZ/PTS/CSV/TXT. Scan meshes: PLY, OFF, OBJ, STL.
+// extension second. Point clouds: PLY, PCD, LAS, XYZ/PTS/CSV/TXT. Scan meshes: PLY, OFF, OBJ, STL.
 #pragma once
 
 #include <filesystem>
@@ -10,7 +10,7 @@
 
 namespace c2c::io {
 
-enum class ScanFormat { kPly, kPcd, kXyz, kOff, kObj, kStl };
+enum class ScanFormat { kPly, kPcd, kLas, kXyz, kOff, kObj, kStl };
 
 std::string format_name(ScanFormat f);
 

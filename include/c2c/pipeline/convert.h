@@ -15,6 +15,7 @@
 #include "c2c/core/progress.h"
 #include "c2c/neigh/scan_stats.h"
 #include "c2c/report/conversion_report.h"
+#include "c2c/retrieve/search.h"
 #include "c2c/segment/segmentation.h"
 #include "c2c/snap/snap.h"
 
@@ -65,5 +66,9 @@ ConvertResult convert_scan(const PointCloud& cloud, const ConvertOptions& option
 
 // report.json content of a conversion (ARCHITECTURE.md contract).
 report::ConversionReport conversion_report(const ConvertResult& r);
+
+// The model search's query of a scan (`cloud2cad search SCAN`): its segmentation and snapped
+// surfaces, no solid.
+retrieve::Query scan_query(const PointCloud& cloud, const ProgressFn& progress = {});
 
 }  // namespace c2c

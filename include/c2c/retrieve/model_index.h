@@ -69,6 +69,12 @@ IndexUpdate update_index(ModelIndex& index, const std::filesystem::path& dir,
                          const ProgressFn& progress = {});
 
 void save_index(const ModelIndex& index, const std::filesystem::path& path);
+
+// `cloud2cad index DIR -o LIBRARY`: `index` becomes the index file `library` (new when it does
+// not exist; a file there that is not an index is refused, never replaced) brought up to date
+// with `dir`, and is saved back to it.
+IndexUpdate index_folder(ModelIndex& index, const std::filesystem::path& dir,
+                         const std::filesystem::path& library, const ProgressFn& progress = {});
 // Throws c2c::Error(kFormat) naming the file when it is not an index of this version, or naming
 // the file and the field when a value is malformed (feature indices, samples, surfaces: search
 // trusts what this returns).

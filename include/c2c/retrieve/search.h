@@ -70,4 +70,9 @@ struct SearchResult {
 
 SearchResult search(const ModelIndex& index, const Query& query, const SearchOptions& options = {});
 
+// As `cloud2cad search --json` prints it: {results: [{path, score, coverage, model_coverage, rms,
+// pose (model to scan, 4 rows of 4), faces: [{scan_faces, model_faces}], ambiguous, ambiguity,
+// alternatives: [pose]}], models, candidates}.
+nlohmann::json search_json(const SearchResult& result);
+
 }  // namespace c2c::retrieve

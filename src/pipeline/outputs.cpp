@@ -1,0 +1,92 @@
+#include "c2c/pipeline/outputs.h"
+
+#include <nlohmann/json.hpp>
+
+#include "c2c/brep/tessellation.h"
+#include "c2c/core/palette.h"
+#include "c2c/core/stopwatch.h"
+#include "c2c/export/write_shape.h"
+#include "c2c/io/atomic_file.h"
+#include "c2c/io/labels_file.h"
+#include "c2c/io/write_ply.h"
+#include "c2c/report/scan_hints.h"
+
+namespace c2c {
+
+namespace {
+
+// "F<id> <kind>", "(inferred)" added for a face no point supports: what a CAD program lists.
+std::vector<std::string> model_face_names(const ConvertResult& r,
+                                          const report::ConversionReport& rep) {
+  std::vector<std::string> names;
+  for (int id : r.model_face_ids) {
+    const bool known = id >= 0 && id < static_cast<int>(rep.faces.size()) && rep.faces[id].surface;
+    std::string name("F");
+    name += std::to_string(id);
+    name += ' ';
+    name += known ? kind_name(kind_of(*rep.faces[id].surface)) : std::string("unknown");
+    if (known && rep.faces[id].inferred) name += " (inferred)";
+    names.push_back(std::move(name));
+  }
+  return names;
+}
+
+void write_segments_ply(const std::filesystem::path& path, const PointCloud& cloud,
+                        const ConvertResult& r) {
+  PointCloud s;
+  s.positions = cloud.positions;
+  s.normals = r.normals;
+  s.grid = cloud.grid;
+  s.colors.reserve(cloud.size());
+  auto& face = s.attributes["face"];
+  for (int l : r.segmentation.labels) {
+    face.push_back(l);
+    s.colors.push_back(to_rgb(face_colour(l)));
+  }
+  s.attributes["residual"] = r.segmentation.residuals;
+  io::write_ply(path, s);
+}
+
+}  // namespace
+
+report::ConversionReport write_conversion(const PointCloud& cloud, const ConvertResult& r,
+                                          const io::LengthUnit& unit,
+                                          const std::filesystem::path& scan,
+                                          const ConversionFiles& files,
+                                          const ProgressFn& progress) {
+  report::ConversionReport rep = conversion_report(r);
+  if (!files.model.empty()) {
+    Stopwatch clock;
+    WriteShapeOptions options;
+    options.unit = unit.name;
+    options.face_names = model_face_names(r, rep);
+    write_shape(files.model, r.model, options, progress);
+    rep.timings.emplace_back("export", clock.lap());
+  }
+  const Segmentation& seg = r.segmentation;
+  if (!files.labels.empty()) io::write_labels(files.labels, seg.labels);
+  if (!files.segments_ply.empty()) write_segments_ply(files.segments_ply, cloud, r);
+  // Absolute paths, so that the report finds its files from anywhere ("-", standard input, stays).
+  auto absolute = [](const std::filesystem::path& p) {
+    return p.empty() || p == "-" ? p.string() : std::filesystem::absolute(p).string();
+  };
+  rep.files = {absolute(scan), absolute(files.model), absolute(files.labels), unit.name,
+               unit.source};
+  if (files.report.empty() && files.html.empty()) return rep;
+  const ShapeMesh mesh = tessellate(r.model);
+  rep.rescan =
+      report::scan_hints(cloud.positions, seg.labels, seg.residuals, rep, mesh, r.model_face_ids);
+  const nlohmann::json json = report::report_json(rep);
+  if (!files.report.empty()) io::write_text(files.report, json.dump(2) + "\n");
+  if (!files.html.empty()) {
+    std::string title = scan.filename().string();
+    if (title.empty()) title = "points";
+    const report::HtmlScene scene{
+        title,         unit.name, cloud.positions,  seg.labels,
+        seg.residuals, &mesh,     r.model_face_ids, cloud.scanner_position()};
+    io::write_text(files.html, report::html_report(json, scene, {files.html_points}));
+  }
+  return rep;
+}
+
+}  // namespace c2c
