@@ -109,8 +109,9 @@ TEST(LasReader, RoundTripsEveryPointFormatInBothLayouts) {
       SCOPED_TRACE("format " + std::to_string(format) +
                    (layout == LasLayout::k12 ? " in 1.2" : " in 1.4"));
       const auto points = sample_points(format >= 6);
-      const auto path = write_file(dir / ("f" + std::to_string(format) + ".las"),
-                                   test::las_bytes(points, spec(format, layout)));
+      std::string name = std::to_string(format);
+      name += ".las";
+      const auto path = write_file(dir / name, test::las_bytes(points, spec(format, layout)));
       io::ReadReport report;
       const PointCloud c = io::read_scan(path, {}, &report);
       EXPECT_EQ(report.format, "las");

@@ -1,0 +1,15 @@
+# Run by freecadcmd: opens the document $C2C_DOC and prints, per Part::Feature, one line
+# "C2C_FEATURE <solids> <valid 0|1> <closed 0|1> <volume> <faces> <face kinds, comma-separated>".
+import os
+
+import FreeCAD
+
+doc = FreeCAD.openDocument(os.environ["C2C_DOC"])
+for obj in doc.Objects:
+    if obj.TypeId != "Part::Feature":
+        continue
+    shape = obj.Shape
+    closed = bool(shape.Shells) and all(s.isClosed() for s in shape.Shells)
+    print("C2C_FEATURE %d %d %d %.9g %d %s" % (
+        len(shape.Solids), int(shape.isValid()), int(closed), shape.Volume, len(shape.Faces),
+        ",".join(k.replace(" ", "_") for k in getattr(obj, "FaceKinds", []))))
