@@ -12,7 +12,7 @@ target_link_libraries(cloud2cad_python PRIVATE c2c::io c2c::pipeline c2c::retrie
 c2c_warnings(cloud2cad_python)
 
 set(C2C_PYTHON_INSTALL_DIR
-    "${CMAKE_INSTALL_LIBDIR}/python3.${Python3_VERSION_MINOR}/dist-packages"
+    "lib/python3.${Python3_VERSION_MINOR}/dist-packages"
     CACHE STRING "Where cmake --install puts the Python module (relative to the prefix)")
 install(TARGETS cloud2cad_python LIBRARY DESTINATION ${C2C_PYTHON_INSTALL_DIR})
 install(FILES freecad/ImportScanAsSolid.FCMacro DESTINATION ${CMAKE_INSTALL_DATADIR}/cloud2cad)

@@ -1,5 +1,6 @@
 #include "arrays.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "c2c/core/error.h"
@@ -63,10 +64,14 @@ PointCloud cloud_from_arrays(py::handle points, py::handle normals, py::handle c
   if (!colors.is_none()) {
     const Doubles c = rows_of_three(colors, "colors", n);
     const auto r = c.unchecked<2>();
+    const bool floats = py::array::ensure(colors).dtype().kind() == 'f';
+    const double* begin = c.data();
+    const double scale =
+        floats && std::all_of(begin, begin + c.size(), [](double v) { return v <= 1; }) ? 255 : 1;
     cloud.colors.resize(cloud.size());
     for (py::ssize_t i = 0; i < n; ++i)
       for (int k = 0; k < 3; ++k) {
-        const double v = r(i, k);
+        const double v = r(i, k) * scale;
         if (!(v >= 0 && v <= 255))
           throw Error(ErrorCode::kInput,
                       "colors: row " + std::to_string(i) + " is outside 0 to 255");
@@ -74,6 +79,13 @@ PointCloud cloud_from_arrays(py::handle points, py::handle normals, py::handle c
       }
   }
   return cloud;
+}
+
+py::str text(const std::string& s) {
+  PyObject* o =
+      PyUnicode_DecodeUTF8(s.data(), static_cast<py::ssize_t>(s.size()), "backslashreplace");
+  if (!o) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(o);
 }
 
 py::object to_python(const nlohmann::json& j) {

@@ -35,11 +35,16 @@ py::array view(const T* data, std::size_t rows, std::size_t cols, py::handle own
 py::object vectors_view(const std::vector<Eigen::Vector3d>& v, py::handle owner);
 
 // A cloud from array-likes: points N x 3 (numbers, finite), and optionally normals N x 3 and
-// colours N x 3 (0 to 255). Throws c2c::Error(kInput) naming the array and the row when a shape
+// colours N x 3: 0 to 255, or, for a float array whose values are all within 0 to 1 (Open3D's
+// convention), 0 to 1. Throws c2c::Error(kInput) naming the array and the row when a shape
 // or a value is wrong.
 PointCloud cloud_from_arrays(py::handle points, py::handle normals, py::handle colors);
 
 // JSON as Python objects (dict, list, str, float, int, bool, None).
 py::object to_python(const nlohmann::json& j);
+
+// Text from the library (messages quote file bytes, paths need not be UTF-8) as a Python str:
+// bytes that are not UTF-8 become backslash escapes instead of an exception.
+py::str text(const std::string& s);
 
 }  // namespace c2c::python

@@ -3,8 +3,6 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include <mutex>
-
 #include "arrays.h"
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
@@ -13,36 +11,43 @@
 
 namespace c2c::python {
 
-void Conversion::write(const std::filesystem::path& path, bool overwrite) const {
-  std::string ext = path.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+void Conversion::write(const std::vector<std::filesystem::path>& paths, bool overwrite) const {
+  if (paths.empty()) throw Error(ErrorCode::kUsage, "write() needs at least one path");
   ConversionFiles files;
-  if (ext == ".json")
-    files.report = path;
-  else if (ext == ".html")
-    files.html = path;
-  else if (ext == ".ply")
-    files.segments_ply = path;
-  else if (ext == ".txt")
-    files.labels = path;
-  else {
-    cad_format_from_extension(path);  // kUsage for an extension that names nothing we write
-    files.model = path;
+  for (const std::filesystem::path& path : paths) {
+    std::string ext = path.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    std::filesystem::path* slot = &files.model;
+    if (ext == ".json")
+      slot = &files.report;
+    else if (ext == ".html")
+      slot = &files.html;
+    else if (ext == ".ply")
+      slot = &files.segments_ply;
+    else if (ext == ".txt")
+      slot = &files.labels;
+    else
+      cad_format_from_extension(path);  // kUsage for an extension that names nothing we write
+    if (!slot->empty())
+      throw Error(ErrorCode::kUsage, slot->string() + " and " + path.string() +
+                                         ": two files of one kind (one per kind in one write)");
+    *slot = path;
   }
   std::vector<std::filesystem::path> inputs;
   if (!scan->path.empty()) inputs.push_back(scan->path);
-  io::check_outputs({path}, inputs, overwrite, "overwrite=True");
+  io::check_outputs(paths, inputs, overwrite, "overwrite=True");
   py::gil_scoped_release release;
   write_conversion(scan->cloud, result, unit, scan->path, files);
 }
 
 struct Progress::State {
   py::object callback;
-  std::mutex mutex;
   std::unique_ptr<py::error_already_set> error;
 };
 
 Progress::Progress(py::object callback) : state_(std::make_shared<State>()) {
+  if (!callback.is_none() && !PyCallable_Check(callback.ptr()))
+    throw Error(ErrorCode::kUsage, "progress must be a callable progress(stage, fraction) or None");
   state_->callback = std::move(callback);
 }
 
@@ -139,7 +144,7 @@ The arrays it gives are read-only views on its own memory (no copy).)")
           [](py::object self) {
             py::dict d;
             for (const auto& [name, v] : self.cast<Scan&>().cloud.attributes)
-              d[py::str(name)] = view(v.data(), v.size(), 0, self);
+              d[text(name)] = view(v.data(), v.size(), 0, self);
             return d;
           },
           "Other per-point values by name (float64 arrays): a PLY's extra properties, LAS "
@@ -219,13 +224,21 @@ report as `cloud2cad convert` does.)")
       .def_property_readonly(
           "unit", [](const Conversion& c) { return c.unit.name; },
           "The length unit written into STEP and IGES headers")
-      .def("write", &Conversion::write, py::arg("path"), py::kw_only(),
-           py::arg("overwrite") = false,
-           R"(Write one file, chosen by its extension:
+      .def(
+          "write",
+          [](const Conversion& c, const py::args& paths, bool overwrite) {
+            std::vector<std::filesystem::path> out;
+            for (py::handle p : paths) out.push_back(p.cast<std::filesystem::path>());
+            c.write(out, overwrite);
+          },
+          py::kw_only(), py::arg("overwrite") = false,
+          R"(write(*paths, overwrite=False): write files, each chosen by its extension:
 .step/.stp, .iges/.igs, .brep, .stl: the model (the closed solid, or the open faces);
 .json: report.json; .html: the HTML report; .ply: the points with face id and residual;
-.txt: the labels, one per point. An existing file is replaced only with overwrite=True, the
-scan itself never. The file is written whole or not at all.)");
+.txt: the labels, one per point. Name the model and the labels in the same call as the report
+so that the report records them (as `cloud2cad convert` does; `cloud2cad search R.json` needs
+them). overwrite: replace existing files (the scan itself never). Each file is written whole or
+not at all.)");
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "c2c/core/point_cloud.h"
 #include "c2c/core/progress.h"
@@ -29,11 +30,11 @@ struct Conversion {
   io::LengthUnit unit;
   py::object report;  // report.json's content, without the rescan hints and files of write()
 
-  // Writes one file, its kind chosen by the extension: .step/.stp, .iges/.igs, .brep, .stl (the
-  // model), .json (report.json), .html (the HTML report), .ply (the points with face id and
-  // residual) or .txt (the labels). Refuses to replace an existing file unless `overwrite`, and
-  // the scan file always.
-  void write(const std::filesystem::path& path, bool overwrite) const;
+  // Writes the files, each one's kind chosen by its extension: .step/.stp, .iges/.igs, .brep,
+  // .stl (the model), .json (report.json), .html (the HTML report), .ply (the points with face id
+  // and residual) or .txt (the labels); at most one of each kind. Refuses to replace an existing
+  // file unless `overwrite`, and the scan file always.
+  void write(const std::vector<std::filesystem::path>& paths, bool overwrite) const;
 };
 
 // Calls `callback(stage, fraction)` from any thread, holding the GIL; an exception it raises

@@ -59,7 +59,7 @@ void add_exceptions(py::module_& m) {
                   PyExc_FileExistsError);
   e->internal = sub("InternalError", "A library failed where it should not.", PyExc_RuntimeError);
   exceptions = e;
-  py::register_exception_translator([](std::exception_ptr p) {
+  py::register_local_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const Error& err) {
@@ -71,8 +71,9 @@ void add_exceptions(py::module_& m) {
                                                                  {&x.usage, "usage"},
                                                                  {&x.exists, "exists"},
                                                                  {&x.internal, "internal"}};
-      const auto& [type, code] = kinds[static_cast<int>(err.code()) - 1];
-      py::object exc = (*type)(err.what());
+      const auto at = static_cast<std::size_t>(err.code()) - 1;
+      const auto& [type, code] = kinds[std::min(at, std::size(kinds) - 1)];
+      py::object exc = (*type)(text(err.what()));
       exc.attr("code") = code;
       PyErr_SetObject(type->ptr(), exc.ptr());
     }
@@ -116,10 +117,11 @@ std::shared_ptr<Scan> read(const std::filesystem::path& path, bool skip_bad_line
   }
   s->path = path;
   s->format = report.format;
-  if (!report.warnings.empty()) {
-    const py::object warn = py::module_::import("warnings").attr("warn");
-    for (const std::string& w : report.warnings) warn(w);
-  }
+  const py::object warn = py::module_::import("warnings").attr("warn");
+  for (const std::string& w : report.warnings) warn(text(path.string() + ": " + w));
+  if (report.skipped_lines > report.warnings.size())
+    warn(text(path.string() + ": " + std::to_string(report.skipped_lines) +
+              " lines skipped in all"));
   return s;
 }
 
@@ -140,13 +142,15 @@ std::shared_ptr<Conversion> convert(py::handle data, py::handle normals, py::han
   c->unit = unit.empty() ? io::infer_unit(c->scan->format, c->scan->cloud)
                          : io::LengthUnit{unit, "given"};
   Progress watch(std::move(progress));
+  nlohmann::json report;
   {
     const auto limit = thread_limit(threads);
     py::gil_scoped_release release;
     c->result = convert_scan(c->scan->cloud, opt, watch.fn());
+    report = report::report_json(conversion_report(c->result));  // checks the solid: long
   }
   watch.rethrow();
-  c->report = to_python(report::report_json(conversion_report(c->result)));
+  c->report = to_python(report);
   return c;
 }
 
@@ -181,7 +185,7 @@ py::dict index(const std::filesystem::path& folder, const std::filesystem::path&
   d["failed"] = u.failed;
   py::list unreadable;
   for (const auto& m : index.models)
-    if (!m.error.empty()) unreadable.append(py::make_tuple(m.path, m.error));
+    if (!m.error.empty()) unreadable.append(py::make_tuple(text(m.path), text(m.error)));
   d["unreadable"] = unreadable;
   return d;
 }

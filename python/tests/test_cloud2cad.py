@@ -1,5 +1,6 @@
 # The Python module against the geometry it must recover and against the command line it must
 # agree with.
+import gc
 import json
 import math
 import pathlib
@@ -45,24 +46,56 @@ def test_numpy_box_converts_into_six_planes_and_a_closed_solid(tmp_path):
     for kind in {r["kind"] for r in result.relations}:
         assert kind in {"parallel", "perpendicular", "coplanar", "coaxial", "concentric",
                         "equal_radius", "tangent"}
-    step = tmp_path / "box.step"
-    result.write(step)
+    step, labels, report_file = tmp_path / "box.step", tmp_path / "box.txt", tmp_path / "box.json"
+    result.write(step, labels, report_file)
     assert step.read_bytes().startswith(b"ISO-10303-21;")
-    result.write(tmp_path / "box.json")
-    report = json.loads((tmp_path / "box.json").read_text())
+    assert np.array_equal(np.loadtxt(labels, dtype=np.int32), result.labels)
+    report = json.loads(report_file.read_text())
     assert report["solid"]["volume"] == pytest.approx(result.solid["volume"])
     assert len(report["faces"]) == len(result.faces)
+    # The report records the files written with it, as the command line's does.
+    assert report["files"]["model"] == str(step) and report["files"]["labels"] == str(labels)
+    for name in ("box.iges", "box.stl", "box.brep", "box.html", "box.ply"):
+        result.write(tmp_path / name)
+    triangles = ((tmp_path / "box.stl").stat().st_size - 84) / 50  # binary STL
+    assert triangles >= 12 and triangles == int(triangles)
+    assert (tmp_path / "box.iges").read_text().count("\n") > 20
+    assert (tmp_path / "box.brep").read_text().startswith("DBRep_DrawableShape")
+    assert "<html" in (tmp_path / "box.html").read_text()[:2000].lower()
+    assert cloud2cad.read(tmp_path / "box.ply").attributes["face"].shape == (30000,)
+
+
+def test_normals_and_colours_go_with_the_points():
+    pts = box_points(n=3000)
+    normals = np.zeros_like(pts)
+    normals[:, 2] = 1
+    scan = cloud2cad.Scan(pts, normals=normals, colors=np.full((3000, 3), 0.5))  # Open3D's 0..1
+    assert np.array_equal(scan.normals, normals)
+    assert (scan.colors == 128).all() and scan.colors.dtype == np.uint8
+    assert (cloud2cad.Scan(pts, colors=np.full((3000, 3), 200, dtype=np.uint8)).colors == 200).all()
+    with pytest.raises(cloud2cad.UnusableInput, match="normals: expected 3000 x 3"):
+        cloud2cad.Scan(pts, normals=normals[:10])
+    with pytest.raises(cloud2cad.UnusableInput, match="colors: row 0"):
+        cloud2cad.Scan(pts, colors=np.full((3000, 3), 300.0))
+    with pytest.raises(cloud2cad.UsageError, match="not with a Scan"):
+        cloud2cad.convert(scan, normals=normals)
 
 
 def test_arrays_are_views_that_cannot_be_written():
-    scan = cloud2cad.Scan(box_points(n=2000))
+    given = box_points(n=2000)
+    scan = cloud2cad.Scan(given)
     pts = scan.points
     assert pts.shape == (2000, 3) and pts.dtype == np.float64
     assert not pts.flags.owndata and not pts.flags.writeable
+    assert isinstance(pts.base, cloud2cad.Scan)  # a view on the scan's memory, not a copy
     with pytest.raises(ValueError):
         pts[0, 0] = 1.0
     del scan  # the view keeps its scan alive
-    assert np.isfinite(pts).all()
+    gc.collect()
+    garbage = [np.random.default_rng(1).random((2000, 3)) for _ in range(20)]
+    assert np.array_equal(pts, given) and len(garbage) == 20
+    labels = cloud2cad.convert(given, solid=False).labels
+    assert isinstance(labels.base, cloud2cad.Conversion) and not labels.flags.writeable
 
 
 def run_cli(cli, *args):
@@ -79,6 +112,7 @@ def test_python_and_cli_give_identical_labels_and_faces(cli, example, kinect, tm
         run_cli(cli, "convert", scan_file, "-o", tmp_path / "m.step", "--labels", labels,
                 "--report", report, "--force")
         result = cloud2cad.convert(cloud2cad.read(scan_file))
+        assert len(result.faces) >= 5
         assert np.array_equal(result.labels, np.loadtxt(labels, dtype=np.int32))
         cli_report = json.loads(report.read_text())
         assert comparable(result.faces) == comparable(cli_report["faces"])
@@ -210,6 +244,16 @@ def test_errors_are_exceptions_of_the_clis_categories(tmp_path, example):
         result.write(example.with_suffix(".ply"), overwrite=True)
     with pytest.raises(cloud2cad.UsageError):
         result.write(tmp_path / "m.docx")
+    with pytest.raises(cloud2cad.UsageError, match="two files of one kind"):
+        result.write(tmp_path / "a.step", tmp_path / "b.brep")
+    with pytest.raises(cloud2cad.IoError, match="does not exist"):
+        result.write(tmp_path / "no" / "folder.step")
+    with pytest.raises(cloud2cad.UsageError, match="callable"):
+        cloud2cad.convert(box_points(n=500), progress=1)
+    latin1 = tmp_path / "latin1.xyz"
+    latin1.write_bytes(b"1 2 3\n4 5 \xe9\n")
+    with pytest.raises(cloud2cad.MalformedFile, match=r"\\xe9"):
+        cloud2cad.read(latin1)
     assert isinstance(cloud2cad.UsageError("x"), cloud2cad.Error)
 
 
@@ -275,10 +319,11 @@ def test_freecad_macro_imports_the_bundled_scan_as_one_valid_closed_solid(exampl
     features = [line.split() for line in check.stdout.splitlines()
                 if line.startswith("C2C_FEATURE")]
     assert len(features) == 1, check.stdout + check.stderr
-    _, solids, valid, closed, volume, faces, kinds = features[0]
+    _, solids, valid, closed, volume, faces, kinds, mismatched = features[0]
     assert (solids, valid, closed) == ("1", "1", "1")
     hole = math.pi * 8 ** 2 * 20
     assert float(volume) == pytest.approx(60 * 40 * 20 - hole, rel=0.01)
     # Turntable views from above never see the bottom: the solid closes it with an inferred plane.
     assert sorted(kinds.split(",")) == ["cylinder"] + ["plane"] * 5 + ["plane_(inferred)"]
     assert int(faces) == 7
+    assert mismatched == "0"  # each face's recorded kind is its surface's type, in face order
