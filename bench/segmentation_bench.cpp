@@ -458,13 +458,38 @@ void print_speed(const std::vector<const StageTimes*>& rows) {
                 << " |\n";
 }
 
+// The peer's neighbourhood at the speed scan's density: the sweep ran at 100k points, and a
+// denser scan needs more neighbours for normals as good at the same noise. k is doubled from the
+// swept setting's while the IoU on this very scan improves by more than 0.005 (tuned on the scan
+// it is measured on: the peer's best chance).
+PeerSetting peer_at_density(const Options& o, const c2c::synth::ModelScan& big, PeerSetting peer,
+                            std::string& tried) {
+  double best = -1;
+  PeerSetting chosen = peer;
+  for (int k = peer.k; k <= 8 * peer.k; k *= 2) {
+    peer.k = k;
+    const Timed t =
+        run_cgal(big.cloud.positions, big.truth.diagonal, peer, true, o.peer_normals, 7);
+    const double iou = score(big, t.labels).mean_iou;
+    std::ostringstream s;
+    s << std::setprecision(3) << (tried.empty() ? "" : ", ") << "k " << k << ": " << iou;
+    tried += s.str();
+    if (iou <= best + 0.005) break;
+    best = iou;
+    chosen = peer;
+  }
+  return chosen;
+}
+
 // Speed on one large scan: the selected systems of 0, 1 and 4 in turn three times.
-void speed_table(const Options& o, const PeerSetting& peer) {
+void speed_table(const Options& o, PeerSetting peer) {
   if (!o.runs(0) && !o.runs(1) && !o.runs(4)) return;
   const auto big = c2c::synth::sample_model(c2c::synth::build_model("flange"),
                                             {.points = o.speed_points, .noise = 0.002, .seed = 7});
   const auto& positions = big.cloud.positions;
   const double d = big.truth.diagonal;
+  std::string tried;
+  if (o.runs(1) || o.runs(4)) peer = peer_at_density(o, big, peer, tried);
   const bool coarse = coarsens(positions.size());
   std::ostringstream k;
   k << " (k " << peer.k << ")";
@@ -493,7 +518,8 @@ void speed_table(const Options& o, const PeerSetting& peer) {
             << o.speed_points / 1000
             << "k-point scan (flange, uniform, noise 0.2%), positions to labels, medians of 3 "
                "runs in turn; the peer: "
-            << peer.describe({}) << "\n";
+            << peer.describe({}) << ", k " << peer.k << " (mean IoU by k on this scan: " << tried
+            << ")\n";
   print_speed({&ours, &full, &pca, &jet, &given});
   std::cout << "(cloud2cad's normals column: neighbourhoods and scan statistics, with the PCA "
                "normals when one pass gives both; its orientation column: the rest of its "
