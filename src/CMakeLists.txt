@@ -1,5 +1,6 @@
 c2c_module(core
   SOURCES core/error.cpp core/point_cloud.cpp core/base64.cpp core/json_field.cpp core/palette.cpp
+          core/convex_hull.cpp
   PUBLIC_DEPS Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 c2c_module(io
@@ -69,6 +70,7 @@ target_include_directories(c2c_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/report
 c2c_module(segment
   SOURCES segment/segmentation.cpp segment/segmenter.cpp segment/growth.cpp segment/merges.cpp
           segment/boundaries.cpp segment/tangent_cut.cpp segment/kinds.cpp segment/double_walls.cpp
+          segment/scene.cpp
   PUBLIC_DEPS c2c::fit c2c::neigh
   PRIVATE_DEPS TBB::tbb)
 

@@ -1,8 +1,8 @@
-// cloud2cad convert SCAN -o OUT.step [--labels L.txt] [--report R.json] [--segments-ply S.ply]
-// [--html R.html]:
+// cloud2cad convert SCAN -o OUT.step [--labels L.txt] [--object-labels O.txt] [--report R.json]
+// [--segments-ply S.ply] [--html R.html]:
 // the primitive pipeline (pipeline/convert.h: segmentation, snapping, a closed solid or trimmed
-// faces), or with --faceted the seed's first milestone: the scan's triangles (or a triangulated
-// range grid) as planar faces, a solid when the mesh is closed.
+// faces; a scene's objects each on their own), or with --faceted the seed's first milestone: the
+// scan's triangles (or a triangulated range grid) as planar faces, a solid when the mesh is closed.
 #include <chrono>
 #include <sstream>
 
@@ -23,8 +23,10 @@ namespace {
 
 struct ConvertArgs {
   ScanInput input;
-  std::filesystem::path output, labels, report, segments_ply, html;
+  std::filesystem::path output, labels, object_labels, report, segments_ply, html;
   bool faceted = false;
+  bool single_part = false;
+  bool keep_support = false;
   bool force = false;
   bool reestimate_normals = false;
   bool use_color = false;
@@ -66,11 +68,14 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const io::LengthUnit
     info(g, "note: the scan has no colours; --use-color changes nothing");
   opt.snap = !a.no_snap;
   opt.solid = !a.no_solid;
+  opt.scene = !a.single_part;
+  opt.keep_support = a.keep_support;
   ConvertResult r = convert_scan(cloud, opt, progress);
   r.timings.insert(r.timings.begin(), {"read", read_s});
   const report::ConversionReport rep = write_conversion(
       cloud, r, unit, a.input.path,
-      {a.output, a.labels, a.report, a.segments_ply, a.html, a.html_points}, progress);
+      {a.output, a.labels, a.report, a.segments_ply, a.html, a.object_labels, a.html_points},
+      progress);
   const Segmentation& seg = r.segmentation;
   std::size_t assigned = 0, unknown = 0, unknown_faces = 0;
   for (int l : seg.labels) {
@@ -87,7 +92,13 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const io::LengthUnit
   if (unknown_faces > 0)
     msg << ", " << percent(unknown) << "% in " << unknown_faces << " unknown regions";
   msg << "), " << r.relations.size() << " relations snapped, ";
-  if (rep.solid.closed)
+  if (r.scene) {
+    std::size_t closed = 0;
+    for (const ConvertObject& o : r.objects) closed += o.closed;
+    msg << "a support with " << r.objects.size() << " objects on it, " << closed
+        << " of them closed solids";
+    if (rep.solid.closed) msg << " (volume " << rep.solid.volume << ")";
+  } else if (rep.solid.closed)
     msg << "closed solid, volume " << rep.solid.volume;
   else
     msg << "open faces: " << r.note;
@@ -96,7 +107,8 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const io::LengthUnit
 
 void run_convert(const Globals& g, const ConvertArgs& a) {
   cad_format_from_extension(a.output);  // reject a bad extension before any work
-  check_outputs({a.output, a.labels, a.report, a.segments_ply, a.html}, {a.input.path}, a.force);
+  check_outputs({a.output, a.labels, a.object_labels, a.report, a.segments_ply, a.html},
+                {a.input.path}, a.force);
   Stopwatch clock;
   std::string format;
   PointCloud cloud = a.input.read(g, &format);
@@ -106,10 +118,11 @@ void run_convert(const Globals& g, const ConvertArgs& a) {
   verbose(g, "coordinates in " + unit.name + ": " + unit.source);
   const ProgressFn progress = progress_bar(g);
   if (a.faceted) {
-    if (!a.labels.empty() || !a.report.empty() || !a.segments_ply.empty() || !a.html.empty())
+    if (!a.labels.empty() || !a.object_labels.empty() || !a.report.empty() ||
+        !a.segments_ply.empty() || !a.html.empty())
       throw Error(ErrorCode::kUsage,
-                  "--labels, --report, --segments-ply and --html need the primitive pipeline (no "
-                  "--faceted)");
+                  "--labels, --object-labels, --report, --segments-ply and --html need the "
+                  "primitive pipeline (no --faceted)");
     run_faceted(g, a, unit, std::move(cloud), progress);
   } else {
     run_primitives(g, a, unit, cloud, progress, read_s);
@@ -127,6 +140,9 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   cmd->add_option(
       "--labels", a->labels,
       "Write the face id of every point (-1: unassigned; unknown regions are faces too)");
+  cmd->add_option("--object-labels", a->object_labels,
+                  "Write the object of every point, missing returns of a range image included "
+                  "(0, 1, ...: objects; -1: the support; -2: neither)");
   cmd->add_option("--report", a->report, "Write report.json (faces, parameters, errors, timings)");
   cmd->add_option("--segments-ply", a->segments_ply,
                   "Write the points with face id, residual and colour");
@@ -139,6 +155,10 @@ void add_convert_command(CLI::App& app, const Globals& g) {
   cmd->add_flag("--no-snap", a->no_snap,
                 "Keep the fitted surfaces as they are (no relation snapping)");
   cmd->add_flag("--no-solid", a->no_solid, "Write trimmed faces only (no closed solid)");
+  cmd->add_flag("--single-part", a->single_part,
+                "Convert the scan as one part (no search for a support and objects on it)");
+  cmd->add_flag("--keep-support", a->keep_support,
+                "Write a scene's support (the table) into the model as a face too");
   cmd->add_flag("--reestimate-normals", a->reestimate_normals, "Ignore normals the scan carries");
   cmd->add_flag("--use-color", a->use_color,
                 "Let colour edges stop region growth and keep faces of different colour apart "

@@ -21,10 +21,12 @@ std::string too_partial(double inferred, double allowed) {
 }
 
 // Candidate faces for what the scan did not see: the six planes that bound the points in the
-// part's own frame (its largest plane's normal, the direction most perpendicular to it among
-// the other planes and axes, and their cross product), where no fitted plane already bounds.
+// part's own frame (the support's normal, else its largest plane's; the direction most
+// perpendicular to it among the other planes and axes, and their cross product), where no plane
+// of `faces` already bounds.
 std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
-                                  std::span<const Eigen::Vector3d> points) {
+                                  std::span<const Eigen::Vector3d> points,
+                                  const std::optional<Plane>& support) {
   constexpr double kNearDeg = 5;         // a direction within it is the same direction
   constexpr double kBoundedFrac = 0.02;  // of the diagonal: a fitted plane that near bounds
   const double near = kNearDeg * std::numbers::pi / 180;
@@ -43,7 +45,9 @@ std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
       if (f.points.size() > most_cylinder)
         most_cylinder = f.points.size(), cylinder_dir = c->axis_dir;
     }
-  const Eigen::Vector3d d1 = plane_dir.isZero() ? cylinder_dir : plane_dir;
+  const Eigen::Vector3d d1 = support              ? support->normal
+                             : plane_dir.isZero() ? cylinder_dir
+                                                  : plane_dir;
   if (d1.isZero()) return {};
   Eigen::Vector3d d2, d3;
   orthonormal_frame(d1, d2, d3);
@@ -75,11 +79,11 @@ std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
 
 }  // namespace
 
-double inferred_area_fraction(const SolidResult& s) {
+double inferred_area_fraction(const SolidResult& s, int seen_source) {
   double all = 0, inferred = 0;
   for (const SolidResultFace& f : s.faces) {
     all += f.area;
-    if (f.inferred) inferred += f.area;
+    if (f.inferred && f.source != seen_source) inferred += f.area;
   }
   return all > 0 ? inferred / all : 1;
 }
@@ -88,48 +92,54 @@ Closure close_solid(std::vector<SolidFace> faces, std::span<const Eigen::Vector3
                     const ClosureOptions& opt) {
   const Deadline deadline = Deadline::limit(opt.solid.time_limit_s);  // for every attempt
   Closure c;
+  const int support = opt.support ? static_cast<int>(faces.size()) : -1;  // its source
+  if (opt.support) {
+    faces.push_back({*opt.support, {}, {}});
+    c.closing.push_back(*opt.support);
+  }
+  auto inferred = [support](const SolidResult& s) { return inferred_area_fraction(s, support); };
   c.solid = build_solid(faces, opt.solid);
-  if (usable(c.solid) && inferred_area_fraction(c.solid) > opt.max_inferred_area) {
-    c.solid.note = too_partial(inferred_area_fraction(c.solid), opt.max_inferred_area);
+  if (usable(c.solid) && inferred(c.solid) > opt.max_inferred_area) {
+    c.solid.note = too_partial(inferred(c.solid), opt.max_inferred_area);
     c.solid.shape = Shape();
     c.outcome = ClosureOutcome::kTooPartial;
   }
-  if (opt.one_view && !usable(c.solid) && c.solid.note.empty())
+  const bool one_side = opt.one_view && !opt.support;  // nothing may be inferred
+  if (one_side && !usable(c.solid) && c.solid.note.empty())
     c.solid.note = "a single range image shows one side of the part: no closed solid is supported";
-  if (!opt.one_view && (!usable(c.solid) || c.solid.explained < opt.well_explained)) {
-    c.closing = closing_planes(faces, scan);
-    for (const Plane& p : c.closing) faces.push_back({p, {}, {}});
+  if (!one_side && (!usable(c.solid) || c.solid.explained < opt.well_explained)) {
+    const std::vector<Plane> closing = closing_planes(faces, scan, opt.support);
+    for (const Plane& p : closing) faces.push_back({p, {}, {}});
     SolidOptions again = opt.solid;
     again.span_box = faces.size() <= opt.max_faces_spanning_box;
     if (c.solid.unify_failed) again.unify_time_limit_s = 0;
     again.time_limit_s = deadline.option_left(0.1);
-    SolidResult retry = c.closing.empty() ? SolidResult{} : build_solid(faces, again);
-    const double inferred = inferred_area_fraction(retry);
+    SolidResult retry = closing.empty() ? SolidResult{} : build_solid(faces, again);
+    const double retry_inferred = inferred(retry);
     const bool better =
         usable(retry) && (!usable(c.solid) || retry.explained > c.solid.explained + opt.min_gain);
-    if (better && inferred <= opt.max_inferred_area) {
+    if (better && retry_inferred <= opt.max_inferred_area) {
       c.solid = std::move(retry);
-    } else {
-      if (better && !usable(c.solid)) {  // else the seen faces' solid stands
-        c.solid.note = too_partial(inferred, opt.max_inferred_area);
-        c.outcome = ClosureOutcome::kTooPartial;
-      }
-      c.closing.clear();
+      c.closing.insert(c.closing.end(), closing.begin(), closing.end());
+    } else if (better && !usable(c.solid)) {  // else the first solid stands
+      c.solid.note = too_partial(retry_inferred, opt.max_inferred_area);
+      c.outcome = ClosureOutcome::kTooPartial;
     }
   }
-  const double min_explained = opt.one_view ? opt.min_explained_one_view : opt.min_explained;
+  const double min_explained = one_side ? opt.min_explained_one_view : opt.min_explained;
   if (usable(c.solid) && c.solid.explained < min_explained) {
     c.solid.note = "no closed solid explains the scan: the best one has only " +
                    std::to_string(std::lround(100 * c.solid.explained)) +
                    "% of the points on its faces";
     c.solid.shape = Shape();
-    c.closing.clear();
     c.outcome = ClosureOutcome::kUnexplained;
   }
-  if (usable(c.solid))
+  if (usable(c.solid)) {
     c.outcome = ClosureOutcome::kClosed;
-  else
+  } else {
     c.solid.shape = Shape();
+    c.closing.clear();
+  }
   return c;
 }
 

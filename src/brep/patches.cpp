@@ -15,6 +15,7 @@
 #include <gp_Pln.hxx>
 #include <numbers>
 
+#include "c2c/core/convex_hull.h"
 #include "occt_geometry.h"
 #include "occt_shape.h"
 
@@ -43,27 +44,6 @@ std::pair<double, double> angle_range(std::vector<double> a) {
   const double hi = start == 0 ? a.back() : a[start - 1] + kTwoPi;
   if (gap < 1e-3) return {0, kTwoPi};  // all round
   return {lo, hi};
-}
-
-std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Eigen::Vector2d> h(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  h.resize(k > 1 ? k - 1 : k);
-  return h;
 }
 
 TopoDS_Face patch(const Surface& s, const std::vector<Vec3>& pts) {

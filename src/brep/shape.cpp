@@ -17,6 +17,7 @@
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Compound.hxx>
 #include <gp_Trsf.hxx>
 #include <mutex>
 
@@ -77,7 +78,7 @@ ShapeSummary Shape::summary() const {
     s.area = area.Mass();
     if (s.solids > 0) {
       GProp_GProps vol;
-      BRepGProp::VolumeProperties(sh, vol);
+      BRepGProp::VolumeProperties(solids_of(sh), vol);
       s.volume = vol.Mass();
     }
   } catch (const Standard_Failure& f) {
@@ -96,6 +97,23 @@ Shape scaled_shape(const Shape& shape, double factor) {
     throw Error(ErrorCode::kInternal,
                 std::string("scaling a shape failed: ") + f.GetMessageString());
   }
+}
+
+TopoDS_Compound solids_of(const TopoDS_Shape& s) {
+  TopoDS_Compound all;
+  BRep_Builder builder;
+  builder.MakeCompound(all);
+  for (TopExp_Explorer e(s, TopAbs_SOLID); e.More(); e.Next()) builder.Add(all, e.Current());
+  return all;
+}
+
+Shape compound_of(const std::vector<Shape>& parts) {
+  TopoDS_Compound all;
+  BRep_Builder builder;
+  builder.MakeCompound(all);
+  for (const Shape& p : parts)
+    if (!p.is_null()) builder.Add(all, p.impl().shape);
+  return make_shape(all);
 }
 
 namespace {

@@ -394,7 +394,7 @@ MassProperties mass_properties(const Shape& shape) {
   m.area = area.Mass();
   if (TopExp_Explorer(s, TopAbs_SOLID).More()) {
     GProp_GProps vol;
-    BRepGProp::VolumeProperties(s, vol);
+    BRepGProp::VolumeProperties(solids_of(s), vol);
     m.volume = vol.Mass();
     const gp_Pnt c = vol.CentreOfMass();
     m.centroid = {c.X(), c.Y(), c.Z()};

@@ -20,8 +20,10 @@
 #include <TDataStd_Name.hxx>
 #include <TDocStd_Document.hxx>
 #include <TopExp.hxx>
+#include <TopLoc_Location.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
+#include <TopoDS_Iterator.hxx>
 #include <UnitsMethods.hxx>
 #include <XCAFApp_Application.hxx>
 #include <XCAFDoc_ColorTool.hxx>
@@ -107,19 +109,41 @@ void write_shape(const std::filesystem::path& path, const Shape& shape,
         XCAFApp_Application::GetApplication()->NewDocument("MDTV-XCAF", doc);
         const Handle(XCAFDoc_ShapeTool) shapes = XCAFDoc_DocumentTool::ShapeTool(doc->Main());
         const Handle(XCAFDoc_ColorTool) colours = XCAFDoc_DocumentTool::ColorTool(doc->Main());
-        const TDF_Label root = shapes->AddShape(s, Standard_False);
-        TDataStd_Name::Set(root, "cloud2cad model");
         TopTools_IndexedMapOfShape faces;
         TopExp::MapShapes(s, TopAbs_FACE, faces);
-        for (int i = 1; i <= faces.Extent(); ++i) {
-          const TDF_Label l = shapes->AddSubShape(root, faces(i));
-          if (l.IsNull()) continue;
-          const auto [kind, colour] = kind_style(TopoDS::Face(faces(i)));
-          const std::string name = static_cast<std::size_t>(i - 1) < options.face_names.size()
-                                       ? options.face_names[i - 1]
-                                       : kind + " " + std::to_string(i - 1);
-          TDataStd_Name::Set(l, name.c_str());
-          colours->SetColor(l, colour, XCAFDoc_ColorSurf);
+        // Each face of `part` (on the document's label `at`) named and coloured.
+        auto name_faces = [&](const TDF_Label& at, const TopoDS_Shape& part) {
+          TopTools_IndexedMapOfShape own;
+          TopExp::MapShapes(part, TopAbs_FACE, own);
+          for (int k = 1; k <= own.Extent(); ++k) {
+            const TDF_Label l = shapes->AddSubShape(at, own(k));
+            if (l.IsNull()) continue;
+            const int i = faces.FindIndex(own(k));
+            const auto [kind, colour] = kind_style(TopoDS::Face(own(k)));
+            const std::string name = static_cast<std::size_t>(i - 1) < options.face_names.size()
+                                         ? options.face_names[i - 1]
+                                         : kind + " " + std::to_string(i - 1);
+            TDataStd_Name::Set(l, name.c_str());
+            colours->SetColor(l, colour, XCAFDoc_ColorSurf);
+          }
+        };
+        std::vector<TopoDS_Shape> parts;
+        if (s.ShapeType() == TopAbs_COMPOUND)
+          for (TopoDS_Iterator it(s); it.More(); it.Next()) parts.push_back(it.Value());
+        if (!options.part_names.empty() && parts.size() == options.part_names.size()) {
+          const TDF_Label root = shapes->NewShape();  // the assembly
+          TDataStd_Name::Set(root, "cloud2cad model");
+          for (std::size_t k = 0; k < parts.size(); ++k) {
+            const TDF_Label part = shapes->AddShape(parts[k], Standard_False);
+            TDataStd_Name::Set(part, options.part_names[k].c_str());
+            shapes->AddComponent(root, part, TopLoc_Location());
+            name_faces(part, parts[k]);
+          }
+          shapes->UpdateAssemblies();
+        } else {
+          const TDF_Label root = shapes->AddShape(s, Standard_False);
+          TDataStd_Name::Set(root, "cloud2cad model");
+          name_faces(root, s);
         }
         // The parameters first, then the writer: its model takes the units when it is made (set
         // after it, they reached only the next file written in this process). The coordinates

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <numeric>
 
 #include "c2c/brep/closure.h"
 #include "c2c/brep/patches.h"
@@ -77,17 +78,25 @@ void restore_order(ConvertResult& r, const std::vector<PointId>& order) {
   restore(r.normals);
   restore(r.segmentation.labels);
   restore(r.segmentation.residuals);
-  for (SegmentFace& f : r.segmentation.faces) {
-    for (PointId& i : f.points) i = order[i];
-    std::sort(f.points.begin(), f.points.end());
+  auto restore_ids = [&order](std::vector<PointId>& ids) {
+    for (PointId& i : ids) i = order[i];
+    std::sort(ids.begin(), ids.end());
+  };
+  for (SegmentFace& f : r.segmentation.faces) restore_ids(f.points);
+  if (r.scene) {
+    restore(r.scene->object_of);
+    for (SceneObject& o : r.scene->objects) restore_ids(o.points);
   }
+  for (ConvertObject& o : r.objects) restore_ids(o.points);
 }
 
-// The faces with a surface (segmentation ids in `known`) snapped to exact relations, into r's
-// faces and relations; `snap` false keeps the fits as they are.
-void snap_faces(ConvertResult& r, const std::vector<int>& known,
-                const std::vector<std::vector<Eigen::Vector3d>>& pts, const Neighborhoods& graph,
-                bool snap, double time_limit_s) {
+// The faces with a surface (segmentation ids in `known`) snapped to exact relations (`snap` false
+// keeps the fits as they are), into r's faces and relations; but the snapped surface of `keep`
+// (one of `known`, or -1) is returned instead of stored.
+std::optional<Surface> snap_faces(ConvertResult& r, const std::vector<int>& known,
+                                  const std::vector<std::vector<Eigen::Vector3d>>& pts,
+                                  const std::vector<std::pair<int, int>>& adjacency, bool snap,
+                                  double time_limit_s, int keep = -1) {
   const Segmentation& seg = r.segmentation;
   std::vector<SnapFace> in;
   for (int f : known) in.push_back({*seg.faces[f].surface, pts[f]});
@@ -95,29 +104,29 @@ void snap_faces(ConvertResult& r, const std::vector<int>& known,
   for (std::size_t k = 0; k < known.size(); ++k) local[known[k]] = static_cast<int>(k);
   SnapOptions so;
   so.noise = std::max(seg.noise, 1e-6 * r.stats.bbox.diagonal());
-  for (auto [a, b] : face_adjacency(graph, seg.labels))
+  for (auto [a, b] : adjacency)
     if (local[a] >= 0 && local[b] >= 0) so.adjacent.emplace_back(local[a], local[b]);
   so.time_limit_s = time_limit_s;
-  r.faces.assign(seg.faces.size(), {});
+  SnapResult s;
+  if (snap) s = snap_relations(in, so);
+  std::optional<Surface> kept;
   for (std::size_t k = 0; k < known.size(); ++k) {
+    const Surface& surface = snap ? s.surfaces[k] : in[k].surface;
+    if (known[k] == keep) {
+      kept = surface;
+      continue;
+    }
     ConvertFace& face = r.faces[known[k]];
-    face.surface = in[k].surface;
-    face.rms_before = face.rms_after = seg.faces[known[k]].rms;
+    face.surface = surface;
+    face.rms_before = snap ? s.rms_before[k] : seg.faces[known[k]].rms;
+    face.rms_after = snap ? s.rms_after[k] : seg.faces[known[k]].rms;
   }
-  if (!snap) return;
-  SnapResult s = snap_relations(in, so);
-  for (std::size_t k = 0; k < known.size(); ++k) {
-    ConvertFace& face = r.faces[known[k]];
-    face.surface = s.surfaces[k];
-    face.rms_before = s.rms_before[k];
-    face.rms_after = s.rms_after[k];
-  }
-  auto to_faces = [&known](std::vector<Relation> v) {
-    for (Relation& x : v) x.a = known[x.a], x.b = known[x.b];
-    return v;
+  auto append = [&known](std::vector<Relation>& to, const std::vector<Relation>& v) {
+    for (Relation x : v) to.push_back({x.kind, known[x.a], known[x.b]});
   };
-  r.relations = to_faces(std::move(s.relations));
-  r.dropped = to_faces(std::move(s.dropped));
+  append(r.relations, s.relations);
+  append(r.dropped, s.dropped);
+  return kept;
 }
 
 // The faces with a surface as the solid takes them. Each point's normal is made consistent over
@@ -139,14 +148,14 @@ std::vector<SolidFace> solid_faces(const ConvertResult& r, const std::vector<int
   return out;
 }
 
-// The closure's solid as the model: its faces and edges in face ids (the closing planes it uses
-// become faces after the segmentation's).
-void model_from_solid(ConvertResult& r, const std::vector<int>& known,
-                      const std::vector<Plane>& closing) {
+// The closure's solid as a part of the model: its faces and edges in face ids (the closing planes
+// it uses become faces after the others), with the ids of its faces no point supports.
+Shape solid_part(ConvertResult& r, const std::vector<int>& known, const std::vector<Plane>& closing,
+                 SolidResult& solid, std::vector<int>& inferred) {
   std::vector<int> id(known.begin(), known.end());  // face id of each solid source
   for (std::size_t c = 0; c < closing.size(); ++c) {
     double area = 0;
-    for (const SolidResultFace& f : r.solid.faces)
+    for (const SolidResultFace& f : solid.faces)
       if (f.source == static_cast<int>(known.size() + c)) area += f.area;
     id.push_back(area > 0 ? static_cast<int>(r.faces.size()) : -1);
     if (area > 0) r.faces.push_back({closing[c], 0, 0, 0, true});
@@ -154,23 +163,25 @@ void model_from_solid(ConvertResult& r, const std::vector<int>& known,
   auto face_id = [&id](int source) {
     return source >= 0 && source < static_cast<int>(id.size()) ? id[source] : -1;
   };
-  r.model = r.solid.shape;
-  for (SolidResultFace& f : r.solid.faces) {
+  for (SolidResultFace& f : solid.faces) {
     f.source = face_id(f.source);
     r.model_face_ids.push_back(f.source);
     if (f.source < 0) continue;
     r.faces[f.source].area += f.area;
     r.faces[f.source].inferred = r.faces[f.source].inferred || f.inferred;
   }
-  r.edges = std::move(r.solid.edges);
-  r.solid.edges.clear();
-  for (SolidEdge& e : r.edges) e.face_a = face_id(e.face_a), e.face_b = face_id(e.face_b);
+  for (int f : id)
+    if (f >= 0 && r.faces[f].inferred) inferred.push_back(f);
+  for (SolidEdge e : solid.edges)
+    r.edges.push_back({face_id(e.face_a), face_id(e.face_b), e.kind, e.length});
+  solid.edges.clear();
+  return solid.shape;
 }
 
 // Where no solid is kept: each face with a surface trimmed to its points' outline, one
-// approximate boundary each.
-void model_from_patches(ConvertResult& r, const std::vector<int>& known,
-                        const std::vector<std::vector<Eigen::Vector3d>>& pts) {
+// approximate boundary each, as a part of the model.
+Shape patches_part(ConvertResult& r, const std::vector<int>& known,
+                   const std::vector<std::vector<Eigen::Vector3d>>& pts) {
   std::vector<Surface> surfaces;
   std::vector<std::vector<Eigen::Vector3d>> points;
   for (int f : known) {
@@ -178,14 +189,197 @@ void model_from_patches(ConvertResult& r, const std::vector<int>& known,
     points.push_back(pts[f]);
   }
   const PatchResult patches = build_patches(surfaces, points);
-  r.model = patches.shape;
   for (std::size_t k = 0; k < known.size(); ++k) {
     r.faces[known[k]].area = patches.areas[k];
     if (!(patches.areas[k] > 0)) continue;
     r.model_face_ids.push_back(known[k]);
     r.edges.push_back({known[k], -1, EdgeKind::kApproximate, 0});
   }
+  return patches.shape;
 }
+
+// Share of `ids`' points on faces with a surface (unknown regions explain nothing).
+double explained_share(const Segmentation& seg, const std::vector<PointId>& ids) {
+  std::size_t on = 0;
+  for (PointId i : ids) on += seg.labels[i] >= 0 && seg.faces[seg.labels[i]].surface;
+  return static_cast<double>(on) / static_cast<double>(std::max<std::size_t>(1, ids.size()));
+}
+
+// A scan (an object) that engineering surfaces mostly do not explain (foliage, a random walk) is
+// no part: at least this share of its points must lie on faces with a surface.
+constexpr double kPart = 0.5;
+
+std::string unexplained_note(double explained) {
+  return "only " + std::to_string(std::lround(100 * explained)) +
+         "% of the points lie on engineering surfaces: no solid is attempted";
+}
+
+// The stages after segmentation (snapping, the solid, the model), on one part or on each object
+// of a scene, and what they share: the faces' points and adjacency, and the time left.
+class Stages {
+ public:
+  Stages(ConvertResult& r, const PointCloud& cloud, const Neighborhoods& graph,
+         const ConvertOptions& opt, Deadline deadline)
+      : cloud_(cloud),
+        opt_(opt),
+        seg_(r.segmentation),
+        deadline_(deadline),
+        spacing_(r.stats.spacing) {
+    pts_.resize(seg_.faces.size());
+    for (std::size_t f = 0; f < seg_.faces.size(); ++f)
+      for (PointId i : seg_.faces[f].points) pts_[f].push_back(cloud.positions[i]);
+    adjacency_ = face_adjacency(graph, seg_.labels);
+    r.faces.assign(seg_.faces.size(), {});
+  }
+
+  // The whole scan as one part.
+  void convert_part(ConvertResult& r, Stopwatch& clock) const {
+    std::vector<int> all(seg_.faces.size());
+    std::iota(all.begin(), all.end(), 0);
+    const std::vector<int> known = with_surface(all);
+    std::vector<PointId> ids(cloud_.size());
+    std::iota(ids.begin(), ids.end(), 0);
+    const double explained = explained_share(seg_, ids);
+    const bool part = explained >= kPart;
+    snap_faces(r, known, pts_, adjacency_, opt_.snap && part,
+               remaining(SnapOptions{}.time_limit_s));
+    r.timings.emplace_back("snapping", clock.lap());
+    std::vector<Plane> closing;
+    bool closed = false;
+    if (opt_.solid && !known.empty() && !part) r.solid.note = unexplained_note(explained);
+    if (opt_.solid && !known.empty() && part) {
+      const ClosureOptions co = closure_options(remaining(opt_.closure.solid.time_limit_s));
+      Closure c = close_solid(solid_faces(r, known, pts_), cloud_.positions, co);
+      closed = c.outcome == ClosureOutcome::kClosed;
+      r.solid = std::move(c.solid);
+      closing = std::move(c.closing);
+      r.timings.emplace_back("solid", clock.lap());
+    }
+    if (closed) {
+      std::vector<int> inferred;
+      r.model = solid_part(r, known, closing, r.solid, inferred);
+    } else {
+      r.note = !r.solid.note.empty() ? r.solid.note
+               : !opt_.solid         ? "solid construction was not asked for"
+                                     : "the solid built was not valid and closed";
+      r.model = patches_part(r, known, pts_);
+      r.timings.emplace_back("patches", clock.lap());
+    }
+  }
+
+  // Each object of the scene on its own, the support's plane its bottom; the objects share the
+  // stages' time in turn. The model holds one part per object, then the support when kept.
+  void convert_objects(ConvertResult& r, Stopwatch& clock) const {
+    const Scene& scene = *r.scene;
+    r.faces[scene.support].surface = seg_.faces[scene.support].surface;
+    r.faces[scene.support].rms_before = r.faces[scene.support].rms_after =
+        seg_.faces[scene.support].rms;
+    const Deadline snap_time = Deadline::limit(remaining(SnapOptions{}.time_limit_s));
+    const Deadline solid_time = Deadline::limit(remaining(opt_.closure.solid.time_limit_s));
+    double snapping = 0, solid = 0;
+    std::vector<Shape> parts;
+    std::vector<std::string> open;
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+      const double share = 1.0 / static_cast<double>(scene.objects.size() - o);
+      Stopwatch watch;
+      r.objects.push_back(convert_object(r, scene.objects[o], snap_time.option_left(0.1) * share,
+                                         solid_time.option_left(0.1) * share, parts, watch,
+                                         snapping, solid));
+      if (!r.objects.back().closed)
+        open.push_back("object " + std::to_string(o) + ": " + r.objects.back().note);
+    }
+    if (opt_.keep_support) parts.push_back(patches_part(r, {scene.support}, pts_));
+    r.timings.emplace_back("snapping", snapping);
+    r.timings.emplace_back("solid", solid);
+    r.model = compound_of(parts);
+    r.solid.closed = open.empty();
+    r.solid.valid = r.model.summary().valid;
+    r.solid.mass = mass_properties(r.model);
+    if (!open.empty()) {
+      r.note = std::to_string(open.size()) + " of " + std::to_string(scene.objects.size()) +
+               " objects are not closed solids";
+      for (const std::string& why : open) r.note += "; " + why;
+    }
+    clock.lap();
+  }
+
+ private:
+  // One object: its faces snapped with the support's (whose snapped copy places only this
+  // object's bottom: the support keeps the scene's fit), then closed on the support; its model
+  // part joins `parts`, and the seconds each stage took join `snapping` and `solid`.
+  ConvertObject convert_object(ConvertResult& r, const SceneObject& object, double snap_s,
+                               double solid_s, std::vector<Shape>& parts, Stopwatch& watch,
+                               double& snapping, double& solid) const {
+    const Scene& scene = *r.scene;
+    ConvertObject out;
+    out.faces = object.faces;
+    out.points = object.points;
+    std::vector<Eigen::Vector3d> at;
+    for (PointId i : object.points) at.push_back(cloud_.positions[i]);
+    out.bbox = bounding_box(at);
+    const std::vector<int> known = with_surface(object.faces);
+    const double explained = explained_share(seg_, object.points);
+    const bool part = explained >= kPart && !known.empty();
+    std::vector<int> with_support = known;
+    with_support.push_back(scene.support);
+    Plane bottom = std::get<Plane>(
+        *snap_faces(r, with_support, pts_, adjacency_, opt_.snap && part, snap_s, scene.support));
+    if (bottom.normal.dot(scene.plane.normal) > 0) bottom.normal = -bottom.normal;
+    snapping += watch.lap();
+    Closure c;
+    if (!opt_.solid) {
+      c.solid.note = "solid construction was not asked for";
+    } else if (!part) {
+      c.solid.note =
+          known.empty() ? "no face of it has an engineering surface" : unexplained_note(explained);
+    } else {
+      ClosureOptions co = closure_options(solid_s);
+      co.support = bottom;
+      c = close_solid(solid_faces(r, known, pts_), at, co);
+    }
+    if (c.outcome == ClosureOutcome::kClosed) {
+      out.closed = true;
+      out.valid = c.solid.valid;
+      out.mass = c.solid.mass;
+      const std::size_t first = r.faces.size();
+      parts.push_back(solid_part(r, known, c.closing, c.solid, out.inferred_faces));
+      for (std::size_t f = first; f < r.faces.size(); ++f) out.faces.push_back(int(f));
+    } else {
+      out.note = !c.solid.note.empty() ? c.solid.note : "the solid built was not valid and closed";
+      parts.push_back(patches_part(r, known, pts_));
+      for (int f : known) out.mass.area += r.faces[f].area;
+    }
+    solid += watch.lap();
+    return out;
+  }
+
+  std::vector<int> with_surface(const std::vector<int>& faces) const {
+    std::vector<int> out;
+    for (int f : faces)
+      if (seg_.faces[f].surface) out.push_back(f);
+    return out;
+  }
+  double remaining(double fallback) const {
+    return deadline_.limited() ? deadline_.option_left(0.1) : fallback;
+  }
+  // The closure's options at the scan's density, with `time_limit_s` for every attempt.
+  ClosureOptions closure_options(double time_limit_s) const {
+    ClosureOptions co = opt_.closure;
+    co.solid.time_limit_s = time_limit_s;
+    // Points per unit area for Poisson-like sampling at the measured median spacing.
+    co.solid.density = std::log(2.0) / (std::numbers::pi * spacing_ * spacing_);
+    co.one_view = static_cast<bool>(cloud_.grid);
+    return co;
+  }
+
+  const PointCloud& cloud_;
+  const ConvertOptions& opt_;
+  const Segmentation& seg_;
+  Deadline deadline_;
+  double spacing_;
+  std::vector<std::vector<Eigen::Vector3d>> pts_;
+  std::vector<std::pair<int, int>> adjacency_;
+};
 
 }  // namespace
 
@@ -230,58 +424,21 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt,
     segment.normal_neighbours = kn;  // as oriented_normals estimated them
   r.segmentation = segment_by_fitting(cloud, graph, r.normals, r.stats, segment, progress);
   r.timings.emplace_back("segmentation", clock.lap());
-  const Segmentation& seg = r.segmentation;
-
-  // Faces with a surface take part; "unknown" regions keep their points but no geometry.
-  std::vector<int> known;
-  std::vector<std::vector<Eigen::Vector3d>> pts(seg.faces.size());
-  for (std::size_t f = 0; f < seg.faces.size(); ++f) {
-    for (PointId i : seg.faces[f].points) pts[f].push_back(cloud.positions[i]);
-    if (seg.faces[f].surface) known.push_back(static_cast<int>(f));
+  if (opt.scene) {
+    r.scene = find_scene(cloud.positions, r.normals, graph, r.segmentation, r.stats);
+    r.timings.emplace_back("scene", clock.lap());
   }
   // Stages after segmentation share what is left of the time limit (else their own defaults).
   double spent = 0;
   for (const auto& [stage, s] : r.timings) spent += s;
-  const Deadline deadline =
-      opt.segment.time_limit_s > 0 ? Deadline::after(opt.segment.time_limit_s - spent) : Deadline();
-  auto remaining = [&](double fallback) {
-    return deadline.limited() ? deadline.option_left(0.1) : fallback;
-  };
-  // A scan that engineering surfaces mostly do not explain (foliage, a random walk) is no part.
-  std::size_t assigned = 0;  // to faces with a surface: unknown regions explain nothing
-  for (int l : seg.labels) assigned += l >= 0 && seg.faces[l].surface;
-  const double explained =
-      static_cast<double>(assigned) / std::max<std::size_t>(1, seg.labels.size());
-  const bool part = explained >= 0.5;
-  snap_faces(r, known, pts, graph, opt.snap && part, remaining(SnapOptions{}.time_limit_s));
-  r.timings.emplace_back("snapping", clock.lap());
-
-  std::vector<Plane> closing;
-  bool closed = false;
-  if (opt.solid && !known.empty() && !part)
-    r.solid.note = "only " + std::to_string(std::lround(100 * explained)) +
-                   "% of the points lie on engineering surfaces: no solid is attempted";
-  if (opt.solid && !known.empty() && part) {
-    ClosureOptions co = opt.closure;
-    co.solid.time_limit_s = remaining(opt.closure.solid.time_limit_s);
-    // Points per unit area for Poisson-like sampling at the measured median spacing.
-    co.solid.density = std::log(2.0) / (std::numbers::pi * r.stats.spacing * r.stats.spacing);
-    co.one_view = static_cast<bool>(cloud.grid);
-    Closure c = close_solid(solid_faces(r, known, pts), cloud.positions, co);
-    closed = c.outcome == ClosureOutcome::kClosed;
-    r.solid = std::move(c.solid);
-    closing = std::move(c.closing);
-    r.timings.emplace_back("solid", clock.lap());
-  }
-  if (closed) {
-    model_from_solid(r, known, closing);
-  } else {
-    r.note = !r.solid.note.empty() ? r.solid.note
-             : !opt.solid          ? "solid construction was not asked for"
-                                   : "the solid built was not valid and closed";
-    model_from_patches(r, known, pts);
-    r.timings.emplace_back("patches", clock.lap());
-  }
+  const Stages stages(r, cloud, graph, opt,
+                      opt.segment.time_limit_s > 0
+                          ? Deadline::after(opt.segment.time_limit_s - spent)
+                          : Deadline());
+  if (r.scene)
+    stages.convert_objects(r, clock);
+  else
+    stages.convert_part(r, clock);
   restore_order(r, order);
   return r;
 }
@@ -324,6 +481,10 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
   rep.solid.note = r.note;
   rep.timings = r.timings;
   rep.model_faces = r.model_face_ids;
+  if (r.scene) rep.support = report::SupportReport{r.scene->support, r.scene->plane};
+  for (const ConvertObject& o : r.objects)
+    rep.objects.push_back({o.faces, o.points.size(), o.bbox.min, o.bbox.max, o.closed, o.valid,
+                           o.closed ? o.mass.volume : 0, o.mass.area, o.inferred_faces, o.note});
   return rep;
 }
 

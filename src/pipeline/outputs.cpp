@@ -47,6 +47,34 @@ void write_segments_ply(const std::filesystem::path& path, const PointCloud& clo
   io::write_ply(path, s);
 }
 
+// Per input point (per pixel of an organised scan, -2 where it has no return): its object, -1 on
+// the support, -2 neither; object 0 everywhere for a scan that is one part.
+std::vector<int> object_labels(const PointCloud& cloud, const ConvertResult& r) {
+  const std::vector<int> per_point =
+      r.scene ? r.scene->object_of : std::vector<int>(cloud.size(), 0);
+  if (!cloud.grid) return per_point;
+  std::vector<int> out(static_cast<std::size_t>(cloud.grid->width) * cloud.grid->height, -2);
+  for (std::size_t i = 0; i < per_point.size(); ++i) out[cloud.grid->pixel[i]] = per_point[i];
+  return out;
+}
+
+// The parts of a scene's model: object-1, object-2, ..., then the support when it is kept.
+std::vector<std::string> model_part_names(const ConvertResult& r) {
+  std::vector<std::string> names;
+  if (!r.scene) return names;
+  for (std::size_t o = 0; o < r.objects.size(); ++o) {
+    std::string name("object-");
+    name += std::to_string(o + 1);
+    names.push_back(std::move(name));
+  }
+  for (int id : r.model_face_ids)
+    if (id == r.scene->support) {
+      names.emplace_back("support");
+      break;
+    }
+  return names;
+}
+
 }  // namespace
 
 report::ConversionReport write_conversion(const PointCloud& cloud, const ConvertResult& r,
@@ -60,11 +88,13 @@ report::ConversionReport write_conversion(const PointCloud& cloud, const Convert
     WriteShapeOptions options;
     options.unit = unit.name;
     options.face_names = model_face_names(r, rep);
+    options.part_names = model_part_names(r);
     write_shape(files.model, r.model, options, progress);
     rep.timings.emplace_back("export", clock.lap());
   }
   const Segmentation& seg = r.segmentation;
   if (!files.labels.empty()) io::write_labels(files.labels, seg.labels);
+  if (!files.object_labels.empty()) io::write_labels(files.object_labels, object_labels(cloud, r));
   if (!files.segments_ply.empty()) write_segments_ply(files.segments_ply, cloud, r);
   // Absolute paths, so that the report finds its files from anywhere ("-", standard input, stays).
   auto absolute = [](const std::filesystem::path& p) {

@@ -56,10 +56,33 @@ nlohmann::json report_json(const ConversionReport& r) {
                                 {"labels", r.files.labels},
                                 {"unit", r.files.unit},
                                 {"unit_source", r.files.unit_source}};
-  return {{"points", r.points}, {"spacing", r.spacing},        {"noise", r.noise},
-          {"faces", faces},     {"relations", relations},      {"edges", edges},
-          {"solid", solid},     {"timings", timings},          {"rescan", rescan},
-          {"files", files},     {"model_faces", r.model_faces}};
+  nlohmann::json out = {{"points", r.points}, {"spacing", r.spacing},        {"noise", r.noise},
+                        {"faces", faces},     {"relations", relations},      {"edges", edges},
+                        {"solid", solid},     {"timings", timings},          {"rescan", rescan},
+                        {"files", files},     {"model_faces", r.model_faces}};
+  if (r.support)
+    out["support"] = {{"face", r.support->face},
+                      {"plane", surface_params_json(Surface(r.support->plane))}};
+  if (r.support || !r.objects.empty()) {
+    nlohmann::json objects = nlohmann::json::array();
+    for (std::size_t i = 0; i < r.objects.size(); ++i) {
+      const ObjectReport& o = r.objects[i];
+      nlohmann::json os = {{"closed", o.closed},
+                           {"valid", o.valid},
+                           {"volume", o.volume},
+                           {"area", o.area},
+                           {"inferred_faces", o.inferred_faces}};
+      if (!o.note.empty()) os["note"] = o.note;
+      objects.push_back(
+          {{"id", i},
+           {"faces", o.faces},
+           {"points", o.points},
+           {"bbox", {{"min", vector_json(o.bbox_min)}, {"max", vector_json(o.bbox_max)}}},
+           {"solid", os}});
+    }
+    out["objects"] = std::move(objects);
+  }
+  return out;
 }
 
 namespace {
@@ -76,6 +99,34 @@ std::pair<int, int> face_pair(const JsonField& f, std::size_t faces) {
 
 std::size_t count(const JsonField& f) {
   return static_cast<std::size_t>(f.integer(0, kJsonCountMax));
+}
+
+// objects[i] of a report with `faces` faces.
+ObjectReport object_from_json(const JsonField& o, std::size_t i, std::size_t faces) {
+  if (o.has("id") && o.at("id").integer(0, kJsonCountMax) != static_cast<std::int64_t>(i))
+    o.at("id").fail("is not the object's place in the list (" + std::to_string(i) + ")");
+  auto ids = [faces](const JsonField& l) {
+    std::vector<int> out;
+    for (std::size_t k = 0; k < l.size(); ++k) out.push_back(face_id(l.at(k), faces, false));
+    return out;
+  };
+  ObjectReport object;
+  object.faces = ids(o.at("faces"));
+  if (o.has("points")) object.points = count(o.at("points"));
+  if (o.has("bbox")) {
+    object.bbox_min = o.at("bbox").at("min").vector();
+    object.bbox_max = o.at("bbox").at("max").vector();
+  }
+  if (o.has("solid")) {
+    const JsonField s = o.at("solid");
+    object.closed = s.at("closed").boolean();
+    object.valid = s.at("valid").boolean();
+    if (s.has("volume")) object.volume = s.at("volume").number();
+    if (s.has("area")) object.area = s.at("area").number(0);
+    if (s.has("inferred_faces")) object.inferred_faces = ids(s.at("inferred_faces"));
+    if (s.has("note")) object.note = s.at("note").text();
+  }
+  return object;
 }
 
 }  // namespace
@@ -162,6 +213,17 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
     for (std::size_t i = 0; i < list.size(); ++i)
       r.model_faces.push_back(face_id(list.at(i), n, true));
   }
+  if (root.has("support")) {
+    const JsonField support = root.at("support");
+    const JsonField plane = support.at("plane");
+    const Eigen::Vector3d normal = plane.at("normal").vector();
+    if (!(normal.norm() > 0)) plane.at("normal").fail("is not a direction");
+    r.support = SupportReport{face_id(support.at("face"), n, false),
+                              Plane{plane.at("point").vector(), normal.normalized()}};
+  }
+  if (root.has("objects"))
+    for (std::size_t i = 0, count = root.at("objects").size(); i < count; ++i)
+      r.objects.push_back(object_from_json(root.at("objects").at(i), i, n));
   return r;
 }
 

@@ -1,6 +1,6 @@
 // Every scan in ../shared/data (real sensors, and the CAD meshes and samples from elsewhere) and
 // the bundled example converts end to end as a user would run it: exit 0, a STEP file that reads
-// back, and a report whose solid is what the STEP holds.
+// back, and a report whose solid (a scene's: one per object) is what the STEP holds.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -41,12 +41,13 @@ class RealScanConverts : public ::testing::TestWithParam<std::filesystem::path> 
 TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
   const std::filesystem::path scan = GetParam();
   test::TempDir dir;
-  const auto step = dir / "out.step", report = dir / "out.json", labels = dir / "out.labels";
+  const auto step = dir / "out.step", report = dir / "out.json", labels = dir / "out.labels",
+             objects = dir / "out.objects";
   // --skip-bad-lines: the gym ball's last line is cut off upstream (reported, then skipped).
-  const CliRun r =
-      run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() +
-              " --labels " + labels.string() + " --skip-bad-lines --quiet",
-          dir);
+  const CliRun r = run("convert " + scan.string() + " -o " + step.string() + " --report " +
+                           report.string() + " --labels " + labels.string() + " --object-labels " +
+                           objects.string() + " --skip-bad-lines --quiet",
+                       dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto rep = nlohmann::json::parse(std::ifstream(report));
   EXPECT_FALSE(rep["faces"].empty());
@@ -57,20 +58,41 @@ TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
   // Read back in the scan's unit, the report's.
   const ShapeSummary s = read_cad(step, rep["files"]["unit"].get<std::string>()).summary();
   EXPECT_GT(s.faces, 0);
-  if (rep["solid"]["closed"].get<bool>() && rep["solid"]["valid"].get<bool>()) {
-    EXPECT_EQ(s.solids, 1) << "the report says one closed valid solid";
+  // The solids the report describes: a scene's closed objects, or one.
+  int solids = 0;
+  double volume = 0;
+  if (rep.contains("objects")) {
+    for (const auto& o : rep["objects"])
+      if (o["solid"]["closed"].get<bool>() && o["solid"]["valid"].get<bool>()) {
+        ++solids;
+        volume += o["solid"]["volume"].get<double>();
+      }
+  } else if (rep["solid"]["closed"].get<bool>() && rep["solid"]["valid"].get<bool>()) {
+    solids = 1;
+    volume = rep["solid"]["volume"].get<double>();
+  }
+  if (solids > 0) {
+    EXPECT_EQ(s.solids, solids) << "the report's closed valid solids";
     EXPECT_TRUE(s.valid);
     // The report's volume is the written shape's; 1e-6 relative covers the reals as STEP prints
     // them (the 1e-12 is for a solid of zero volume).
-    EXPECT_NEAR(s.volume, rep["solid"]["volume"].get<double>(), 1e-6 * std::abs(s.volume) + 1e-12);
+    EXPECT_NEAR(s.volume, volume, 1e-6 * std::abs(s.volume) + 1e-12);
   }
-  // One label per point read (missing returns have none).
+  // One label per point read (missing returns have none); one object label per point, or per
+  // pixel of a range image (missing returns included).
   const CliRun info = run("info --json --skip-bad-lines --quiet " + scan.string(), dir);
   ASSERT_EQ(info.code, 0) << info.err;
-  std::ifstream in(labels);
-  std::size_t lines = 0;
-  for (std::string line; std::getline(in, line);) lines += !line.empty();
-  EXPECT_EQ(lines, nlohmann::json::parse(info.out)["points"].get<std::size_t>());
+  const auto about = nlohmann::json::parse(info.out);
+  auto lines = [](const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::size_t n = 0;
+    for (std::string line; std::getline(in, line);) n += !line.empty();
+    return n;
+  };
+  EXPECT_EQ(lines(labels), about["points"].get<std::size_t>());
+  EXPECT_EQ(lines(objects), about.contains("grid") ? about["grid"]["width"].get<std::size_t>() *
+                                                         about["grid"]["height"].get<std::size_t>()
+                                                   : about["points"].get<std::size_t>());
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedData, RealScanConverts, ::testing::ValuesIn(scans()),

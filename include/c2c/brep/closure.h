@@ -6,6 +6,7 @@
 // wrong model and is not kept.
 #pragma once
 #include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,7 +20,12 @@ struct ClosureOptions {
   // density required; time_limit_s (seconds) bounds every attempt together: past it the result
   // is no solid
   SolidOptions solid = {.time_limit_s = 12};
-  bool one_view = false;  // the scan is a single range image: no closing planes
+  bool one_view = false;  // the scan is a single range image: no closing planes ...
+  // ... unless the part stands on this plane (a table; its normal out of the part): then it is
+  // the part's bottom, and the first direction of the closing planes' frame, from any view. Its
+  // face counts as seen where the inferred share of the area is judged, since points (the
+  // support's) place it.
+  std::optional<Plane> support;
   // A solid closed by faces the scan did not see is kept while those cover at most this much of
   // its area; beyond, the scan is too partial for a solid.
   double max_inferred_area = 0.45;
@@ -50,7 +56,8 @@ struct Closure {
   // The solid (shape null unless kClosed) and its note: why there is none. Its faces' and edges'
   // ids name the faces given, then `closing`.
   SolidResult solid;
-  std::vector<Plane> closing;  // the closing planes the solid was built with (empty: none)
+  // The closing planes the solid was built with (empty: none); the support first, when given.
+  std::vector<Plane> closing;
 };
 
 // `faces` as build_solid takes them; `scan` every point of the scan, whose extent in the part's
@@ -58,7 +65,8 @@ struct Closure {
 Closure close_solid(std::vector<SolidFace> faces, std::span<const Eigen::Vector3d> scan,
                     const ClosureOptions& options);
 
-// Fraction of a solid's area no point supports (1 for a solid without faces).
-double inferred_area_fraction(const SolidResult& solid);
+// Fraction of a solid's area no point supports (1 for a solid without faces); faces on the
+// SolidFace `seen_source` count as supported.
+double inferred_area_fraction(const SolidResult& solid, int seen_source = -1);
 
 }  // namespace c2c

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace c2c {
 
@@ -42,6 +43,9 @@ class Shape {
 
 // The shape scaled by `factor` about the origin (exact: analytic surfaces stay analytic).
 Shape scaled_shape(const Shape& shape, double factor);
+
+// One compound of the parts (null ones left out), in order: its children are the parts as given.
+Shape compound_of(const std::vector<Shape>& parts);
 
 // Reads a STEP, IGES or BREP model (by extension), with STEP/IGES coordinates converted to
 // `unit` (MM, M, INCH, ...; a BREP file has none). Throws c2c::Error naming the file on failure:

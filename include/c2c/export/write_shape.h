@@ -24,6 +24,9 @@ struct WriteShapeOptions {
   // STEP: face names, in the shape's face order (TopExp::MapShapes); default "<kind> <index>".
   // Faces are coloured by surface kind.
   std::vector<std::string> face_names;
+  // STEP: names of the parts of a compound (its children, in order), written as an assembly of
+  // named parts; empty, or not one per child: one unnamed shape.
+  std::vector<std::string> part_names;
 };
 
 // Reports the translation to `progress` as stage "writing".

@@ -16,6 +16,7 @@
 #include "c2c/neigh/scan_stats.h"
 #include "c2c/report/conversion_report.h"
 #include "c2c/retrieve/search.h"
+#include "c2c/segment/scene.h"
 #include "c2c/segment/segmentation.h"
 #include "c2c/snap/snap.h"
 
@@ -26,6 +27,10 @@ struct ConvertOptions {
   bool reestimate_normals = false;  // ignore normals the scan carries
   bool snap = true;                 // snap near-relations to exact ones
   bool solid = true;                // try a closed solid (else trimmed faces only)
+  // Look for a support with objects on it (segment/scene.h) and convert each object on its own;
+  // off, or where none is found, the scan is one part.
+  bool scene = true;
+  bool keep_support = false;  // a scene's model holds the support as a face too
   // Which solid the scan supports. convert_scan sets its density and one_view from the scan;
   // the segmentation's --time-limit, when set, bounds its time limit too.
   ClosureOptions closure;
@@ -41,6 +46,18 @@ struct ConvertFace {
   bool inferred = false;                 // no point supports it in the model
 };
 
+// An object of a scene: what stands on the support, converted on its own.
+struct ConvertObject {
+  std::vector<int> faces;       // face ids: its segmentation faces, then its solid's closing faces
+  std::vector<PointId> points;  // ascending
+  BoundingBox bbox;             // of its points
+  bool closed = false;          // its model is a closed solid ...
+  bool valid = false;           // ... that BRepCheck accepts (SolidResult::valid)
+  MassProperties mass;          // of its solid (zero when not closed)
+  std::vector<int> inferred_faces;  // face ids of its solid's faces that no point of it supports
+  std::string note;                 // why it is not a closed solid, when it is not
+};
+
 struct ConvertResult {
   ScanStats stats;
   std::vector<Eigen::Vector3d> normals;  // per point, oriented out of the material where known
@@ -51,6 +68,11 @@ struct ConvertResult {
   // The closure's solid (shape null when none was kept); its faces' `source` are face ids, its
   // edges are the model's `edges` when it is the model.
   SolidResult solid;
+  // Of a scene (when one was found; its point ids and object_of in input order): the model holds
+  // one part per object, in order (its solid or its trimmed faces), then the support's face when
+  // it is kept; and `solid` describes them together.
+  std::optional<Scene> scene;
+  std::vector<ConvertObject> objects;
   Shape model;                      // the solid, or the open set of trimmed faces
   std::vector<SolidEdge> edges;     // of the model, between face ids
   std::vector<int> model_face_ids;  // face id of each model face (TopExp order)

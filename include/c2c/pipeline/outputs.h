@@ -1,5 +1,6 @@
 // The files of a conversion, as `cloud2cad convert` and the Python module's Result.write write
-// them: the model (STEP/IGES/BREP/STL, its faces named by face id and kind), the labels, the
+// them: the model (STEP/IGES/BREP/STL, its faces named by face id and kind; a scene's objects
+// the parts of an assembly, object-1, object-2, ...), the labels, the objects' labels, the
 // points with face id and residual (PLY), report.json and the HTML report. Each file is written
 // whole or not at all (io/atomic_file.h); the caller checks beforehand that none overwrites
 // what it should not (io::check_outputs).
@@ -18,6 +19,9 @@ namespace c2c {
 
 struct ConversionFiles {
   std::filesystem::path model, labels, report, segments_ply, html;  // empty: not written
+  // One integer per input point (per pixel of an organised scan, missing returns included): its
+  // object, -1 on the support, -2 neither; every point of a scan without a scene is object 0.
+  std::filesystem::path object_labels;
   std::size_t html_points = report::HtmlOptions{}.max_points;
 };
 

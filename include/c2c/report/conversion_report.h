@@ -1,6 +1,7 @@
 // report.json of a conversion, in the contract of ARCHITECTURE.md: points, spacing, noise, faces
 // (id, type, params, points, rms, max_error, area, inferred), relations, edges, solid, timings;
-// and beyond it: rescan (where more scanning would help), files, model_faces.
+// and beyond it: rescan (where more scanning would help), files, model_faces, and for a scene
+// its support and objects.
 #pragma once
 
 #include <filesystem>
@@ -58,6 +59,25 @@ struct ScanHint {
   std::string note;        // one line for a person
 };
 
+// A scene's support (the face the objects stand on) and its plane, normal toward the objects.
+struct SupportReport {
+  int face = -1;
+  Plane plane;
+};
+
+// An object of a scene: its faces (seen, then inferred), points, box and solid.
+struct ObjectReport {
+  std::vector<int> faces;
+  std::size_t points = 0;
+  Eigen::Vector3d bbox_min = Eigen::Vector3d::Zero(), bbox_max = Eigen::Vector3d::Zero();
+  bool closed = false;
+  bool valid = false;
+  double volume = 0;  // 0 when not closed
+  double area = 0;
+  std::vector<int> inferred_faces;
+  std::string note;  // why it is not a closed solid, when it is not
+};
+
 // Where the conversion's inputs and outputs are, so that `cloud2cad report` can rebuild views.
 struct ReportFiles {
   std::string scan, model, labels;  // absolute paths; empty when not written
@@ -79,6 +99,9 @@ struct ConversionReport {
   std::vector<ScanHint> rescan;
   ReportFiles files;
   std::vector<int> model_faces;  // report face id of each model face, in the model's face order
+  // Of a scene (segment/scene.h): then `solid` describes the objects' solids together.
+  std::optional<SupportReport> support;
+  std::vector<ObjectReport> objects;  // id = index
 };
 
 nlohmann::json report_json(const ConversionReport& r);
