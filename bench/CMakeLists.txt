@@ -30,6 +30,11 @@ add_executable(solid_bench solid_bench.cpp)
 target_link_libraries(solid_bench PRIVATE c2c::pipeline c2c::synth c2c::eval)
 c2c_warnings(solid_bench)
 
+add_executable(scene_bench scene_bench.cpp)
+target_link_libraries(scene_bench PRIVATE c2c::pipeline c2c::synth c2c::eval c2c::io)
+target_compile_definitions(scene_bench PRIVATE C2C_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+c2c_warnings(scene_bench)
+
 # Model search; the FPFH + RANSAC peer from Open3D (Debian's libopen3d-dev) when present.
 find_package(Open3D QUIET)
 add_executable(retrieve_bench retrieve_bench.cpp)

@@ -18,7 +18,10 @@ void Conversion::write(const std::vector<std::filesystem::path>& paths, bool ove
     std::string ext = path.extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     std::filesystem::path* slot = &files.model;
-    if (ext == ".json")
+    const std::string name = path.filename().string();
+    if (name.size() > 12 && name.compare(name.size() - 12, 12, ".objects.txt") == 0)
+      slot = &files.object_labels;
+    else if (ext == ".json")
       slot = &files.report;
     else if (ext == ".html")
       slot = &files.html;
@@ -222,6 +225,34 @@ report as `cloud2cad convert` does.)")
           "All of report.json's content but the rescan hints and file paths (write('x.json') "
           "writes those too)")
       .def_property_readonly(
+          "support",
+          [](const Conversion& c) -> py::object {
+            if (c.report.contains("support")) return c.report["support"];
+            return py::none();
+          },
+          "A scene's support: {face, plane: {point, normal (toward the objects)}}, or None")
+      .def_property_readonly(
+          "objects",
+          [](const Conversion& c) {
+            return c.report.contains("objects") ? py::object(c.report["objects"]) : py::list();
+          },
+          "A scene's objects: {id, faces, points, bbox, solid: {closed, valid, volume, area, "
+          "inferred_faces, note}}; empty for one part")
+      .def_property_readonly(
+          "object_labels",
+          [](py::object self) {
+            const ConvertResult& r = self.cast<Conversion&>().result;
+            if (!r.scene) {
+              py::array_t<std::int32_t> zeros(r.segmentation.labels.size());
+              std::fill_n(zeros.mutable_data(), zeros.size(), 0);
+              return py::array(std::move(zeros));
+            }
+            const std::vector<int>& l = r.scene->object_of;
+            return view(l.data(), l.size(), 0, self);
+          },
+          "N int32: the object of each point (0, 1, ...), -1 on the support, -2 neither; all 0 "
+          "for one part")
+      .def_property_readonly(
           "unit", [](const Conversion& c) { return c.unit.name; },
           "The length unit written into STEP and IGES headers")
       .def(
@@ -235,7 +266,8 @@ report as `cloud2cad convert` does.)")
           R"(write(*paths, overwrite=False): write files, each chosen by its extension:
 .step/.stp, .iges/.igs, .brep, .stl: the model (the closed solid, or the open faces);
 .json: report.json; .html: the HTML report; .ply: the points with face id and residual;
-.txt: the labels, one per point. Name the model and the labels in the same call as the report
+.txt: the labels, one per point; .objects.txt: the objects' labels, one per point (per pixel of
+a range image). Name the model and the labels in the same call as the report
 so that the report records them (as `cloud2cad convert` does; `cloud2cad search R.json` needs
 them). overwrite: replace existing files (the scan itself never). Each file is written whole or
 not at all.)");

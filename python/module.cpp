@@ -127,8 +127,9 @@ std::shared_ptr<Scan> read(const std::filesystem::path& path, bool skip_bad_line
 
 std::shared_ptr<Conversion> convert(py::handle data, py::handle normals, py::handle colors,
                                     const std::string& unit, bool reestimate_normals,
-                                    bool use_color, bool snap, bool solid, double time_limit,
-                                    std::size_t coarse_points, int threads, py::object progress) {
+                                    bool use_color, bool snap, bool solid, bool scene,
+                                    bool keep_support, double time_limit, std::size_t coarse_points,
+                                    int threads, py::object progress) {
   auto c = std::make_shared<Conversion>();
   c->scan = scan_of(data, normals, colors);
   if (time_limit < 0) throw Error(ErrorCode::kUsage, "time_limit must be 0 (none) or more");
@@ -139,6 +140,8 @@ std::shared_ptr<Conversion> convert(py::handle data, py::handle normals, py::han
   opt.segment.use_color = use_color;
   opt.snap = snap;
   opt.solid = solid;
+  opt.scene = scene;
+  opt.keep_support = keep_support;
   c->unit = unit.empty() ? io::infer_unit(c->scan->format, c->scan->cloud)
                          : io::LengthUnit{unit, "given"};
   Progress watch(std::move(progress));
@@ -252,8 +255,9 @@ Raises FileNotFound, MalformedFile (naming the file, the place and the problem),
   m.def("convert", &convert, py::arg("data"), py::kw_only(), py::arg("normals") = py::none(),
         py::arg("colors") = py::none(), py::arg("unit") = "", py::arg("reestimate_normals") = false,
         py::arg("use_color") = false, py::arg("snap") = true, py::arg("solid") = true,
-        py::arg("time_limit") = 0.0, py::arg("coarse_points") = SegmentOptions{}.coarse_points,
-        py::arg("threads") = 0, py::arg("progress") = py::none(),
+        py::arg("scene") = true, py::arg("keep_support") = false, py::arg("time_limit") = 0.0,
+        py::arg("coarse_points") = SegmentOptions{}.coarse_points, py::arg("threads") = 0,
+        py::arg("progress") = py::none(),
         R"(Convert a scan into a CAD model; returns a Conversion.
 
 data: a Scan, or an N x 3 array of points (then normals= and colors= may give N x 3 arrays).
@@ -263,6 +267,9 @@ reestimate_normals: ignore normals the scan carries.
 use_color: let colour edges stop region growth (scans with colours).
 snap: snap near-relations (parallel, coaxial, ...) to exact ones.
 solid: try a closed solid (else trimmed faces only).
+scene: look for a support (a table) with objects on it and convert each object on its own;
+    False: the scan is one part.
+keep_support: a scene's model holds the support as a face too.
 time_limit: seconds for segmentation; snapping and the solid get what is left (0: none).
 coarse_points: scans of over twice this many points are segmented on an even subsample of this
     many, the labels then settled on every point (0: segment every point).

@@ -49,13 +49,14 @@ c2c_module(fit
 c2c_module(synth
   SOURCES synth/sample_surface.cpp synth/model_library.cpp synth/sample_model.cpp
           synth/virtual_scanner.cpp synth/sensor_model.cpp synth/model_truth.cpp
-          synth/truth_files.cpp
+          synth/truth_files.cpp synth/scene_model.cpp
   PUBLIC_DEPS c2c::fit c2c::brep
   PRIVATE_DEPS c2c::export c2c::io ${C2C_OCCT_LIBS})
 c2c_uses_occt(c2c_synth)
 
 c2c_module(eval
   SOURCES eval/param_error.cpp eval/assignment.cpp eval/segmentation_metrics.cpp
+          eval/scene_metrics.cpp
           eval/surface_distance.cpp eval/solid_metrics.cpp
   PUBLIC_DEPS c2c::fit c2c::brep
   PRIVATE_DEPS c2c::neigh c2c::synth)

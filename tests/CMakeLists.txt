@@ -74,8 +74,12 @@ c2c_test(snap_test
   SOURCES snap/snap_test.cpp
   LIBS c2c::snap c2c::synth)
 c2c_test(pipeline_test
-  SOURCES pipeline/convert_test.cpp
+  SOURCES pipeline/convert_test.cpp pipeline/scene_test.cpp
   LIBS c2c::pipeline c2c::synth c2c::eval)
+c2c_test(real_scenes_test
+  SOURCES pipeline/real_scenes_test.cpp
+  LIBS c2c::pipeline c2c::io c2c::eval
+  LABEL integration)
 c2c_test(report_test
   SOURCES report/scan_hints_test.cpp report/html_report_test.cpp report/conversion_report_test.cpp
   LIBS c2c::report)

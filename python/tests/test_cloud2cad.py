@@ -119,6 +119,29 @@ def test_python_and_cli_give_identical_labels_and_faces(cli, example, kinect, tm
         assert result.solid == {k: v for k, v in cli_report["solid"].items()}
 
 
+def test_a_scene_gives_its_support_and_objects(cli, kinect, tmp_path):
+    """Two boxes on a table: the table is the support, each box an object, as the CLI says."""
+    result = cloud2cad.convert(cloud2cad.read(kinect))
+    assert result.support is not None
+    assert result.faces[result.support["face"]]["type"] == "plane"
+    assert len(result.objects) == 2
+    labels = result.object_labels
+    assert labels.dtype == np.int32 and len(labels) == len(result.labels)
+    assert set(np.unique(labels)) <= {-2, -1, 0, 1}
+    for o in result.objects:
+        assert np.count_nonzero(labels == o["id"]) == o["points"]
+    assert np.array_equal(labels == -1, result.labels == result.support["face"])
+    mine, theirs = tmp_path / "mine.objects.txt", tmp_path / "cli.objects.txt"
+    result.write(mine)
+    run_cli(cli, "convert", kinect, "-o", tmp_path / "m.step", "--object-labels", theirs)
+    written = np.loadtxt(mine, dtype=np.int32)
+    assert len(written) == 78 * 90  # per pixel of the range image
+    assert np.array_equal(written, np.loadtxt(theirs, dtype=np.int32))
+    part = cloud2cad.convert(cloud2cad.read(kinect), scene=False)
+    assert part.support is None and part.objects == []
+    assert not part.object_labels.any()
+
+
 def test_numpy_points_convert_as_the_same_points_in_a_file(cli, example, tmp_path):
     points = cloud2cad.read(example).points
     xyz = tmp_path / "points.xyz"

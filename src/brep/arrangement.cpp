@@ -211,7 +211,8 @@ std::vector<PieceEvidence> gather_evidence(const Arrangement& a,
     GProp_GProps g;
     BRepGProp::SurfaceProperties(a.pieces(static_cast<int>(s) + 1), g);
     ev[s].area = g.Mass();
-    ev[s].expected = ev[s].area * opt.density;
+    const bool contact = a.origin[s] >= 0 && faces[a.origin[s]].contact;
+    ev[s].expected = contact ? 0 : ev[s].area * opt.density;
   }
   for (std::size_t i = 0; i < faces.size(); ++i) {
     const auto& pts = faces[i].points;

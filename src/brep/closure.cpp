@@ -94,7 +94,7 @@ Closure close_solid(std::vector<SolidFace> faces, std::span<const Eigen::Vector3
   Closure c;
   const int support = opt.support ? static_cast<int>(faces.size()) : -1;  // its source
   if (opt.support) {
-    faces.push_back({*opt.support, {}, {}});
+    faces.push_back({*opt.support, {}, {}, true});
     c.closing.push_back(*opt.support);
   }
   auto inferred = [support](const SolidResult& s) { return inferred_area_fraction(s, support); };
@@ -114,7 +114,10 @@ Closure close_solid(std::vector<SolidFace> faces, std::span<const Eigen::Vector3
     again.span_box = faces.size() <= opt.max_faces_spanning_box;
     if (c.solid.unify_failed) again.unify_time_limit_s = 0;
     again.time_limit_s = deadline.option_left(0.1);
-    SolidResult retry = closing.empty() ? SolidResult{} : build_solid(faces, again);
+    // On a support that leaves no side to close, spanning the box alone may close what the
+    // margins left open (a side seen only in part, behind the next object).
+    const bool differs = !closing.empty() || (opt.support && again.span_box && !opt.solid.span_box);
+    SolidResult retry = differs ? build_solid(faces, again) : SolidResult{};
     const double retry_inferred = inferred(retry);
     const bool better =
         usable(retry) && (!usable(c.solid) || retry.explained > c.solid.explained + opt.min_gain);

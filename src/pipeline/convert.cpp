@@ -283,11 +283,12 @@ class Stages {
       const double share = 1.0 / static_cast<double>(scene.objects.size() - o);
       Stopwatch watch;
       r.objects.push_back(convert_object(r, scene.objects[o], snap_time.option_left(0.1) * share,
-                                         solid_time.option_left(0.1) * share, parts, watch,
-                                         snapping, solid));
+                                         solid_time.option_left(0.1) * share, watch, snapping,
+                                         solid));
       if (!r.objects.back().closed)
         open.push_back("object " + std::to_string(o) + ": " + r.objects.back().note);
     }
+    for (const ConvertObject& o : r.objects) parts.push_back(o.model);
     if (opt_.keep_support) parts.push_back(patches_part(r, {scene.support}, pts_));
     r.timings.emplace_back("snapping", snapping);
     r.timings.emplace_back("solid", solid);
@@ -306,10 +307,10 @@ class Stages {
  private:
   // One object: its faces snapped with the support's (whose snapped copy places only this
   // object's bottom: the support keeps the scene's fit), then closed on the support; its model
-  // part joins `parts`, and the seconds each stage took join `snapping` and `solid`.
+  // part is its model, and the seconds each stage took join `snapping` and `solid`.
   ConvertObject convert_object(ConvertResult& r, const SceneObject& object, double snap_s,
-                               double solid_s, std::vector<Shape>& parts, Stopwatch& watch,
-                               double& snapping, double& solid) const {
+                               double solid_s, Stopwatch& watch, double& snapping,
+                               double& solid) const {
     const Scene& scene = *r.scene;
     ConvertObject out;
     out.faces = object.faces;
@@ -342,11 +343,11 @@ class Stages {
       out.valid = c.solid.valid;
       out.mass = c.solid.mass;
       const std::size_t first = r.faces.size();
-      parts.push_back(solid_part(r, known, c.closing, c.solid, out.inferred_faces));
+      out.model = solid_part(r, known, c.closing, c.solid, out.inferred_faces);
       for (std::size_t f = first; f < r.faces.size(); ++f) out.faces.push_back(int(f));
     } else {
       out.note = !c.solid.note.empty() ? c.solid.note : "the solid built was not valid and closed";
-      parts.push_back(patches_part(r, known, pts_));
+      out.model = patches_part(r, known, pts_);
       for (int f : known) out.mass.area += r.faces[f].area;
     }
     solid += watch.lap();

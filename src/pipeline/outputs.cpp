@@ -58,11 +58,13 @@ std::vector<int> object_labels(const PointCloud& cloud, const ConvertResult& r) 
   return out;
 }
 
-// The parts of a scene's model: object-1, object-2, ..., then the support when it is kept.
+// The parts of a scene's model: object-1, object-2, ... (object id + 1; an object without a face
+// to draw has no part), then the support when it is kept.
 std::vector<std::string> model_part_names(const ConvertResult& r) {
   std::vector<std::string> names;
   if (!r.scene) return names;
   for (std::size_t o = 0; o < r.objects.size(); ++o) {
+    if (r.objects[o].model.is_null()) continue;
     std::string name("object-");
     name += std::to_string(o + 1);
     names.push_back(std::move(name));

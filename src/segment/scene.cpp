@@ -23,6 +23,9 @@ constexpr double kFragmentDeg = 5;  // a fragment's normal within this of the su
 constexpr double kConcave = 0.1;
 constexpr double kConcaveShare = 2.0 / 3;
 constexpr std::size_t kCreaseEdges = 3;
+// Across a concave crease, one thing rests on the other (a boss on a plate) when at least this
+// share of its footprint lies inside the other's.
+constexpr double kRestsShare = 0.7;
 
 // A support candidate: a plane face with its fragments, and how the other points lie about it.
 struct Candidate {
@@ -31,6 +34,8 @@ struct Candidate {
   double tolerance = 0;
   std::vector<double> height;  // per point, along plane.normal
   std::size_t points = 0, above = 0, below = 0;
+  // Share of its points whose normal (out of the material) turns up, toward what is above it.
+  double facing_up = 0;
 };
 
 double median_abs_distance(const Plane& plane, const std::vector<Eigen::Vector3d>& points,
@@ -46,6 +51,7 @@ double median_abs_distance(const Plane& plane, const std::vector<Eigen::Vector3d
 // Face f with the plane faces that continue it (parallel, and on it within the tolerance), one
 // plane fitted to them all, and every point's height over it (the side most points are on up).
 std::optional<Candidate> candidate(int f, const std::vector<Eigen::Vector3d>& points,
+                                   const std::vector<Eigen::Vector3d>& normals,
                                    const Segmentation& seg, const ScanStats& stats) {
   const Plane& seed = std::get<Plane>(*seg.faces[f].surface);
   Candidate c;
@@ -79,6 +85,13 @@ std::optional<Candidate> candidate(int f, const std::vector<Eigen::Vector3d>& po
     for (double& h : c.height) h = -h;
     std::swap(c.above, c.below);
   }
+  std::size_t up = 0, all = 0;
+  for (int g : c.faces)
+    for (PointId i : seg.faces[g].points) {
+      up += normals[i].dot(c.plane.normal) > 0;
+      ++all;
+    }
+  c.facing_up = all > 0 ? double(up) / double(all) : 0;
   return c;
 }
 
@@ -104,37 +117,48 @@ std::vector<int> pieces_above(const Candidate& c, const Neighborhoods& graph,
   return out;
 }
 
-// Share of the support's points under what stands on it (inside the footprint, the convex hull
-// in the support's plane, of a piece of at least `min_piece` points, by more than the tolerance).
-// A table is seen around the things on it, never under them; a part's own face lies inside the
-// part's footprint (its bottom under its top, its top within the outline of its sides).
-double covered_share(const Candidate& c, const std::vector<Eigen::Vector3d>& points,
-                     const Segmentation& seg, const std::vector<int>& piece,
-                     std::size_t min_piece) {
+// What stands on the support: the pieces whose footprint (their points in its plane) lies
+// mostly inside its outline (the convex hull of its points); the others (a wall behind a table,
+// the floor below it, what lies beyond it) leave `piece`. Returns the share of the support's
+// points under what stands on it, inside the footprint's hull of a piece of at least `min_piece`
+// points by more than the tolerance: a table is seen around the things on it, never under them,
+// where a part's own face lies inside the part's footprint (its bottom under its top, its top
+// within the outline of its sides).
+double standing_on(const Candidate& c, const std::vector<Eigen::Vector3d>& points,
+                   const Segmentation& seg, std::vector<int>& piece, std::size_t min_piece) {
   Eigen::Vector3d u, v;
   orthonormal_frame(c.plane.normal, u, v);
   auto flat = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d d = p - c.plane.point;
     return Eigen::Vector2d(d.dot(u), d.dot(v));
   };
+  std::vector<Eigen::Vector2d> support;  // a subsample of the support's points
+  for (int f : c.faces) {
+    const std::vector<PointId>& ids = seg.faces[f].points;
+    const std::size_t step = std::max<std::size_t>(1, ids.size() / 5000);
+    for (std::size_t k = 0; k < ids.size(); k += step) support.push_back(flat(points[ids[k]]));
+  }
+  const std::vector<Eigen::Vector2d> outline = convex_hull(support);
   std::map<int, std::vector<Eigen::Vector2d>> footprint;
   for (std::size_t i = 0; i < points.size(); ++i)
     if (piece[i] >= 0) footprint[piece[i]].push_back(flat(points[i]));
   std::vector<std::vector<Eigen::Vector2d>> hulls;
-  for (auto& [root, at] : footprint)
-    if (at.size() >= min_piece) hulls.push_back(convex_hull(std::move(at)));
-  std::size_t all = 0, under = 0;
-  for (int f : c.faces) {
-    const std::vector<PointId>& ids = seg.faces[f].points;
-    const std::size_t step = std::max<std::size_t>(1, ids.size() / 5000);
-    for (std::size_t k = 0; k < ids.size(); k += step) {
-      const Eigen::Vector2d q = flat(points[ids[k]]);
-      ++all;
-      under += std::any_of(hulls.begin(), hulls.end(),
-                           [&](const auto& h) { return inside_hull(h, q, c.tolerance); });
-    }
+  std::vector<char> off(points.size(), 0);
+  for (auto& [root, at] : footprint) {
+    const auto inside = std::count_if(
+        at.begin(), at.end(), [&](const Eigen::Vector2d& q) { return inside_hull(outline, q); });
+    if (2 * static_cast<std::size_t>(inside) < at.size())
+      off[root] = 1;
+    else if (at.size() >= min_piece)
+      hulls.push_back(convex_hull(std::move(at)));
   }
-  return all > 0 ? static_cast<double>(under) / static_cast<double>(all) : 1;
+  for (int& p : piece)
+    if (p >= 0 && off[p]) p = -1;
+  std::size_t under = 0;
+  for (const Eigen::Vector2d& q : support)
+    under += std::any_of(hulls.begin(), hulls.end(),
+                         [&](const auto& h) { return inside_hull(h, q, c.tolerance); });
+  return support.empty() ? 1 : static_cast<double>(under) / static_cast<double>(support.size());
 }
 
 // The support's fragments made one face (where the first of them was), fitted with its plane;
@@ -179,8 +203,9 @@ std::vector<int> merge_support(Segmentation& seg, const Candidate& c,
 // The support: the largest plane face (with its fragments) that passes SceneOptions' tests, and
 // the pieces above it (pieces_above); nullopt when none does.
 std::optional<std::pair<Candidate, std::vector<int>>> choose_support(
-    const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph, const Segmentation& seg,
-    const ScanStats& stats, const SceneOptions& opt, std::size_t min_object) {
+    const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
+    const Neighborhoods& graph, const Segmentation& seg, const ScanStats& stats,
+    const SceneOptions& opt, std::size_t min_object) {
   const std::size_t n = points.size();
   // Plane faces large enough to be (a fragment of) the support, largest first.
   std::vector<int> planes;
@@ -192,12 +217,13 @@ std::optional<std::pair<Candidate, std::vector<int>>> choose_support(
     return seg.faces[a].points.size() > seg.faces[b].points.size();
   });
   for (int f : planes) {
-    std::optional<Candidate> c = candidate(f, points, seg, stats);
+    std::optional<Candidate> c = candidate(f, points, normals, seg, stats);
     if (!c || double(c->points) < opt.min_support_share * double(n) || c->above < min_object ||
+        c->facing_up < opt.min_facing_share ||
         double(c->below) > opt.max_below_share * double(c->above + c->below))
       continue;
     std::vector<int> pieces = pieces_above(*c, graph, seg);
-    if (covered_share(*c, points, seg, pieces, min_object) <= opt.max_covered_share)
+    if (standing_on(*c, points, seg, pieces, min_object) <= opt.max_covered_share)
       return std::make_pair(std::move(*c), std::move(pieces));
   }
   return std::nullopt;
@@ -225,21 +251,20 @@ std::vector<int> piece_of_faces(const Segmentation& seg, const std::vector<int>&
   return out;
 }
 
-// The faces of the pieces grouped into objects: joined where they meet in a convex or smooth
-// crease; a concave one is where two things touch (after LCCP, Stein et al. 2014). A group too
-// small to be an object joins the one it shares the most boundary with. `near` gives each point
-// above the support its face, or the nearest face point's through the graph (-1: none).
-struct FaceGroups {
+// How the faces of the pieces meet: `near` gives each point above the support its face, or the
+// nearest face point's through the graph (-1: none); per pair of faces of one piece (by `near`),
+// the graph edges between them, and how many of those turn concave.
+struct Creases {
   std::vector<int> near;
-  UnionFind groups;
+  std::map<std::pair<int, int>, std::pair<std::size_t, std::size_t>> edges;  // all, concave
 };
 
-FaceGroups group_faces(const std::vector<Eigen::Vector3d>& points,
-                       const std::vector<Eigen::Vector3d>& normals, const Neighborhoods& graph,
-                       const Segmentation& seg, const std::vector<int>& pieces,
-                       const std::vector<int>& piece_of_face, std::size_t min_object) {
-  const std::size_t n = points.size(), nf = seg.faces.size();
-  FaceGroups out{std::vector<int>(n, -1), UnionFind(nf)};
+Creases find_creases(const std::vector<Eigen::Vector3d>& points,
+                     const std::vector<Eigen::Vector3d>& normals, const Neighborhoods& graph,
+                     const Segmentation& seg, const std::vector<int>& pieces,
+                     const std::vector<int>& piece_of_face) {
+  const std::size_t n = points.size();
+  Creases out{std::vector<int>(n, -1), {}};
   std::vector<int>& near = out.near;
   std::vector<PointId> queue;
   for (std::size_t i = 0; i < n; ++i) {
@@ -262,7 +287,6 @@ FaceGroups group_faces(const std::vector<Eigen::Vector3d>& points,
     const Eigen::Vector3d m = surface_normal(*surface, points[i]);
     return m.dot(normals[i]) >= 0 ? m : Eigen::Vector3d(-m);
   };
-  std::map<std::pair<int, int>, std::pair<std::size_t, std::size_t>> crease;  // edges, concave
   for (std::size_t i = 0; i < n; ++i) {
     const int a = near[i];
     if (a < 0) continue;
@@ -272,15 +296,92 @@ FaceGroups group_faces(const std::vector<Eigen::Vector3d>& points,
       if (b <= a || piece_of_face[b] != piece_of_face[a]) continue;
       const Eigen::Vector3d d = points[i] - points[j];
       if (!(d.norm() > 0)) continue;
-      auto& [edges, concave] = crease[{a, b}];
+      auto& [edges, concave] = out.edges[{a, b}];
       ++edges;
       concave += d.dot(ni - normal_at(b, j)) < -kConcave * d.norm();
     }
   }
-  UnionFind& groups = out.groups;
-  for (const auto& [ab, e] : crease)
-    if (e.first >= kCreaseEdges && double(e.second) <= kConcaveShare * double(e.first))
+  return out;
+}
+
+// A face's footprint: a subsample of its points, each in the support's plane and its height.
+struct Footprint {
+  std::vector<Eigen::Vector2d> at;
+  std::vector<double> height;
+};
+
+// Whether one of two groups of faces rests on the other: its footprint mostly inside the
+// other's there where it rests (the convex hull of the other's points within a tolerance band of
+// its foot, its lowest twentieth): a boss on the plate's top face around it, the upper step of a
+// shaft on the lower step's shoulder. A thing standing behind another that hides its foot is
+// not inside the other's outline at that height.
+bool rests(const std::vector<Footprint>& flat, UnionFind& groups, int x, int y, double band) {
+  Footprint group[2];
+  for (std::size_t f = 0; f < flat.size(); ++f) {
+    const int g = groups.find(int(f));
+    if (g != x && g != y) continue;
+    Footprint& to = group[g == y];
+    to.at.insert(to.at.end(), flat[f].at.begin(), flat[f].at.end());
+    to.height.insert(to.height.end(), flat[f].height.begin(), flat[f].height.end());
+  }
+  for (int k = 0; k < 2; ++k) {
+    const Footprint &upper = group[k], &lower = group[1 - k];
+    if (upper.at.empty()) continue;
+    std::vector<double> h = upper.height;
+    std::nth_element(h.begin(), h.begin() + h.size() / 20, h.end());
+    const double foot = h[h.size() / 20];
+    std::vector<Eigen::Vector2d> there;
+    for (std::size_t i = 0; i < lower.at.size(); ++i)
+      if (std::abs(lower.height[i] - foot) <= band) there.push_back(lower.at[i]);
+    const std::vector<Eigen::Vector2d> hull = convex_hull(std::move(there));
+    const auto inside =
+        std::count_if(upper.at.begin(), upper.at.end(),
+                      [&](const Eigen::Vector2d& q) { return inside_hull(hull, q); });
+    if (double(inside) >= kRestsShare * double(upper.at.size())) return true;
+  }
+  return false;
+}
+
+// The faces of the pieces grouped into objects: joined where they meet in a convex or smooth
+// crease; a concave one is where two things touch (after LCCP, Stein et al. 2014), unless one
+// rests on the other (a boss on a plate, the upper step of a shaft, the bottom of a blind hole,
+// and so also a box stacked on another). A group too small to be an object joins the one it
+// shares the most boundary with.
+UnionFind group_faces(const Creases& cr, const std::vector<Eigen::Vector3d>& points,
+                      const Candidate& c, const Segmentation& seg,
+                      const std::vector<int>& piece_of_face, std::size_t min_object) {
+  const std::size_t nf = seg.faces.size();
+  UnionFind groups(nf);
+  std::vector<std::pair<int, int>> concave;
+  for (const auto& [ab, e] : cr.edges) {
+    if (e.first < kCreaseEdges) continue;
+    if (double(e.second) <= kConcaveShare * double(e.first))
       groups.join(ab.first, ab.second);
+    else
+      concave.push_back(ab);
+  }
+  Eigen::Vector3d u, v;
+  orthonormal_frame(c.plane.normal, u, v);
+  std::vector<Footprint> flat(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (piece_of_face[f] < 0) continue;
+    const std::vector<PointId>& ids = seg.faces[f].points;
+    const std::size_t step = std::max<std::size_t>(1, ids.size() / 1000);
+    for (std::size_t k = 0; k < ids.size(); k += step) {
+      const Eigen::Vector3d d = points[ids[k]] - c.plane.point;
+      flat[f].at.emplace_back(d.dot(u), d.dot(v));
+      flat[f].height.push_back(c.height[ids[k]]);
+    }
+  }
+  for (bool joined = true; joined;) {
+    joined = false;
+    for (const auto& [a, b] : concave) {
+      const int x = groups.find(a), y = groups.find(b);
+      if (x == y || !rests(flat, groups, x, y, 2 * c.tolerance)) continue;
+      groups.join(x, y);
+      joined = true;
+    }
+  }
   std::vector<std::size_t> size(nf, 0);
   for (std::size_t f = 0; f < nf; ++f)
     if (piece_of_face[f] >= 0) size[groups.find(int(f))] += seg.faces[f].points.size();
@@ -292,7 +393,7 @@ FaceGroups group_faces(const std::vector<Eigen::Vector3d>& points,
   for (int g : small) {
     if (groups.find(g) != g || size[g] >= min_object) continue;
     std::map<int, std::size_t> shared;
-    for (const auto& [ab, e] : crease) {
+    for (const auto& [ab, e] : cr.edges) {
       const int x = groups.find(ab.first), y = groups.find(ab.second);
       if (x == g && y != g) shared[y] += e.first;
       if (y == g && x != g) shared[x] += e.first;
@@ -305,7 +406,7 @@ FaceGroups group_faces(const std::vector<Eigen::Vector3d>& points,
     groups.join(g, into);  // into's root stays
     size[into] += size[g];
   }
-  return out;
+  return groups;
 }
 
 }  // namespace
@@ -317,20 +418,21 @@ std::optional<Scene> find_scene(const std::vector<Eigen::Vector3d>& points,
   const std::size_t n = points.size(), nf = seg.faces.size();
   const std::size_t min_object =
       opt.min_object_points.value_or(std::max<std::size_t>(50, n / 1000));
-  auto chosen = choose_support(points, graph, seg, stats, opt, min_object);
+  auto chosen = choose_support(points, normals, graph, seg, stats, opt, min_object);
   if (!chosen) return std::nullopt;
   const Candidate& c = chosen->first;
   const std::vector<int>& pieces = chosen->second;
   std::vector<char> in_support(nf, 0);
   for (int g : c.faces) in_support[g] = 1;
   const std::vector<int> piece_of_face = piece_of_faces(seg, pieces, in_support);
-  FaceGroups fg = group_faces(points, normals, graph, seg, pieces, piece_of_face, min_object);
+  const Creases creases = find_creases(points, normals, graph, seg, pieces, piece_of_face);
+  UnionFind groups = group_faces(creases, points, c, seg, piece_of_face, min_object);
   // Objects by key: a face group's root face id, or nf + the piece of points no face reaches;
   // the largest first, those of at least min_object points.
   std::vector<int> key(n, -1);
   for (std::size_t i = 0; i < n; ++i)
-    if (fg.near[i] >= 0)
-      key[i] = fg.groups.find(fg.near[i]);
+    if (creases.near[i] >= 0)
+      key[i] = groups.find(creases.near[i]);
     else if (seg.labels[i] < 0 && pieces[i] >= 0)
       key[i] = static_cast<int>(nf) + pieces[i];
   std::vector<std::size_t> size(nf + n, 0);
@@ -359,8 +461,8 @@ std::optional<Scene> find_scene(const std::vector<Eigen::Vector3d>& points,
   const std::vector<int> id = merge_support(seg, c, points);
   scene.support = id[c.faces.front()];
   for (std::size_t f = 0; f < nf; ++f)
-    if (piece_of_face[f] >= 0 && object_of_key[fg.groups.find(int(f))] >= 0)
-      scene.objects[object_of_key[fg.groups.find(int(f))]].faces.push_back(id[f]);
+    if (piece_of_face[f] >= 0 && object_of_key[groups.find(int(f))] >= 0)
+      scene.objects[object_of_key[groups.find(int(f))]].faces.push_back(id[f]);
   return scene;
 }
 

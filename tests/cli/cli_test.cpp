@@ -85,6 +85,51 @@ TEST(Cli, ConvertFacetedOrganisedExampleKeepsTriangleCount) {
   EXPECT_EQ(read_cad(out).summary().faces, triangles);
 }
 
+// The bundled Kinect scene (two boxes on a table): the table is the support, each box an object,
+// a part of its own in the STEP assembly; the objects' labels cover every pixel of the range
+// image; --single-part converts the scan as one part, as before scenes.
+TEST(Cli, ConvertSceneWritesOneNamedPartPerObject) {
+  test::TempDir dir;
+  const auto scan =
+      std::filesystem::path(__FILE__).parent_path() / "../../examples/boxes_kinect.ply";
+  const auto step = dir / "boxes.step", report = dir / "boxes.json",
+             objects = dir / "boxes.objects.txt";
+  CliRun r = run("convert " + scan.string() + " -o " + step.string() + " --report " +
+                     report.string() + " --object-labels " + objects.string() + " --quiet",
+                 dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rep = nlohmann::json::parse(std::ifstream(report));
+  ASSERT_TRUE(rep.contains("support")) << rep["solid"].dump();
+  const int support = rep["support"]["face"].get<int>();
+  EXPECT_EQ(rep["faces"][support]["type"], "plane");
+  ASSERT_EQ(rep["objects"].size(), 2u);
+  std::vector<std::size_t> count(2, 0);
+  std::size_t lines = 0;
+  std::ifstream in(objects);
+  for (int o; in >> o; ++lines) {
+    ASSERT_GE(o, -2);
+    ASSERT_LT(o, 2);
+    if (o >= 0) ++count[o];
+  }
+  EXPECT_EQ(lines, 78u * 90u);  // every pixel of the grid
+  for (int o = 0; o < 2; ++o) {
+    EXPECT_EQ(count[o], rep["objects"][o]["points"].get<std::size_t>());
+    for (const auto& f : rep["objects"][o]["faces"]) EXPECT_NE(f.get<int>(), support);
+  }
+  std::ifstream text(step);
+  const std::string written((std::istreambuf_iterator<char>(text)), {});
+  std::size_t named = 0;
+  for (const char* name : {"'object-1'", "'object-2'"})
+    named += written.find(name) != std::string::npos;
+  // An object whose faces all lack a surface has no part; these two boxes have planes.
+  EXPECT_EQ(named, 2u);
+  r = run("convert " + scan.string() + " -o " + step.string() + " --report " + report.string() +
+              " --single-part --force --quiet",
+          dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(std::ifstream(report)).contains("objects"));
+}
+
 TEST(Cli, ErrorsHaveExitCodesAndLeaveNoOutput) {
   test::TempDir dir;
   const auto out = dir / "o.step";

@@ -77,6 +77,20 @@ export function buildTables(report, scene, onPickFace, onPickHint) {
     cell(tr, '').innerHTML = v;
   });
 
+  const objects = report.objects || [];
+  document.getElementById('objects').hidden = !report.support;
+  if (report.support)
+    rows('object-table', objects, (tr, o) => {
+      cell(tr, o.id, 'num');
+      cell(tr, o.faces.join(', '));
+      cell(tr, o.points.toLocaleString(), 'num');
+      cell(tr, '').innerHTML = o.solid.closed
+        ? status(o.solid.valid, 'closed, valid', 'closed, not valid')
+        : `<span class="bad">open faces</span>${o.solid.note ? `: ${o.solid.note}` : ''}`;
+      cell(tr, o.solid.closed ? `${fmt(o.solid.volume)} ${scene.unit}\u00b3` : '\u2013', 'num');
+      cell(tr, (o.solid.inferred_faces || []).join(', '));
+    }, 'none: the support holds nothing');
+
   const faceBody = rows('face-table', report.faces, (tr, f) => {
     tr.className = 'pick';
     tr.dataset.face = f.id;

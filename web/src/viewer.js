@@ -111,8 +111,19 @@ let mode = 'face';
 let selected = -1;
 const colourBar = document.getElementById('colour-bar');
 
+// A scene's objects by face id (-1 the support, -2 neither); one part is object 0 everywhere.
+const objectOfFace = new Int32Array(faces.length).fill(report.support ? -2 : 0);
+if (report.support) objectOfFace[report.support.face] = -1;
+for (const o of report.objects || []) for (const f of o.faces) objectOfFace[f] = o.id;
+const SUPPORT = [0.80, 0.76, 0.68];
+function objectColour(f) {
+  const o = f >= 0 && f < objectOfFace.length ? objectOfFace[f] : -2;
+  return o >= 0 ? faceColour(o) : o === -1 ? SUPPORT : UNASSIGNED;
+}
+
 function pointColour(i) {
   const f = data.labels[i];
+  if (mode === 'object') return objectColour(f);
   if (mode === 'residual') return f >= 0 ? heat(Math.abs(data.residuals[i]) / residualMax) : UNASSIGNED;
   if (mode === 'kind') return f >= 0 ? KIND_COLOURS[kindOf(f)] ?? KIND_COLOURS.unknown : UNASSIGNED;
   return faceColour(f);
@@ -129,7 +140,9 @@ function recolour() {
     const col = m.geometry.attributes.color;
     for (let v = 0; v < mesh.vertexFace.length; v++) {
       const f = mesh.vertexFace[v];
-      let c = mode === 'face' ? faceColour(f) : KIND_COLOURS[kindOf(f)] ?? KIND_COLOURS.unknown;
+      let c = mode === 'face' ? faceColour(f)
+        : mode === 'object' ? objectColour(f)
+          : KIND_COLOURS[kindOf(f)] ?? KIND_COLOURS.unknown;
       if (mode === 'residual') c = [0.8, 0.8, 0.82];
       if (f === selected) c = [1.0, 0.82, 0.2];
       col.array.set(c, 3 * v);

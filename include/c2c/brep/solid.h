@@ -20,6 +20,9 @@ struct SolidFace {
   Surface surface;
   std::vector<Eigen::Vector3d> points;
   std::vector<Eigen::Vector3d> normals;  // unit, pointing out of the material
+  // The part rests on this face (a table under it): no point can see its area, which therefore
+  // costs the labelling nothing where the solid's boundary runs on it.
+  bool contact = false;
 };
 
 struct SolidOptions {

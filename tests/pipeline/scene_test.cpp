@@ -1,0 +1,133 @@
+// Scenes: library parts on a table become one object each, the table the support, each object
+// a solid of its own where the views show enough of it; a part on its own stays one part.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "c2c/eval/scene_metrics.h"
+#include "c2c/eval/solid_metrics.h"
+#include "c2c/pipeline/convert.h"
+#include "c2c/synth/model_library.h"
+#include "c2c/synth/sample_model.h"
+#include "c2c/synth/scene_model.h"
+#include "c2c/synth/virtual_scanner.h"
+
+namespace c2c {
+namespace {
+
+struct SceneScan {
+  synth::SceneModel scene;
+  synth::ModelScan scan;
+  std::vector<int> object;  // per point: its part, -1 on the table, -2 on nothing
+};
+
+SceneScan scan_scene(const std::vector<std::string>& parts, double gap, int views,
+                     synth::SensorModel sensor, std::uint64_t seed) {
+  SceneScan s{synth::build_scene(parts, gap), {}, {}};
+  s.scan = synth::scan_model(s.scene.shape, synth::turntable_views(views),
+                             {.width = 240,
+                              .height = 240,
+                              .range_noise = 0.001,
+                              .sensor = sensor,
+                              .table = true,
+                              .seed = seed});
+  for (int f : s.scan.truth.face)
+    s.object.push_back(f == s.scan.truth.support ? -1 : f >= 0 ? s.scene.part_of_face.at(f) : -2);
+  return s;
+}
+
+PointCloud positions_only(const PointCloud& cloud) {
+  PointCloud c;
+  c.positions = cloud.positions;
+  c.grid = cloud.grid;
+  c.sensor_origin = cloud.sensor_origin;
+  return c;
+}
+
+eval::SceneMetrics object_metrics(const SceneScan& s, const ConvertResult& r) {
+  return eval::evaluate_scene(s.object, r.scene->object_of, 200);
+}
+
+// One depth-camera view of three parts apart on a table: the table is the support, each part
+// an object.
+TEST(Scene, PartsApartOnATableAreOneObjectEach) {
+  const SceneScan s = scan_scene({"block", "cylinder", "stepped_shaft"}, 0.3, 1,
+                                 synth::SensorModel::kDepthCamera, 3);
+  const ConvertResult r = convert_scan(positions_only(s.scan.cloud));
+  ASSERT_TRUE(r.scene);
+  ASSERT_EQ(r.objects.size(), 3u);
+  const eval::SceneMetrics m = object_metrics(s, r);
+  EXPECT_EQ(m.objects, 3);
+  EXPECT_EQ(m.found, 3);
+  EXPECT_GT(m.mean_iou, 0.95);
+  // The support is the table: its points, and its plane z = 0 with the normal up.
+  EXPECT_GT(m.support_iou, 0.95);
+  EXPECT_GT(r.scene->plane.normal.z(), 0.999);
+  const auto& support = r.segmentation.faces[r.scene->support];
+  ASSERT_TRUE(support.surface && std::holds_alternative<Plane>(*support.surface));
+  EXPECT_EQ(r.segmentation.labels[support.points.front()], r.scene->support);
+  const report::ConversionReport rep = conversion_report(r);
+  ASSERT_TRUE(rep.support);
+  EXPECT_EQ(rep.support->face, r.scene->support);
+  ASSERT_EQ(rep.objects.size(), 3u);
+  for (const report::ObjectReport& o : rep.objects) EXPECT_GT(o.points, 1000u);
+}
+
+// A box pushed against a taller block touches it along a concave crease, and both stand on the
+// table: still two objects. (Two equal boxes pushed together flush are one box to any scanner.)
+TEST(Scene, PartsThatTouchAreSplitAtTheConcaveCrease) {
+  const SceneScan s = scan_scene({"cone_pocket", "block"}, 0, 1, synth::SensorModel::kIdeal, 4);
+  const ConvertResult r = convert_scan(positions_only(s.scan.cloud));
+  ASSERT_TRUE(r.scene);
+  ASSERT_EQ(r.objects.size(), 2u);
+  const eval::SceneMetrics m = object_metrics(s, r);
+  EXPECT_EQ(m.found, 2);
+  EXPECT_GT(m.mean_iou, 0.9);
+}
+
+// Three turntable views of two parts on a table: each object closes on the table's plane (its
+// bottom, inferred) into a valid solid within 5% of the part's volume.
+TEST(Scene, EachObjectClosesOnTheSupport) {
+  const SceneScan s =
+      scan_scene({"block_through_hole", "cylinder"}, 0.4, 3, synth::SensorModel::kIdeal, 5);
+  const ConvertResult r = convert_scan(positions_only(s.scan.cloud));
+  ASSERT_TRUE(r.scene);
+  ASSERT_EQ(r.objects.size(), 2u);
+  ASSERT_EQ(object_metrics(s, r).found, 2);
+  EXPECT_TRUE(r.note.empty()) << r.note;
+  for (const ConvertObject& o : r.objects) {
+    ASSERT_TRUE(o.closed) << o.note;
+    EXPECT_TRUE(o.valid);
+    ASSERT_FALSE(o.inferred_faces.empty());  // at least the bottom
+    // The object's part: the one most of its points belong to.
+    std::vector<int> votes(s.scene.parts.size(), 0);
+    for (PointId i : o.points)
+      if (s.object[i] >= 0) ++votes[s.object[i]];
+    const auto part = std::max_element(votes.begin(), votes.end()) - votes.begin();
+    const eval::SolidMetrics sm = eval::compare_solids(s.scene.parts[part], o.model, 20000);
+    EXPECT_LT(sm.volume_error, 0.05) << part;
+  }
+  // The model holds the objects' solids and nothing else; its volume is theirs.
+  const ShapeSummary summary = r.model.summary();
+  EXPECT_EQ(summary.solids, 2);
+  EXPECT_NEAR(summary.volume, r.objects[0].mass.volume + r.objects[1].mass.volume,
+              1e-9 * summary.volume);
+}
+
+// A part sampled all round has no support (its bottom face lies under the rest of it): one part,
+// exactly as with the scene search off.
+TEST(Scene, APartOnItsOwnIsOnePart) {
+  const Shape model = synth::build_model("block_through_hole");
+  const synth::ModelScan scan = synth::sample_model(model, {.points = 30000, .noise = 0.002});
+  const ConvertResult r = convert_scan(positions_only(scan.cloud));
+  EXPECT_FALSE(r.scene);
+  EXPECT_TRUE(r.objects.empty());
+  ConvertOptions one;
+  one.scene = false;
+  const ConvertResult single = convert_scan(positions_only(scan.cloud), one);
+  EXPECT_EQ(r.segmentation.labels, single.segmentation.labels);
+  EXPECT_EQ(r.model.summary().faces, single.model.summary().faces);
+}
+
+}  // namespace
+}  // namespace c2c
