@@ -89,8 +89,8 @@ void real_scenes(const std::filesystem::path& data) {
     const auto t0 = std::chrono::steady_clock::now();
     const c2c::ConvertResult r = c2c::convert_scan(cloud);
     const double s = since(t0);
-    const c2c::eval::SceneMetrics m =
-        c2c::eval::evaluate_scene(truth, r.scene ? r.scene->object_of : std::vector<int>(), 500);
+    const c2c::eval::SceneMetrics m = c2c::eval::evaluate_scene(
+        truth, r.scene ? r.scene->object_of : std::vector<int>(truth.size(), -2), 500);
     row(name, cloud.size(), m, r, s);
     t.add(m, s);
   }
@@ -130,8 +130,8 @@ void synthetic_scenes() {
       const auto t0 = std::chrono::steady_clock::now();
       const c2c::ConvertResult r = c2c::convert_scan(cloud);
       const double s = since(t0);
-      const c2c::eval::SceneMetrics m =
-          c2c::eval::evaluate_scene(truth, r.scene ? r.scene->object_of : std::vector<int>(), 200);
+      const c2c::eval::SceneMetrics m = c2c::eval::evaluate_scene(
+          truth, r.scene ? r.scene->object_of : std::vector<int>(truth.size(), -2), 200);
       std::string name;
       for (const std::string& p : sets[k]) name += (name.empty() ? "" : "+") + p;
       std::string extra;
