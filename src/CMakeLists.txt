@@ -12,7 +12,8 @@ c2c_module(io
   PRIVATE_DEPS liblzf::liblzf)
 
 c2c_module(neigh
-  SOURCES neigh/knn_index.cpp neigh/neighborhoods.cpp neigh/normals.cpp neigh/scan_stats.cpp
+  SOURCES neigh/free_space.cpp neigh/knn_index.cpp neigh/neighborhoods.cpp neigh/normals.cpp
+          neigh/scan_stats.cpp
   PUBLIC_DEPS c2c::core
   PRIVATE_DEPS TBB::tbb nanoflann::nanoflann)
 target_sources(c2c_neigh PRIVATE neigh/grid_mesh.cpp)

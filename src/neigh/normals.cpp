@@ -4,9 +4,11 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <atomic>
 #include <limits>
 #include <numbers>
+#include <numeric>
 
 #include "c2c/core/error.h"
 #include "c2c/neigh/knn_index.h"
@@ -14,6 +16,17 @@
 namespace c2c {
 
 namespace {
+
+// The median length of the graph's edges from an even sample of at most 1000 points.
+double median_edge(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph) {
+  const std::size_t step = std::max<std::size_t>(1, points.size() / 1000);
+  std::vector<double> d;
+  for (std::size_t i = 0; i < points.size(); i += step)
+    for (PointId j : graph.of(i)) d.push_back((points[j] - points[i]).norm());
+  if (d.empty()) return 0;
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
 
 // PCA normal (and surface variation) of point i from its neighbours.
 void pca_normal(const std::vector<Eigen::Vector3d>& points, std::size_t i,
@@ -173,18 +186,11 @@ class IndexedHeap {
 }  // namespace
 
 void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
-                        std::vector<Eigen::Vector3d>& normals, const ProgressFn& progress) {
+                        std::vector<Eigen::Vector3d>& normals, const ProgressFn& progress,
+                        const std::vector<char>* fixed) {
   const std::size_t n = points.size();
-  if (graph.size() != n || normals.size() != n)
+  if (graph.size() != n || normals.size() != n || (fixed && fixed->size() != n))
     throw Error(ErrorCode::kInternal, "orient normals: graph, points and normals differ in size");
-  // Roots in order of decreasing z, so every component starts at its highest point. Points are
-  // visited once; a point first reached as a root whose own neighbours are already oriented
-  // (reachable only against the direction of a kNN edge) takes their orientation instead.
-  std::vector<PointId> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<PointId>(i);
-  std::sort(order.begin(), order.end(), [&](PointId a, PointId b) {
-    return points[a].z() > points[b].z() || (points[a].z() == points[b].z() && a < b);
-  });
   // key[i]: weight of the best tree edge reaching i so far; negative once i is in the tree.
   // A point's normal is flipped to agree with the tree neighbour that offers the best edge as
   // soon as it is offered, so when the point is popped it agrees with its final parent.
@@ -192,19 +198,7 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
   auto done = [&key](PointId i) { return key[i] < 0; };
   IndexedHeap heap(n);
   std::size_t visited = 0;
-  for (PointId root : order) {
-    if (done(root)) continue;
-    // Orient the root from its best-aligned oriented neighbour, or to +z.
-    PointId best = -1;
-    double best_dot = -1;
-    for (PointId j : graph.of(root))
-      if (done(j) && std::abs(normals[j].dot(normals[root])) > best_dot) {
-        best = j;
-        best_dot = std::abs(normals[j].dot(normals[root]));
-      }
-    if (best >= 0 ? normals[best].dot(normals[root]) < 0 : normals[root].z() < 0)
-      normals[root] = -normals[root];
-    heap.push_or_decrease(root, 0.f);
+  auto grow = [&] {
     while (!heap.empty()) {
       const PointId v = heap.pop();
       key[v] = -1.f;
@@ -220,7 +214,57 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
         }
       }
     }
+  };
+  // The fixed points are roots of one tree together.
+  if (fixed) {
+    for (std::size_t i = 0; i < n; ++i)
+      if ((*fixed)[i]) key[i] = 0.f, heap.push_or_decrease(static_cast<PointId>(i), 0.f);
+    grow();
   }
+  // Then roots in order of decreasing z, so every component starts at its highest point. Points
+  // are visited once; a point first reached as a root whose own neighbours are already oriented
+  // (reachable only against the direction of a kNN edge) takes their orientation instead.
+  std::vector<PointId> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<PointId>(i);
+  std::sort(order.begin(), order.end(), [&](PointId a, PointId b) {
+    return points[a].z() > points[b].z() || (points[a].z() == points[b].z() && a < b);
+  });
+  for (PointId root : order) {
+    if (done(root)) continue;
+    // Orient the root from its best-aligned oriented neighbour, or to +z.
+    PointId best = -1;
+    double best_dot = -1;
+    for (PointId j : graph.of(root))
+      if (done(j) && std::abs(normals[j].dot(normals[root])) > best_dot) {
+        best = j;
+        best_dot = std::abs(normals[j].dot(normals[root]));
+      }
+    if (best >= 0 ? normals[best].dot(normals[root]) < 0 : normals[root].z() < 0)
+      normals[root] = -normals[root];
+    heap.push_or_decrease(root, 0.f);
+    grow();
+  }
+}
+
+void orient_normals_outward(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
+                            const FreeSpace& free, std::vector<Eigen::Vector3d>& normals,
+                            const ProgressFn& progress) {
+  orient_normals_mst(points, graph, normals, progress);
+  if (points.empty()) return;
+  std::vector<PointId> all(points.size());
+  std::iota(all.begin(), all.end(), PointId(0));
+  // Of the whole scan, the rays of the things on a table decide, diluted by the table's.
+  int sense = free.sense(points, normals, all, 0.02);
+  if (sense == 0) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : points) c += p;
+    c /= static_cast<double>(points.size());
+    double out = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) out += normals[i].dot(points[i] - c);
+    sense = out < 0 ? -1 : 1;
+  }
+  if (sense < 0)
+    for (Eigen::Vector3d& v : normals) v = -v;
 }
 
 int normal_neighbours(const ScanStats& stats) {
@@ -250,7 +294,9 @@ std::vector<Eigen::Vector3d> scan_normals(const PointCloud& cloud, const Neighbo
   if (view)
     orient_normals_toward(cloud.positions, *view, normals);
   else
-    orient_normals_mst(cloud.positions, graph, normals, progress);
+    orient_normals_outward(cloud.positions, graph,
+                           FreeSpace(cloud.positions, 2 * median_edge(cloud.positions, graph)),
+                           normals, progress);
   return normals;
 }
 

@@ -11,6 +11,7 @@
 #include "c2c/brep/patches.h"
 #include "c2c/core/deadline.h"
 #include "c2c/core/stopwatch.h"
+#include "c2c/neigh/free_space.h"
 #include "c2c/neigh/knn_index.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/neigh/normals.h"
@@ -38,33 +39,48 @@ std::vector<std::pair<int, int>> face_adjacency(const Neighborhoods& graph,
   return out;
 }
 
-// Outward normals per point: the file's, or PCA normals (`pca`, when the kNN pass gave them)
-// oriented toward the scanner (organised grids) or by MST propagation with the overall sense
-// pointing away from the centroid.
+// Outward normals per point: the file's (unless `estimate`), or PCA normals (`pca`, when the kNN
+// pass gave them) oriented toward the scanner, or outward through `free` when no scanner
+// position is known (then the sense is a guess, see orient_faces_outward).
 std::vector<Eigen::Vector3d> oriented_normals(const PointCloud& cloud, const Neighborhoods& graph,
                                               const KnnIndex& index, const ScanStats& stats,
-                                              bool reestimate, std::vector<Eigen::Vector3d> pca,
+                                              bool estimate, const FreeSpace* free,
+                                              std::vector<Eigen::Vector3d> pca,
                                               const ProgressFn& progress) {
-  if (cloud.has_normals() && !reestimate) return scan_normals(cloud, graph);
+  if (!estimate) return scan_normals(cloud, graph);
   const int kn = normal_neighbours(stats);
   std::vector<Eigen::Vector3d> n = !pca.empty() ? std::move(pca)
                                    : kn <= 12 || cloud.size() <= std::size_t(kn)
                                        ? estimate_normals(cloud.positions, graph, nullptr, progress)
                                        : estimate_normals(cloud.positions, index, kn, progress);
-  if (cloud.grid || cloud.sensor_origin) {
+  if (free)
+    orient_normals_outward(cloud.positions, graph, *free, n, progress);
+  else
     orient_normals_toward(cloud.positions, cloud.sensor_origin.value_or(Eigen::Vector3d::Zero()),
                           n);
-    return n;
-  }
-  orient_normals_mst(cloud.positions, graph, n, progress);
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (const auto& p : cloud.positions) c += p;
-  c /= static_cast<double>(cloud.size());
-  double out = 0;
-  for (std::size_t i = 0; i < n.size(); ++i) out += n[i].dot(cloud.positions[i] - c);
-  if (out < 0)
-    for (auto& v : n) v = -v;
   return n;
+}
+
+// Propagation keeps normals consistent within a smooth surface, not across every crease: a face
+// whose rays (through `free`) tell its sense has its normals turned outward and fixed, and the
+// rest (a table's, open both ways; points of no face) take their sense from them again.
+void orient_faces_outward(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
+                          const Segmentation& seg, const FreeSpace& free,
+                          std::vector<Eigen::Vector3d>& normals) {
+  constexpr std::size_t kMinPoints = 50, kSamples = 200;
+  std::vector<char> fixed(points.size(), 0);
+  bool any = false;
+  for (const SegmentFace& face : seg.faces) {
+    if (face.points.size() < kMinPoints) continue;
+    const int sense = free.sense(points, normals, face.points, kFaceSenseShare, kSamples);
+    if (sense == 0) continue;
+    any = true;
+    for (PointId i : face.points) {
+      if (sense < 0) normals[i] = -normals[i];
+      fixed[i] = 1;
+    }
+  }
+  if (any) orient_normals_mst(points, graph, normals, {}, &fixed);
 }
 
 // Per-point results of a conversion of the points in `order` back to the input's order.
@@ -416,14 +432,19 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt,
   else
     graph = knn_graph(cloud.positions, index, graph_options, progress);
   r.timings.emplace_back("neighbourhoods", clock.lap());
-  r.normals = oriented_normals(cloud, graph, index, r.stats, opt.reestimate_normals, std::move(pca),
-                               progress);
+  const bool pca_normals = !cloud.has_normals() || opt.reestimate_normals;
+  // Without a scanner position the normals' sense comes from the scan's free space.
+  std::optional<FreeSpace> free;
+  if (pca_normals && !cloud.grid && !cloud.sensor_origin)
+    free.emplace(cloud.positions, 2 * r.stats.spacing);
+  r.normals = oriented_normals(cloud, graph, index, r.stats, pca_normals, free ? &*free : nullptr,
+                               std::move(pca), progress);
   r.timings.emplace_back("normals", clock.lap());
   SegmentOptions segment = opt.segment;
-  const bool pca_normals = !cloud.has_normals() || opt.reestimate_normals;
   if (pca_normals && !segment.normal_neighbours && kn > 12 && cloud.size() > std::size_t(kn))
     segment.normal_neighbours = kn;  // as oriented_normals estimated them
   r.segmentation = segment_by_fitting(cloud, graph, r.normals, r.stats, segment, progress);
+  if (free) orient_faces_outward(cloud.positions, graph, r.segmentation, *free, r.normals);
   r.timings.emplace_back("segmentation", clock.lap());
   if (opt.scene) {
     r.scene = find_scene(cloud.positions, r.normals, graph, r.segmentation, r.stats);

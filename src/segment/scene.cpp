@@ -23,6 +23,9 @@ constexpr double kFragmentDeg = 5;  // a fragment's normal within this of the su
 constexpr double kConcave = 0.1;
 constexpr double kConcaveShare = 2.0 / 3;
 constexpr std::size_t kCreaseEdges = 3;
+// Two faces, or a face and a point of no face, are joined into one object through graph edges of
+// at most this many point spacings (pieces_above).
+constexpr double kReachSpacings = 6;
 // Across a concave crease, one thing rests on the other (a boss on a plate) when at least this
 // share of its footprint lies inside the other's.
 constexpr double kRestsShare = 0.7;
@@ -96,9 +99,11 @@ std::optional<Candidate> candidate(int f, const std::vector<Eigen::Vector3d>& po
 }
 
 // What stands above the support: the connected pieces of the points over it (not on it) through
-// the graph, as each point's piece root (-1 for points not above it).
-std::vector<int> pieces_above(const Candidate& c, const Neighborhoods& graph,
-                              const Segmentation& seg) {
+// the graph, as each point's piece root (-1 for points not above it). An edge between two faces,
+// or to a point of no face, joins only when it is at most `reach` long: a sparse stray point (a
+// mixed pixel in mid-air between two objects, its nearest neighbours on both) joins nothing.
+std::vector<int> pieces_above(const Candidate& c, const std::vector<Eigen::Vector3d>& points,
+                              const Neighborhoods& graph, const Segmentation& seg, double reach) {
   const std::size_t n = c.height.size();
   std::vector<char> member(seg.faces.size(), 0);
   for (int g : c.faces) member[g] = 1;
@@ -109,7 +114,9 @@ std::vector<int> pieces_above(const Candidate& c, const Neighborhoods& graph,
   for (std::size_t i = 0; i < n; ++i) {
     if (!above(i)) continue;
     for (PointId j : graph.of(i))
-      if (above(j)) pieces.join(static_cast<int>(i), j);
+      if (above(j) && ((seg.labels[i] >= 0 && seg.labels[j] == seg.labels[i]) ||
+                       (points[j] - points[i]).squaredNorm() <= reach * reach))
+        pieces.join(static_cast<int>(i), j);
   }
   std::vector<int> out(n, -1);
   for (std::size_t i = 0; i < n; ++i)
@@ -222,7 +229,7 @@ std::optional<std::pair<Candidate, std::vector<int>>> choose_support(
         c->facing_up < opt.min_facing_share ||
         double(c->below) > opt.max_below_share * double(c->above + c->below))
       continue;
-    std::vector<int> pieces = pieces_above(*c, graph, seg);
+    std::vector<int> pieces = pieces_above(*c, points, graph, seg, kReachSpacings * stats.spacing);
     if (standing_on(*c, points, seg, pieces, min_object) <= opt.max_covered_share)
       return std::make_pair(std::move(*c), std::move(pieces));
   }

@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 
 #include "c2c/core/draws.h"
 #include "c2c/core/error.h"
+#include "c2c/neigh/free_space.h"
 #include "c2c/neigh/knn_index.h"
 #include "test_util.h"
 
@@ -71,6 +74,76 @@ TEST(Normals, TowardViewpoint) {
   orient_normals_toward(pts, Eigen::Vector3d(0, 0, -10), n);
   EXPECT_EQ(n[0], Eigen::Vector3d(0, 0, -1));
   EXPECT_EQ(n[1], Eigen::Vector3d(0, 0, -1));
+}
+
+// A table sampled at spacing 1 (120 x 120) with a tall box (10 x 10 x 30) standing on it, its top
+// and four sides; each point's outward normal in `truth`.
+void table_with_a_tall_box(std::vector<Eigen::Vector3d>& pts, std::vector<Eigen::Vector3d>& truth) {
+  for (int x = -60; x < 60; ++x)
+    for (int y = -60; y < 60; ++y)
+      if (std::abs(x + 0.5) > 5 || std::abs(y + 0.5) > 5) {
+        pts.emplace_back(x + 0.5, y + 0.5, 0);
+        truth.emplace_back(0, 0, 1);
+      }
+  for (int a = -5; a < 5; ++a)
+    for (int b = -5; b < 5; ++b) {
+      pts.emplace_back(a + 0.5, b + 0.5, 30);
+      truth.emplace_back(0, 0, 1);
+    }
+  for (int s = 0; s < 4; ++s) {
+    const Eigen::Vector3d out =
+        Eigen::AngleAxisd(s * std::numbers::pi / 2, Eigen::Vector3d::UnitZ()) *
+        Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d along = Eigen::Vector3d::UnitZ().cross(out);
+    for (int a = -5; a < 5; ++a)
+      for (int z = 0; z < 30; ++z) {
+        pts.push_back(5 * out + (a + 0.5) * along + Eigen::Vector3d(0, 0, z + 0.5));
+        truth.push_back(out);
+      }
+  }
+}
+
+TEST(Normals, OutwardFromWhereTheScannerCanHaveStoodNotFromTheCentroid) {
+  // The table's points far outnumber the box's and the centroid lies above the table, so "away
+  // from the centroid" turns the table's normals down; rays along the box's normals say which
+  // side is open (its top's rays down meet the table, its sides' rays in meet the far side).
+  std::vector<Eigen::Vector3d> pts, truth;
+  table_with_a_tall_box(pts, truth);
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) c += p;
+  c /= double(pts.size());
+  const KnnIndex index(pts);
+  const Neighborhoods g = knn_graph(pts, index, {.k = 12});
+  auto normals = estimate_normals(pts, g);
+  orient_normals_mst(pts, g, normals);
+  double away = 0;  // what the centroid rule would decide from
+  for (std::size_t i = 0; i < pts.size(); ++i) away += normals[i].dot(pts[i] - c);
+  ASSERT_LT(away, 0) << "the test no longer shows the centroid rule failing";
+  for (auto& n : normals) n = -n;  // the sense propagation gives must not matter
+  orient_normals_outward(pts, g, FreeSpace(pts, 2.0), normals);
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) out += normals[i].dot(truth[i]) > 0;
+  EXPECT_GT(double(out) / double(pts.size()), 0.99);
+}
+
+TEST(FreeSpace, RaysTellAClosedSurfacesOutsideNotASheets) {
+  std::mt19937_64 rng(5);
+  std::vector<Eigen::Vector3d> sphere(5000), out(5000);
+  for (std::size_t i = 0; i < sphere.size(); ++i) sphere[i] = out[i] = test::random_unit(rng);
+  std::vector<PointId> all(sphere.size());
+  std::iota(all.begin(), all.end(), PointId(0));
+  const FreeSpace closed(sphere, 0.1);
+  EXPECT_EQ(closed.sense(sphere, out, all, kFaceSenseShare), 1);
+  for (auto& n : out) n = -n;
+  EXPECT_EQ(closed.sense(sphere, out, all, kFaceSenseShare), -1);
+  EXPECT_TRUE(closed.escapes(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, 1)));
+  EXPECT_FALSE(closed.escapes(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1)));
+  std::vector<Eigen::Vector3d> sheet, up;
+  for (int x = 0; x < 50; ++x)
+    for (int y = 0; y < 50; ++y) sheet.emplace_back(x, y, 0), up.emplace_back(0, 0, 1);
+  std::vector<PointId> ids(sheet.size());
+  std::iota(ids.begin(), ids.end(), PointId(0));
+  EXPECT_EQ(FreeSpace(sheet, 2.0).sense(sheet, up, ids, kFaceSenseShare), 0);
 }
 
 TEST(Normals, SurfaceVariationSeparatesFlatFromEdge) {

@@ -9,6 +9,7 @@
 
 #include "c2c/core/point_cloud.h"
 #include "c2c/core/progress.h"
+#include "c2c/neigh/free_space.h"
 #include "c2c/neigh/neighborhoods.h"
 #include "c2c/neigh/scan_stats.h"
 
@@ -35,10 +36,20 @@ std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>
                                               const KnnGraphOptions& graph_options = {});
 
 // Flips normals so that neighbours agree, propagating along a minimum spanning tree of the graph
-// weighted by 1 - |n_i . n_j|. Each connected component starts from its point of largest z,
-// whose normal is made to point to +z (outward for a part resting on a table seen from above).
+// weighted by 1 - |n_i . n_j|. With `fixed` (one flag a point), the flagged points keep their
+// sense and the others reached from them take it; each connected component left starts from its
+// point of largest z, whose normal is made to point to +z (outward for a part resting on a table
+// seen from above).
 void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
-                        std::vector<Eigen::Vector3d>& normals, const ProgressFn& progress = {});
+                        std::vector<Eigen::Vector3d>& normals, const ProgressFn& progress = {},
+                        const std::vector<char>* fixed = nullptr);
+
+// orient_normals_mst, then all normals flipped where that makes them point out of the material:
+// to the side from which rays through `free` leave the scan (the side a scanner saw the surfaces
+// from), or where the rays do not tell (a sheet), away from the centroid.
+void orient_normals_outward(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
+                            const FreeSpace& free, std::vector<Eigen::Vector3d>& normals,
+                            const ProgressFn& progress = {});
 
 // Flips each normal to face `viewpoint`.
 void orient_normals_toward(const std::vector<Eigen::Vector3d>& points,
@@ -55,7 +66,7 @@ struct ScanNormalOptions {
 
 // The normals a pipeline should use: the file's own (normalised) when it has valid ones, else
 // PCA normals over `graph`, oriented toward the viewpoint, or toward the scanner origin for an
-// organised range scan, or by MST propagation for anything else.
+// organised range scan, or by orient_normals_outward for anything else.
 std::vector<Eigen::Vector3d> scan_normals(const PointCloud& cloud, const Neighborhoods& graph,
                                           const ScanNormalOptions& options = {},
                                           const ProgressFn& progress = {});
