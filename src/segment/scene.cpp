@@ -23,8 +23,8 @@ constexpr double kFragmentDeg = 5;  // a fragment's normal within this of the su
 constexpr double kConcave = 0.1;
 constexpr double kConcaveShare = 2.0 / 3;
 constexpr std::size_t kCreaseEdges = 3;
-// Two faces, or a face and a point of no face, are joined into one object through graph edges of
-// at most this many point spacings (pieces_above).
+// Points are joined into one object through graph edges of at most this many point spacings, or
+// within one fitted face (pieces_above).
 constexpr double kReachSpacings = 6;
 // Across a concave crease, one thing rests on the other (a boss on a plate) when at least this
 // share of its footprint lies inside the other's.
@@ -99,9 +99,10 @@ std::optional<Candidate> candidate(int f, const std::vector<Eigen::Vector3d>& po
 }
 
 // What stands above the support: the connected pieces of the points over it (not on it) through
-// the graph, as each point's piece root (-1 for points not above it). An edge between two faces,
-// or to a point of no face, joins only when it is at most `reach` long: a sparse stray point (a
-// mixed pixel in mid-air between two objects, its nearest neighbours on both) joins nothing.
+// the graph, as each point's piece root (-1 for points not above it). An edge joins only when it
+// is at most `reach` long, or within one fitted face: a sparse stray point (a mixed pixel in
+// mid-air between two objects, its nearest neighbours on both; a face of no kind made of such
+// points) joins nothing.
 std::vector<int> pieces_above(const Candidate& c, const std::vector<Eigen::Vector3d>& points,
                               const Neighborhoods& graph, const Segmentation& seg, double reach) {
   const std::size_t n = c.height.size();
@@ -110,11 +111,14 @@ std::vector<int> pieces_above(const Candidate& c, const std::vector<Eigen::Vecto
   auto above = [&](std::size_t i) {
     return (seg.labels[i] < 0 || !member[seg.labels[i]]) && c.height[i] > c.tolerance;
   };
+  auto fitted = [&](std::size_t i) {
+    return seg.labels[i] >= 0 && seg.faces[seg.labels[i]].surface.has_value();
+  };
   UnionFind pieces(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!above(i)) continue;
     for (PointId j : graph.of(i))
-      if (above(j) && ((seg.labels[i] >= 0 && seg.labels[j] == seg.labels[i]) ||
+      if (above(j) && ((fitted(i) && seg.labels[j] == seg.labels[i]) ||
                        (points[j] - points[i]).squaredNorm() <= reach * reach))
         pieces.join(static_cast<int>(i), j);
   }
@@ -454,7 +458,6 @@ std::optional<Scene> find_scene(const std::vector<Eigen::Vector3d>& points,
   for (std::size_t k = 0; k < roots.size(); ++k) object_of_key[roots[k]] = static_cast<int>(k);
   Scene scene;
   scene.plane = c.plane;
-  scene.height_tolerance = c.tolerance;
   scene.objects.resize(roots.size());
   scene.object_of.assign(n, -2);
   for (std::size_t i = 0; i < n; ++i) {

@@ -114,6 +114,36 @@ TEST(Scene, EachObjectClosesOnTheSupport) {
               1e-9 * summary.volume);
 }
 
+// Three merged depth-camera views, positions only: no scanner position orients the normals, the
+// rays through the scan's free space do. Away from the centroid (which lies above the table)
+// would turn the table's normals down and find no support.
+TEST(Scene, MergedViewsWithoutAScannerPositionFindTheSupport) {
+  const SceneScan s =
+      scan_scene({"block", "cylinder"}, 0.3, 3, synth::SensorModel::kDepthCamera, 6);
+  PointCloud cloud = positions_only(s.scan.cloud);
+  ASSERT_FALSE(cloud.grid || cloud.sensor_origin);
+  const ConvertResult r = convert_scan(cloud);
+  ASSERT_TRUE(r.scene);
+  EXPECT_GT(r.scene->plane.normal.z(), 0.999);
+  const eval::SceneMetrics m = object_metrics(s, r);
+  EXPECT_GT(m.support_iou, 0.95);
+  EXPECT_EQ(m.found, 2);
+  EXPECT_GT(m.mean_iou, 0.95);
+  EXPECT_EQ(r.objects.size(), 2u);
+}
+
+// Three views of a washer alone, from above: its top face has the rest of it on one side, as a
+// table has what stands on it, but the rays through its walls say its normals point up, away
+// from the rest: no support.
+TEST(Scene, APartsTopFaceIsNoSupportForItsWalls) {
+  const Shape model = synth::build_model("washer");
+  const synth::ModelScan scan =
+      synth::scan_model(model, synth::turntable_views(3), {.width = 240, .height = 240, .seed = 7});
+  const ConvertResult r = convert_scan(positions_only(scan.cloud));
+  EXPECT_FALSE(r.scene);
+  EXPECT_TRUE(r.solid.closed) << r.note;
+}
+
 // A part sampled all round has no support (its bottom face lies under the rest of it): one part,
 // exactly as with the scene search off.
 TEST(Scene, APartOnItsOwnIsOnePart) {

@@ -41,10 +41,8 @@ struct SceneObject {
 };
 
 struct Scene {
-  int support = -1;  // the support's segmentation face id
-  Plane plane;       // the support's plane, its normal toward the objects
-  // What a point stands away from the support by at most counts as on it.
-  double height_tolerance = 0;
+  int support = -1;                  // the support's segmentation face id
+  Plane plane;                       // the support's plane, its normal toward the objects
   std::vector<SceneObject> objects;  // largest first
   std::vector<int> object_of;        // per point: object id, -1 the support, -2 neither
 };
