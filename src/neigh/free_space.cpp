@@ -11,7 +11,7 @@ FreeSpace::FreeSpace(const std::vector<Eigen::Vector3d>& points, double cell) : 
   for (const Eigen::Vector3d& p : points) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
   constexpr double kMaxCells = 1 << 20;  // 21 bits a coordinate in a key
   if (!(((hi_ - lo_) / cell).maxCoeff() + 2 < kMaxCells)) return;
-  occupied_.reserve(points.size());
+  occupied_.reserve(points.size() / 4);  // a cell of two spacings holds about four points
   for (const Eigen::Vector3d& p : points) occupied_.insert(key(p));
 }
 
@@ -21,13 +21,17 @@ std::uint64_t FreeSpace::key(const Eigen::Vector3d& p) const {
 }
 
 bool FreeSpace::escapes(const Eigen::Vector3d& p, const Eigen::Vector3d& d) const {
-  if (occupied_.empty() || !p.allFinite() || !d.allFinite()) return false;
+  const double length = d.norm();
+  if (occupied_.empty() || !p.allFinite() || !(length > 0) || !std::isfinite(length)) return false;
   // A surface the ray crosses occupies a few cells along it; one it runs along (a wall beside a
   // table's point, the ray up) many: only a crossing stops the ray.
   constexpr int kCrossing = 4;
-  const Eigen::Vector3d step = cell_ * d.normalized();
+  const Eigen::Vector3d step = (cell_ / length) * d;
+  // No ray inside the box is longer than its diagonal.
+  const auto steps = static_cast<std::size_t>(std::ceil((hi_ - lo_).norm() / cell_)) + 4;
   int run = 0;
-  for (Eigen::Vector3d q = p + 3 * step;; q += step) {
+  Eigen::Vector3d q = p + 3 * step;
+  for (std::size_t k = 0; k < steps; ++k, q += step) {
     if ((q.array() < lo_.array()).any() || (q.array() > hi_.array()).any())
       return run == 0 || run > kCrossing;
     if (occupied_.count(key(q))) {
@@ -37,6 +41,7 @@ bool FreeSpace::escapes(const Eigen::Vector3d& p, const Eigen::Vector3d& d) cons
       run = 0;
     }
   }
+  return run == 0 || run > kCrossing;
 }
 
 int FreeSpace::sense(const std::vector<Eigen::Vector3d>& points,

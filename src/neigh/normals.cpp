@@ -17,7 +17,7 @@ namespace c2c {
 
 namespace {
 
-// The median length of the graph's edges from an even sample of at most 1000 points.
+// The median length of the graph's edges from an even sample of 1000 to 2000 points.
 double median_edge(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph) {
   const std::size_t step = std::max<std::size_t>(1, points.size() / 1000);
   std::vector<double> d;
@@ -204,9 +204,9 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
       key[v] = -1.f;
       if (progress && ++visited % (n / 20 + 1) == 0) progress("orientation", double(visited) / n);
       for (PointId j : graph.of(v)) {
-        if (done(j)) continue;
+        if (done(j) || (fixed && (*fixed)[j])) continue;
         const double dot = normals[v].dot(normals[j]);
-        const float w = static_cast<float>(1.0 - std::abs(dot));
+        const float w = static_cast<float>(std::max(0.0, 1.0 - std::abs(dot)));
         if (w < key[j]) {
           key[j] = w;
           if (dot < 0) normals[j] = -normals[j];
@@ -231,7 +231,8 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
   });
   for (PointId root : order) {
     if (done(root)) continue;
-    // Orient the root from its best-aligned oriented neighbour, or to +z.
+    // Orient the root from its best-aligned oriented neighbour, or to +z (with `fixed`: it keeps
+    // its sense, that of an earlier orientation).
     PointId best = -1;
     double best_dot = -1;
     for (PointId j : graph.of(root))
@@ -239,7 +240,7 @@ void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighb
         best = j;
         best_dot = std::abs(normals[j].dot(normals[root]));
       }
-    if (best >= 0 ? normals[best].dot(normals[root]) < 0 : normals[root].z() < 0)
+    if (best >= 0 ? normals[best].dot(normals[root]) < 0 : !fixed && normals[root].z() < 0)
       normals[root] = -normals[root];
     heap.push_or_decrease(root, 0.f);
     grow();

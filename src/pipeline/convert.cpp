@@ -66,7 +66,7 @@ std::vector<Eigen::Vector3d> oriented_normals(const PointCloud& cloud, const Nei
 // rest (a table's, open both ways; points of no face) take their sense from them again.
 void orient_faces_outward(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
                           const Segmentation& seg, const FreeSpace& free,
-                          std::vector<Eigen::Vector3d>& normals) {
+                          std::vector<Eigen::Vector3d>& normals, const ProgressFn& progress) {
   constexpr std::size_t kMinPoints = 50, kSamples = 200;
   std::vector<char> fixed(points.size(), 0);
   bool any = false;
@@ -80,7 +80,7 @@ void orient_faces_outward(const std::vector<Eigen::Vector3d>& points, const Neig
       fixed[i] = 1;
     }
   }
-  if (any) orient_normals_mst(points, graph, normals, {}, &fixed);
+  if (any) orient_normals_mst(points, graph, normals, progress, &fixed);
 }
 
 // Per-point results of a conversion of the points in `order` back to the input's order.
@@ -444,7 +444,10 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt,
   if (pca_normals && !segment.normal_neighbours && kn > 12 && cloud.size() > std::size_t(kn))
     segment.normal_neighbours = kn;  // as oriented_normals estimated them
   r.segmentation = segment_by_fitting(cloud, graph, r.normals, r.stats, segment, progress);
-  if (free) orient_faces_outward(cloud.positions, graph, r.segmentation, *free, r.normals);
+  if (free) {
+    orient_faces_outward(cloud.positions, graph, r.segmentation, *free, r.normals, progress);
+    free.reset();
+  }
   r.timings.emplace_back("segmentation", clock.lap());
   if (opt.scene) {
     r.scene = find_scene(cloud.positions, r.normals, graph, r.segmentation, r.stats);

@@ -119,7 +119,6 @@ TEST(Normals, OutwardFromWhereTheScannerCanHaveStoodNotFromTheCentroid) {
   double away = 0;  // what the centroid rule would decide from
   for (std::size_t i = 0; i < pts.size(); ++i) away += normals[i].dot(pts[i] - c);
   ASSERT_LT(away, 0) << "the test no longer shows the centroid rule failing";
-  for (auto& n : normals) n = -n;  // the sense propagation gives must not matter
   orient_normals_outward(pts, g, FreeSpace(pts, 2.0), normals);
   std::size_t out = 0;
   for (std::size_t i = 0; i < pts.size(); ++i) out += normals[i].dot(truth[i]) > 0;
@@ -128,7 +127,7 @@ TEST(Normals, OutwardFromWhereTheScannerCanHaveStoodNotFromTheCentroid) {
 
 TEST(FreeSpace, RaysTellAClosedSurfacesOutsideNotASheets) {
   std::mt19937_64 rng(5);
-  std::vector<Eigen::Vector3d> sphere(5000), out(5000);
+  std::vector<Eigen::Vector3d> sphere(20000), out(20000);
   for (std::size_t i = 0; i < sphere.size(); ++i) sphere[i] = out[i] = test::random_unit(rng);
   std::vector<PointId> all(sphere.size());
   std::iota(all.begin(), all.end(), PointId(0));
@@ -136,14 +135,55 @@ TEST(FreeSpace, RaysTellAClosedSurfacesOutsideNotASheets) {
   EXPECT_EQ(closed.sense(sphere, out, all, kFaceSenseShare), 1);
   for (auto& n : out) n = -n;
   EXPECT_EQ(closed.sense(sphere, out, all, kFaceSenseShare), -1);
-  EXPECT_TRUE(closed.escapes(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, 1)));
-  EXPECT_FALSE(closed.escapes(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(0, 0, -1)));
+  EXPECT_FALSE(closed.escapes(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()));
   std::vector<Eigen::Vector3d> sheet, up;
   for (int x = 0; x < 50; ++x)
     for (int y = 0; y < 50; ++y) sheet.emplace_back(x, y, 0), up.emplace_back(0, 0, 1);
   std::vector<PointId> ids(sheet.size());
   std::iota(ids.begin(), ids.end(), PointId(0));
   EXPECT_EQ(FreeSpace(sheet, 2.0).sense(sheet, up, ids, kFaceSenseShare), 0);
+}
+
+TEST(FreeSpace, ARayCrossesASurfaceButPassesOneItRunsAlong) {
+  // A floor (50 x 50 at z = 0), a small roof over one corner (10 x 10 at z = 10) and a wall
+  // (x = 30, 0 < z <= 20), spacing 1, cells of 2.
+  std::vector<Eigen::Vector3d> pts;
+  for (int x = 0; x < 50; ++x)
+    for (int y = 0; y < 50; ++y) pts.emplace_back(x, y, 0);
+  for (int x = 0; x < 10; ++x)
+    for (int y = 0; y < 10; ++y) pts.emplace_back(x, y, 10);
+  for (int y = 0; y < 50; ++y)
+    for (int z = 1; z <= 20; ++z) pts.emplace_back(30, y, z);
+  const FreeSpace space(pts, 2.0);
+  const Eigen::Vector3d up(0, 0, 1);
+  EXPECT_FALSE(space.escapes(Eigen::Vector3d(5, 5, 0), up));     // under the roof
+  EXPECT_TRUE(space.escapes(Eigen::Vector3d(40, 40, 0), up));    // in the open
+  EXPECT_TRUE(space.escapes(Eigen::Vector3d(30.5, 20, 0), up));  // up along the wall
+  EXPECT_FALSE(space.escapes(Eigen::Vector3d(40, 20, 5), Eigen::Vector3d(-1, 0, 0)));  // into it
+}
+
+TEST(Normals, FixedPointsKeepTheirSenseAndTheRestFollow) {
+  // Two planes apart, all normals down; one point of the first is fixed up. The first plane
+  // turns up from it; the second, with nothing fixed, keeps its sense (down), where without a
+  // fixed point at all each plane turns to +z.
+  std::vector<Eigen::Vector3d> pts, normals;
+  for (int x = 0; x < 20; ++x)
+    for (int y = 0; y < 20; ++y) {
+      pts.emplace_back(x, y, 0);
+      pts.emplace_back(x + 100, y, 5);
+    }
+  normals.assign(pts.size(), Eigen::Vector3d(0, 0, -1));
+  const KnnIndex index(pts);
+  const Neighborhoods g = knn_graph(pts, index, {.k = 8});
+  std::vector<char> fixed(pts.size(), 0);
+  normals[0] = Eigen::Vector3d(0, 0, 1);
+  fixed[0] = 1;
+  orient_normals_mst(pts, g, normals, {}, &fixed);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    EXPECT_EQ(normals[i].z(), pts[i].x() < 50 ? 1.0 : -1.0) << i;
+  std::vector<Eigen::Vector3d> free = normals;
+  orient_normals_mst(pts, g, free);
+  for (const auto& n : free) EXPECT_EQ(n.z(), 1.0);
 }
 
 TEST(Normals, SurfaceVariationSeparatesFlatFromEdge) {

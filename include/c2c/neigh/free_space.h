@@ -32,10 +32,10 @@ class FreeSpace {
   bool escapes(const Eigen::Vector3d& p, const Eigen::Vector3d& d) const;
 
   // Which way the normals of `ids` (consistent with each other) point, by the rays along them and
-  // against them from an even sample of at most `samples` of the points: +1 when more point to
-  // the open side (their ray escapes and the opposite one does not) than away from it, three to
-  // one, by at least ten rays and the share `min_decided` of them; -1 for the opposite; 0 when
-  // the rays do not tell (a sheet, open on both sides, or one where stray points block a few).
+  // against them from an even sample of `samples` to twice as many of the points: +1 when more
+  // point to the open side (their ray escapes and the opposite one does not) than away from it,
+  // three to one, by at least ten rays and the share `min_decided` of them; -1 for the opposite; 0
+  // when the rays do not tell (a sheet, open on both sides, or one where stray points block a few).
   int sense(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& normals,
             std::span<const PointId> ids, double min_decided, std::size_t samples = 1000) const;
 

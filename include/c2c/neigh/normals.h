@@ -37,9 +37,10 @@ std::vector<Eigen::Vector3d> estimate_normals(const std::vector<Eigen::Vector3d>
 
 // Flips normals so that neighbours agree, propagating along a minimum spanning tree of the graph
 // weighted by 1 - |n_i . n_j|. With `fixed` (one flag a point), the flagged points keep their
-// sense and the others reached from them take it; each connected component left starts from its
-// point of largest z, whose normal is made to point to +z (outward for a part resting on a table
-// seen from above).
+// sense and the others reached from them take it, and each connected component without a fixed
+// point keeps the sense of its highest point; without, each component starts from its point of
+// largest z, whose normal is made to point to +z (outward for a part resting on a table seen
+// from above).
 void orient_normals_mst(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
                         std::vector<Eigen::Vector3d>& normals, const ProgressFn& progress = {},
                         const std::vector<char>* fixed = nullptr);
