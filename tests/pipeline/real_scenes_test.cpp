@@ -34,5 +34,21 @@ TEST_P(RealScene, ObjectsAndSupportAreFound) {
 INSTANTIATE_TEST_SUITE_P(Mosd, RealScene,
                          ::testing::Values("learn33", "test2", "test31", "test38"));
 
+// CurvSurf's sample (../shared/data/real/curvsurf/sample.xyz: a table with a pipe, a paper cone,
+// a ball and an elbow on it), positions only, one side seen: nothing in the file says which way is
+// out, the table settles it. Counted from the file (2026-12-18): the table holds about 69% of the
+// points, the objects 100 to 1200 each.
+TEST(RealScene, OneSideSeenWithoutAScannerPosition) {
+  C2C_REQUIRE_SHARED("real/curvsurf/sample.xyz");
+  const PointCloud cloud = io::read_scan(shared_file);
+  ASSERT_FALSE(cloud.grid || cloud.sensor_origin || cloud.has_normals());
+  const ConvertResult r = convert_scan(cloud);
+  ASSERT_TRUE(r.scene) << r.note;
+  EXPECT_GT(r.segmentation.faces[r.scene->support].points.size(), cloud.size() / 2);
+  const auto large = std::count_if(r.scene->objects.begin(), r.scene->objects.end(),
+                                   [](const SceneObject& o) { return o.points.size() >= 300; });
+  EXPECT_GE(large, 3);
+}
+
 }  // namespace
 }  // namespace c2c
