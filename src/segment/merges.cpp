@@ -1,7 +1,28 @@
 // Merges: faces of one surface joined, fragments joined into the face that explains them.
+#include <set>
+
 #include "segmenter.h"
 
 namespace c2c::segment_detail {
+namespace {
+
+// Pairs of faces already refused a merge: the test depends on nothing but the two faces, so it is
+// not run again until one of them changes (a merge of a with b changes both).
+class Refused {
+ public:
+  bool has(int a, int b) const { return pairs_.contains(std::minmax(a, b)); }
+  void add(int a, int b) { pairs_.insert(std::minmax(a, b)); }
+  void merged(int a, int b) {
+    std::erase_if(pairs_, [&](const std::pair<int, int>& p) {
+      return p.first == a || p.second == a || p.first == b || p.second == b;
+    });
+  }
+
+ private:
+  std::set<std::pair<int, int>> pairs_;
+};
+
+}  // namespace
 
 bool Segmenter::merge_if_explained(int a, int b, const Surface& start, std::string rule) {
   SegmentFace& fa = faces_[a];
@@ -49,6 +70,7 @@ bool Segmenter::merge_if_explained(int a, int b, const Surface& start, std::stri
 
 void Segmenter::merge_faces() {
   sync_points();
+  Refused refused;
   bool merged = true;
   while (merged) {
     merged = false;
@@ -56,7 +78,9 @@ void Segmenter::merge_faces() {
       for (std::size_t b = a + 1; b < faces_.size() && !merged; ++b) {
         SegmentFace& fa = faces_[a];
         SegmentFace& fb = faces_[b];
-        if (fa.points.empty() || fb.points.empty() || !fa.surface || !fb.surface) continue;
+        if (fa.points.empty() || fb.points.empty() || !fa.surface || !fb.surface ||
+            refused.has(int(a), int(b)))
+          continue;
         // Faces of one kind; or a smaller face of a simpler kind that lies on the larger's
         // surface (a strip of a cylinder too narrow to show its curvature, fitted as a plane).
         int host = static_cast<int>(a), guest = static_cast<int>(b);
@@ -71,8 +95,12 @@ void Segmenter::merge_faces() {
         const std::vector<Vec3> sample = subset(faces_[guest].points, false);
         for (const Vec3& p : sample)
           near += std::abs(signed_distance(*faces_[host].surface, p)) <= eps_;
-        if (near < sample.size() * 8 / 10) continue;
-        merged = merge_if_explained(host, guest, *faces_[host].surface, faces_[host].kind_rule);
+        merged = near >= sample.size() * 8 / 10 &&
+                 merge_if_explained(host, guest, *faces_[host].surface, faces_[host].kind_rule);
+        if (merged)
+          refused.merged(host, guest);
+        else
+          refused.add(host, guest);
       }
   }
 }
@@ -97,6 +125,7 @@ std::map<std::pair<int, int>, std::pair<int, double>> Segmenter::boundary_smooth
 void Segmenter::merge_fragments() {
   sync_points();
   const std::size_t small = std::max<std::size_t>(min_face_, pts_.size() / 50);
+  Refused refused;
   for (bool merged = true; merged;) {
     merged = false;
     const auto cross = boundary_smoothness();
@@ -112,7 +141,7 @@ void Segmenter::merge_fragments() {
     for (const auto& [size, ab] : pairs) {
       SegmentFace& fa = faces_[ab.first];
       SegmentFace& fb = faces_[ab.second];
-      if (fa.points.empty() || fb.points.empty()) continue;
+      if (fa.points.empty() || fb.points.empty() || refused.has(ab.first, ab.second)) continue;
       // A large face's kind is settled: a fragment joins it as that kind (a sliver of a
       // tangent sphere turns no cylinder into a torus); fragments among themselves may be any.
       const SegmentFace& larger = fa.points.size() >= fb.points.size() ? fa : fb;
@@ -125,9 +154,11 @@ void Segmenter::merge_fragments() {
         rule = "the lowest score over two fragments joined";
       }
       if (start && merge_if_explained(ab.first, ab.second, *start, std::move(rule))) {
+        refused.merged(ab.first, ab.second);
         merged = true;
         break;
       }
+      refused.add(ab.first, ab.second);
     }
   }
 }
