@@ -1,12 +1,18 @@
 #include "problem.h"
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 
 namespace c2c::snap_detail {
 
 namespace {
+
+// The constraints' block of the KKT matrix gets -this times the data block's largest diagonal:
+// small against every constraint's scale, so that a constraint holds to about this relative
+// error after one step and exactly after the iteration converges.
+constexpr double kKktRegularisation = 1e-10;
 
 int param_count(SurfaceKind k) {
   switch (k) {
@@ -189,12 +195,23 @@ VectorXd Problem::solve(const std::vector<Constraint>& cons, bool& converged) co
       gv.push_back(c.g(x));
       rows += static_cast<int>(gv.back().size());
     }
-    Eigen::MatrixXd gj = Eigen::MatrixXd::Zero(rows, n);
-    VectorXd g(rows);
+    // Constraint rows scaled like the data block, so that the KKT matrix stays well conditioned.
+    const double hmax = h.diagonal().cwiseAbs().maxCoeff() + 1e-300;
+    std::vector<Eigen::Triplet<double>> kkt;
+    for (std::size_t i = 0; i < f_.size(); ++i) {
+      const FaceVars& fv = f_[i];
+      const double scale = free[i] ? 1.0 : hmax;
+      for (int r = 0; r < fv.n; ++r)
+        for (int c = 0; c <= r; ++c)
+          if (const double v = scale * h(fv.at + r, fv.at + c) + (r == c ? 1e-9 * hmax : 0); v != 0)
+            kkt.emplace_back(fv.at + r, fv.at + c, v);
+    }
+    VectorXd rhs(n + rows);
+    rhs.head(n) = -grad;
     int row = 0;
     for (std::size_t ci = 0; ci < cons.size(); ++ci) {
       const int m = static_cast<int>(gv[ci].size());
-      g.segment(row, m) = gv[ci];
+      rhs.segment(n + row, m) = -std::sqrt(hmax) * gv[ci];
       for (int fi : cons[ci].faces)
         for (int c = 0; c < f_[fi].n; ++c) {
           VectorXd xp = x, xm = x;
@@ -202,24 +219,28 @@ VectorXd Problem::solve(const std::vector<Constraint>& cons, bool& converged) co
           const double step = 1e-7 * std::max(1.0, std::abs(x[col]));
           xp[col] += step;
           xm[col] -= step;
-          gj.block(row, col, m, 1) = (cons[ci].g(xp) - cons[ci].g(xm)) / (2 * step);
+          const VectorXd d = std::sqrt(hmax) * (cons[ci].g(xp) - cons[ci].g(xm)) / (2 * step);
+          for (int k = 0; k < m; ++k)
+            if (d[k] != 0) kkt.emplace_back(n + row + k, col, d[k]);
         }
+      // A small negative diagonal makes the system quasi-definite: factorable as it is, and
+      // solvable with redundant constraints (parallel a-b, b-c and a-c).
+      for (int k = 0; k < m; ++k)
+        kkt.emplace_back(n + row + k, n + row + k, -kKktRegularisation * hmax);
       row += m;
     }
-    // Constraint rows scaled like the data block, so that the KKT matrix stays well conditioned.
-    const double hmax = h.diagonal().cwiseAbs().maxCoeff() + 1e-300;
-    for (std::size_t i = 0; i < f_.size(); ++i)
-      if (!free[i]) h.block(f_[i].at, f_[i].at, f_[i].n, f_[i].n) *= hmax;
-    const double damp = 1e-9 * hmax;
-    gj *= std::sqrt(hmax);
-    g *= std::sqrt(hmax);
-    Eigen::MatrixXd kkt = Eigen::MatrixXd::Zero(n + rows, n + rows);
-    kkt.topLeftCorner(n, n) = h + damp * Eigen::MatrixXd::Identity(n, n);
-    kkt.topRightCorner(n, rows) = gj.transpose();
-    kkt.bottomLeftCorner(rows, n) = gj;
-    VectorXd rhs(n + rows);
-    rhs << -grad, -g;
-    const VectorXd sol = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(kkt).solve(rhs);
+    Eigen::SparseMatrix<double> a(n + rows, n + rows);
+    a.setFromTriplets(kkt.begin(), kkt.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt(a);
+    if (ldlt.info() != Eigen::Success) return x0_;
+    // Iterative refinement against the system without the regularisation: the constraints hold
+    // to its square after each step, not only after the Gauss-Newton iteration converged.
+    VectorXd sol = ldlt.solve(rhs);
+    for (int refine = 0; refine < 2; ++refine) {
+      VectorXd r = rhs - a.selfadjointView<Eigen::Lower>() * sol;
+      r.tail(rows) -= kKktRegularisation * hmax * sol.tail(rows);
+      sol += ldlt.solve(r);
+    }
     const VectorXd dx = sol.head(n);
     if (!dx.allFinite()) return x0_;
     x += dx;
