@@ -67,10 +67,8 @@ std::vector<Eigen::Vector3d> oriented_normals(const PointCloud& cloud, const Nei
 // every face a scanner sees is: when the decided faces' mean normal says clearly where the scan
 // was seen from (one view, or views from one side), such a face is turned toward it and fixed
 // too, if it faces that way or away clearly. The rest (points of no face; faces seen edge-on or
-// from all around) take their sense from the fixed ones again. Returns whether the scan was seen
-// from one side: then its sense as a whole is still a guess (a depth image seen from the
-// opposite side has the same free space), which a support can settle (see convert_scan).
-bool orient_faces_outward(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
+// from all around) take their sense from the fixed ones again.
+void orient_faces_outward(const std::vector<Eigen::Vector3d>& points, const Neighborhoods& graph,
                           const Segmentation& seg, const FreeSpace& free,
                           std::vector<Eigen::Vector3d>& normals, const ProgressFn& progress) {
   constexpr std::size_t kMinPoints = 50, kSamples = 200;
@@ -104,16 +102,14 @@ bool orient_faces_outward(const std::vector<Eigen::Vector3d>& points, const Neig
     view += mean_normal(face) * double(face.points.size());
     decided += face.points.size();
   }
-  if (decided == 0) return false;
+  if (decided == 0) return;
   view /= double(decided);
-  const bool one_side = view.norm() >= kViewSide;
-  if (one_side)
+  if (view.norm() >= kViewSide)
     for (int f : open) {
       const double along = mean_normal(seg.faces[f]).dot(view.normalized());
       if (std::abs(along) >= kFacing) fix(seg.faces[f], along < 0);
     }
   orient_normals_mst(points, graph, normals, progress, &fixed);
-  return one_side;
 }
 
 // Per-point results of a conversion of the points in `order` back to the input's order.
@@ -477,23 +473,13 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt,
   if (pca_normals && !segment.normal_neighbours && kn > 12 && cloud.size() > std::size_t(kn))
     segment.normal_neighbours = kn;  // as oriented_normals estimated them
   r.segmentation = segment_by_fitting(cloud, graph, r.normals, r.stats, segment, progress);
-  bool sense_guessed = false;
   if (free) {
-    sense_guessed =
-        orient_faces_outward(cloud.positions, graph, r.segmentation, *free, r.normals, progress);
+    orient_faces_outward(cloud.positions, graph, r.segmentation, *free, r.normals, progress);
     free.reset();
   }
   r.timings.emplace_back("segmentation", clock.lap());
   if (opt.scene) {
     r.scene = find_scene(cloud.positions, r.normals, graph, r.segmentation, r.stats);
-    if (!r.scene && sense_guessed) {
-      // Seen from one side with no scanner position: a support is seen from where its objects
-      // stand (nothing is scanned through a table), which settles the scan's sense.
-      std::vector<Eigen::Vector3d> flipped = r.normals;
-      for (Eigen::Vector3d& n : flipped) n = -n;
-      r.scene = find_scene(cloud.positions, flipped, graph, r.segmentation, r.stats);
-      if (r.scene) r.normals = std::move(flipped);
-    }
     r.timings.emplace_back("scene", clock.lap());
   }
   // Stages after segmentation share what is left of the time limit (else their own defaults).

@@ -231,7 +231,10 @@ VectorXd Problem::solve(const std::vector<Constraint>& cons, bool& converged) co
     }
     Eigen::SparseMatrix<double> a(n + rows, n + rows);
     a.setFromTriplets(kkt.begin(), kkt.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt(a);
+    // In the natural order the block-diagonal, positive definite data block is eliminated first
+    // (a fill-reducing order would pivot on the constraints' tiny diagonal and lose H's digits).
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+        ldlt(a);
     if (ldlt.info() != Eigen::Success) return x0_;
     // Iterative refinement against the system without the regularisation: the constraints hold
     // to its square after each step, not only after the Gauss-Newton iteration converged.

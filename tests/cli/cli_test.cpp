@@ -528,7 +528,7 @@ TEST(Cli, ConvertWhoseRepairFailsSaysSoAndWritesWhatItHas) {
   const auto rep = nlohmann::json::parse(std::ifstream(report));
   EXPECT_GE(rep["faces"].size(), 20u) << rep["solid"].dump();  // 26 true faces
   const nlohmann::json& solid = rep["solid"];
-  EXPECT_FALSE(solid.value("repair", "").empty()) << solid.dump();
+  ASSERT_NE(solid.value("repair", "").find("still invalid"), std::string::npos) << solid.dump();
   const ShapeSummary s = read_cad(step).summary();
   EXPECT_GT(s.faces, 0);
   EXPECT_EQ(s.valid, solid["valid"].get<bool>()) << solid.dump();

@@ -132,24 +132,24 @@ TEST(Scene, MergedViewsWithoutAScannerPositionFindTheSupport) {
   EXPECT_EQ(r.objects.size(), 2u);
 }
 
-// One depth-camera view, positions only: the table is a sheet open both above and below, so its
-// rays cannot tell its sense; it was seen from where the objects' faces (which the rays decide)
-// were seen from, above.
-TEST(Scene, OneViewWithoutAScannerPositionTurnsTheTableTowardTheView) {
-  const SceneScan s =
-      scan_scene({"block", "cylinder"}, 0.3, 1, synth::SensorModel::kDepthCamera, 6);
-  PointCloud cloud;  // no grid, no scanner position: as an .xyz file holds it
-  cloud.positions = s.scan.cloud.positions;
-  const ConvertResult r = convert_scan(cloud);
-  ASSERT_TRUE(r.scene);
-  EXPECT_GT(r.scene->plane.normal.z(), 0.999);
-  std::size_t up = 0;
-  const std::vector<PointId>& table = r.segmentation.faces[r.scene->support].points;
-  for (PointId i : table) up += r.normals[i].z() > 0;
-  EXPECT_GT(double(up), 0.99 * double(table.size()));
-  const eval::SceneMetrics m = object_metrics(s, r);
-  EXPECT_EQ(m.found, 2);
-  EXPECT_GT(m.mean_iou, 0.95);
+// One depth-camera view of a part alone, positions only: from one side the rays tell the sense of
+// few faces, and turned round (a depth image seen from the opposite side has the same free
+// space) a washer's top face would have the rest of it on the side it faces, as a table has; it
+// is one part, no support.
+TEST(Scene, OneViewOfAPartAloneWithoutAScannerPositionIsOnePart) {
+  for (const char* part : {"washer", "block_through_hole"}) {
+    const synth::ModelScan scan =
+        synth::scan_model(synth::build_model(part), synth::turntable_views(1),
+                          {.width = 240,
+                           .height = 240,
+                           .range_noise = 0.001,
+                           .sensor = synth::SensorModel::kDepthCamera,
+                           .seed = 7});
+    PointCloud cloud;
+    cloud.positions = scan.cloud.positions;
+    const ConvertResult r = convert_scan(cloud);
+    EXPECT_FALSE(r.scene) << part;
+  }
 }
 
 // Three views of a washer alone, from above: its top face has the rest of it on one side, as a
