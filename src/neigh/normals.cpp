@@ -8,7 +8,6 @@
 #include <atomic>
 #include <limits>
 #include <numbers>
-#include <numeric>
 
 #include "c2c/core/error.h"
 #include "c2c/neigh/knn_index.h"
@@ -252,10 +251,12 @@ void orient_normals_outward(const std::vector<Eigen::Vector3d>& points, const Ne
                             const ProgressFn& progress) {
   orient_normals_mst(points, graph, normals, progress);
   if (points.empty()) return;
-  std::vector<PointId> all(points.size());
-  std::iota(all.begin(), all.end(), PointId(0));
-  // Of the whole scan, the rays of the things on a table decide, diluted by the table's.
-  int sense = free.sense(points, normals, all, 0.02);
+  // Of the whole scan (an even sample of 1000 to 2000 points), the rays of the things on a table
+  // decide, diluted by the table's.
+  std::vector<PointId> sample;
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / 1000);
+  for (std::size_t i = 0; i < points.size(); i += stride) sample.push_back(static_cast<PointId>(i));
+  int sense = free.sense(points, normals, sample, 0.02, sample.size());
   if (sense == 0) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d& p : points) c += p;
