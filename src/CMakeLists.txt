@@ -43,7 +43,7 @@ c2c_uses_occt(c2c_export)
 
 c2c_module(fit
   SOURCES fit/surface.cpp fit/fit_result.cpp fit/geometric_fit.cpp fit/quadric.cpp
-          fit/fit_primitives.cpp fit/select_surface.cpp fit/surface_json.cpp
+          fit/fit_primitives.cpp fit/select_surface.cpp fit/surface_json.cpp fit/bspline.cpp
   PUBLIC_DEPS c2c::core
   PRIVATE_DEPS TBB::tbb)
 
@@ -70,7 +70,7 @@ c2c_module(report
 target_include_directories(c2c_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/report)
 
 c2c_module(segment
-  SOURCES segment/segmentation.cpp segment/segmenter.cpp segment/growth.cpp segment/merges.cpp
+  SOURCES segment/segmentation.cpp segment/segmenter.cpp segment/growth.cpp segment/merges.cpp segment/free_form.cpp
           segment/boundaries.cpp segment/tangent_cut.cpp segment/kinds.cpp segment/double_walls.cpp
           segment/scene.cpp
   PUBLIC_DEPS c2c::fit c2c::neigh

@@ -30,7 +30,8 @@ using Vec3 = Eigen::Vector3d;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
 // The surface of f over its points' parameter range plus the margin (full turns for periodic
-// directions, whole spheres and tori): large enough to meet its neighbours across a gap.
+// directions, whole spheres and tori, a B-spline's whole domain): large enough to meet its
+// neighbours across a gap.
 TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface) & g, double margin,
                           const std::vector<Vec3>& corners, bool span_box) {
   double u0 = 0, u1 = kTwoPi, v0 = 0, v1 = kTwoPi;
@@ -43,11 +44,13 @@ TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface) & g, do
   if (kind == SurfaceKind::kSphere) {
     v0 = -std::numbers::pi / 2;
     v1 = std::numbers::pi / 2;
+  } else if (kind == SurfaceKind::kBSpline) {
+    g->Bounds(u0, u1, v0, v1);  // the fit's domain already reaches past its points
   } else if (kind != SurfaceKind::kTorus) {
     double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
     for (const Vec3& p : extent) {
       double uv[2];
-      occt::surface_uv(g, p, uv[0], uv[1]);
+      occt::surface_uv(f.surface, g, p, uv[0], uv[1]);
       for (int k = 0; k < 2; ++k) {
         lo[k] = std::min(lo[k], uv[k]);
         hi[k] = std::max(hi[k], uv[k]);
@@ -225,7 +228,7 @@ std::vector<PieceEvidence> gather_evidence(const Arrangement& a,
     std::size_t last = 0;
     for (std::size_t k = 0; k < pts.size(); k += stride) {
       double u, v;
-      occt::surface_uv(a.geoms[i], pts[k], u, v);
+      occt::surface_uv(faces[i].surface, a.geoms[i], pts[k], u, v);
       const gp_Pnt2d uv(u, v);
       // Points of one face cluster: try the piece that took the previous point first.
       for (std::size_t t = 0; t < cls.size(); ++t) {

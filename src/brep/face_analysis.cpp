@@ -93,10 +93,12 @@ bool same_surface(const Surface& a, const Surface& b, double tol) {
         } else if constexpr (std::is_same_v<T, Cone>) {
           return parallel(x.axis_dir, y.axis_dir, true) && (x.apex - y.apex).norm() < tol &&
                  std::abs(x.half_angle - y.half_angle) < 1e-6;
-        } else {
+        } else if constexpr (std::is_same_v<T, Torus>) {
           return parallel(x.axis_dir, y.axis_dir, false) && (x.center - y.center).norm() < tol &&
                  std::abs(x.major_radius - y.major_radius) < tol &&
                  std::abs(x.minor_radius - y.minor_radius) < tol;
+        } else {
+          return false;  // free-form faces are not grouped
         }
       },
       a);

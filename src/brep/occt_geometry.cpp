@@ -1,15 +1,60 @@
 #include "occt_geometry.h"
 
 #include <ElSLib.hxx>
+#include <Geom_BSplineSurface.hxx>
 #include <Geom_ConicalSurface.hxx>
 #include <Geom_CylindricalSurface.hxx>
 #include <Geom_Plane.hxx>
 #include <Geom_SphericalSurface.hxx>
 #include <Geom_ToroidalSurface.hxx>
 #include <Standard_Failure.hxx>
+#include <TColStd_HArray1OfInteger.hxx>
+#include <TColStd_HArray1OfReal.hxx>
+#include <TColgp_Array2OfPnt.hxx>
 #include <gp_Ax3.hxx>
+#include <vector>
+
+#include "c2c/fit/bspline.h"
 
 namespace c2c::occt {
+
+namespace {
+
+// A clamped knot vector as OCCT spells it: distinct knots and their multiplicities.
+void distinct_knots(const BSpline::Knots& k, Handle(TColStd_HArray1OfReal) & knots,
+                    Handle(TColStd_HArray1OfInteger) & mults) {
+  std::vector<double> value;
+  std::vector<int> mult;
+  for (double t : k) {
+    if (!value.empty() && t == value.back()) {
+      ++mult.back();
+    } else {
+      value.push_back(t);
+      mult.push_back(1);
+    }
+  }
+  knots = new TColStd_HArray1OfReal(1, static_cast<int>(value.size()));
+  mults = new TColStd_HArray1OfInteger(1, static_cast<int>(value.size()));
+  for (std::size_t i = 0; i < value.size(); ++i) {
+    knots->SetValue(static_cast<int>(i) + 1, value[i]);
+    mults->SetValue(static_cast<int>(i) + 1, mult[i]);
+  }
+}
+
+Handle(Geom_Surface) bspline_surface(const BSpline& s) {
+  const int nu = static_cast<int>(s.heights.rows()), nv = static_cast<int>(s.heights.cols());
+  TColgp_Array2OfPnt poles(1, nu, 1, nv);
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) poles.SetValue(i + 1, j + 1, pnt(pole(s, i, j)));
+  Handle(TColStd_HArray1OfReal) uk, vk;
+  Handle(TColStd_HArray1OfInteger) um, vm;
+  distinct_knots(s.knots_u, uk, um);
+  distinct_knots(s.knots_v, vk, vm);
+  return new Geom_BSplineSurface(poles, uk->Array1(), vk->Array1(), um->Array1(), vm->Array1(),
+                                 BSpline::kDegree, BSpline::kDegree);
+}
+
+}  // namespace
 
 Handle(Geom_Surface) geom_surface(const Surface& s) {
   return std::visit(
@@ -30,16 +75,25 @@ Handle(Geom_Surface) geom_surface(const Surface& s) {
           orthonormal_frame(x.axis_dir, u, v);
           return new Geom_ConicalSurface(gp_Ax3(pnt(x.apex), dir(x.axis_dir), dir(u)), x.half_angle,
                                          0.0);
-        } else {
+        } else if constexpr (std::is_same_v<T, Torus>) {
           orthonormal_frame(x.axis_dir, u, v);
           return new Geom_ToroidalSurface(gp_Ax3(pnt(x.center), dir(x.axis_dir), dir(u)),
                                           x.major_radius, x.minor_radius);
+        } else {
+          return bspline_surface(x);
         }
       },
       s);
 }
 
-void surface_uv(const Handle(Geom_Surface) & g, const Eigen::Vector3d& p, double& u, double& v) {
+void surface_uv(const Surface& s, const Handle(Geom_Surface) & g, const Eigen::Vector3d& p,
+                double& u, double& v) {
+  if (const auto* b = std::get_if<BSpline>(&s)) {  // g has b's parameters
+    const Eigen::Vector2d f = foot_parameters(*b, p);
+    u = f[0];
+    v = f[1];
+    return;
+  }
   const gp_Pnt q = pnt(p);
   if (auto pl = Handle(Geom_Plane)::DownCast(g)) {
     ElSLib::Parameters(pl->Pln(), q, u, v);
@@ -52,7 +106,7 @@ void surface_uv(const Handle(Geom_Surface) & g, const Eigen::Vector3d& p, double
   } else if (auto to = Handle(Geom_ToroidalSurface)::DownCast(g)) {
     ElSLib::Parameters(to->Torus(), q, u, v);
   } else {
-    throw Standard_Failure("surface_uv: not an elementary surface");
+    throw Standard_Failure("surface_uv: not a surface geom_surface makes");
   }
 }
 

@@ -16,11 +16,13 @@ inline Eigen::Vector3d vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
 
 // The surface in the frame every brep function uses: axis-symmetric kinds on (origin, axis, u of
 // orthonormal_frame); spheres with the z axis; cones with reference radius 0 at the apex, so that
-// v runs along the generatrix from the apex.
+// v runs along the generatrix from the apex; B-splines as Geom_BSplineSurface on their own
+// parameters.
 Handle(Geom_Surface) geom_surface(const Surface& s);
 
-// Parameters (u, v) of the foot of p on g, an elementary surface made by geom_surface; u in
-// [0, 2 pi) for periodic directions.
-void surface_uv(const Handle(Geom_Surface) & g, const Eigen::Vector3d& p, double& u, double& v);
+// Parameters (u, v) of the foot of p on g = geom_surface(s); u in [0, 2 pi) for periodic
+// directions.
+void surface_uv(const Surface& s, const Handle(Geom_Surface) & g, const Eigen::Vector3d& p,
+                double& u, double& v);
 
 }  // namespace c2c::occt

@@ -48,7 +48,7 @@ std::pair<double, double> angle_range(std::vector<double> a) {
 
 TopoDS_Face patch(const Surface& s, const std::vector<Vec3>& pts) {
   return std::visit(
-      [&pts](const auto& x) -> TopoDS_Face {
+      [&s, &pts](const auto& x) -> TopoDS_Face {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, Plane>) {
           Vec3 u, v;
@@ -67,12 +67,17 @@ TopoDS_Face patch(const Surface& s, const std::vector<Vec3>& pts) {
           std::vector<double> us, vs;
           for (const auto& p : pts) {
             double a, b;
-            occt::surface_uv(surf, p, a, b);
+            occt::surface_uv(s, surf, p, a, b);
             us.push_back(a);
             vs.push_back(b);
           }
-          const auto [u0, u1] = angle_range(us);
-          double v0, v1;
+          double u0, u1, v0, v1;
+          if constexpr (std::is_same_v<T, BSpline>) {  // no periodic direction
+            std::tie(u0, u1) = std::pair(*std::min_element(us.begin(), us.end()),
+                                         *std::max_element(us.begin(), us.end()));
+          } else {
+            std::tie(u0, u1) = angle_range(us);
+          }
           if constexpr (std::is_same_v<T, Torus>) {
             std::tie(v0, v1) = angle_range(vs);
           } else {

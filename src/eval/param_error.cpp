@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "c2c/fit/bspline.h"
+
 namespace c2c::eval {
 
 double axis_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, bool oriented) {
@@ -35,11 +37,20 @@ ParamError compare_surfaces(const Surface& fit, const Surface& truth, double siz
           e.angle = axis_angle(f.axis_dir, t.axis_dir, true);
           e.position = (f.apex - t.apex).norm() / size;
           e.radius = std::abs(f.half_angle - t.half_angle);
-        } else {
+        } else if constexpr (std::is_same_v<T, Torus>) {
           e.angle = axis_angle(f.axis_dir, t.axis_dir, false);
           e.position = (f.center - t.center).norm() / size;
           e.radius = std::max(std::abs(f.major_radius - t.major_radius) / t.major_radius,
                               std::abs(f.minor_radius - t.minor_radius) / t.minor_radius);
+        } else {  // the largest distance of the fit from the truth, over an 11 x 11 grid of it
+          const double u0 = t.knots_u(0), u1 = t.knots_u(t.knots_u.size() - 1);
+          const double v0 = t.knots_v(0), v1 = t.knots_v(t.knots_v.size() - 1);
+          for (int i = 0; i <= 10; ++i)
+            for (int j = 0; j <= 10; ++j) {
+              const Eigen::Vector3d p =
+                  evaluate(t, u0 + (u1 - u0) * i / 10, v0 + (v1 - v0) * j / 10).point;
+              e.position = std::max(e.position, std::abs(signed_distance(f, p)) / size);
+            }
         }
       },
       truth);

@@ -4,6 +4,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "c2c/core/error.h"
+
 namespace c2c {
 
 namespace {
@@ -37,7 +39,7 @@ Frame frame_of(const Surface& s) {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, Plane>) {
           orthonormal_frame(x.normal, c.u, c.v);
-        } else if constexpr (!std::is_same_v<T, Sphere>) {
+        } else if constexpr (!std::is_same_v<T, Sphere> && !std::is_same_v<T, BSpline>) {
           orthonormal_frame(x.axis_dir, c.u, c.v);
           if constexpr (std::is_same_v<T, Cone>) {
             c.ca = std::cos(x.half_angle);
@@ -105,7 +107,7 @@ double row(const Surface& s, const Frame& c, const Vec3& p, double* j) {
           j[4] = dc.z();
           j[5] = -rho * sa - h * ca;
           return rho * ca - h * sa;
-        } else {
+        } else if constexpr (std::is_same_v<T, Torus>) {
           Vec3 n;
           double rho, h;
           axial(p - x.center, x.axis_dir, rho, h, n);
@@ -123,6 +125,8 @@ double row(const Surface& s, const Frame& c, const Vec3& p, double* j) {
           j[5] = -dr / s2;
           j[6] = -1;
           return s2 - x.minor_radius;
+        } else {  // B-splines are not refined here (refine_geometric refuses them)
+          return signed_distance(s, p);
         }
       },
       s);
@@ -151,9 +155,11 @@ Surface retract(const Surface& s, const Eigen::VectorXd& d) {
         } else if constexpr (std::is_same_v<T, Cone>) {
           return Cone{x.apex + d.segment<3>(2), rotate_axis(x.axis_dir, d[0], d[1]),
                       x.half_angle + d[5]};
-        } else {
+        } else if constexpr (std::is_same_v<T, Torus>) {
           return Torus{x.center + d.segment<3>(2), rotate_axis(x.axis_dir, d[0], d[1]),
                        x.major_radius + d[5], x.minor_radius + d[6]};
+        } else {
+          return x;
         }
       },
       s);
@@ -171,9 +177,11 @@ bool in_range(const Surface& s, double extent) {
           return x.axis_point.allFinite() && x.radius > 0 && x.radius < 1e4 * extent;
         } else if constexpr (std::is_same_v<T, Cone>) {
           return x.apex.allFinite() && x.half_angle > 1e-4 && x.half_angle < M_PI / 2 - 1e-4;
-        } else {
+        } else if constexpr (std::is_same_v<T, Torus>) {
           return x.center.allFinite() && x.minor_radius > 0 && x.major_radius > 0 &&
                  x.major_radius < 1e4 * extent;
+        } else {
+          return x.heights.allFinite();
         }
       },
       s);
@@ -201,6 +209,8 @@ std::vector<std::pair<std::string, double>> std_errors(SurfaceKind kind,
               {"center", triple_sd(2)},
               {"major_radius", sd(5)},
               {"minor_radius", sd(6)}};
+    case SurfaceKind::kBSpline:
+      return {};
   }
   return {};
 }
@@ -208,6 +218,8 @@ std::vector<std::pair<std::string, double>> std_errors(SurfaceKind kind,
 }  // namespace
 
 Eigen::MatrixXd residual_jacobian(const Surface& s, std::span<const Eigen::Vector3d> points) {
+  if (kind_of(s) == SurfaceKind::kBSpline)
+    throw Error(ErrorCode::kInternal, "residual_jacobian: a B-spline has no chart here");
   const int m = parameter_count(kind_of(s));
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j(points.size(), m);
   const Frame c = frame_of(s);
@@ -220,7 +232,7 @@ std::vector<std::pair<std::string, double>> standard_errors(
   const SurfaceKind kind = kind_of(r.surface);
   const int m = parameter_count(kind);
   const std::size_t n = points.size();
-  if (n <= static_cast<std::size_t>(m)) return {};
+  if (kind == SurfaceKind::kBSpline || n <= static_cast<std::size_t>(m)) return {};
   const Eigen::MatrixXd jac = residual_jacobian(r.surface, points);
   Eigen::LDLT<Eigen::MatrixXd> ldlt(jac.transpose() * jac);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0)) return {};
@@ -234,7 +246,7 @@ std::optional<FitResult> refine_geometric(const Surface& initial,
   const SurfaceKind kind = kind_of(initial);
   const int m = parameter_count(kind);
   const std::size_t n = points.size();
-  if (n < static_cast<std::size_t>(m)) return std::nullopt;
+  if (kind == SurfaceKind::kBSpline || n < static_cast<std::size_t>(m)) return std::nullopt;
   Vec3 lo = points[0], hi = points[0];
   for (const auto& p : points) {
     lo = lo.cwiseMin(p);

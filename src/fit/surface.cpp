@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
+#include "c2c/fit/bspline.h"
+
 namespace c2c {
 
 std::string kind_name(SurfaceKind k) {
@@ -17,11 +19,15 @@ std::string kind_name(SurfaceKind k) {
       return "cone";
     case SurfaceKind::kTorus:
       return "torus";
+    case SurfaceKind::kBSpline:
+      return "bspline";
   }
   return "unknown";
 }
 
-int parameter_count(SurfaceKind k) { return 3 + static_cast<int>(k); }
+int parameter_count(SurfaceKind k) {
+  return k == SurfaceKind::kBSpline ? 16 : 3 + static_cast<int>(k);
+}
 
 int curvature_rank(SurfaceKind k) {
   switch (k) {
@@ -35,8 +41,10 @@ int curvature_rank(SurfaceKind k) {
       return 3;
     case SurfaceKind::kTorus:
       return 4;
+    case SurfaceKind::kBSpline:
+      return 5;
   }
-  return 4;
+  return 5;
 }
 
 SurfaceKind kind_of(const Surface& s) { return static_cast<SurfaceKind>(s.index()); }
@@ -74,10 +82,15 @@ double signed_distance(const Surface& s, const Eigen::Vector3d& p) {
         } else if constexpr (std::is_same_v<T, Cone>) {
           radial(p - x.apex, x.axis_dir, rho, h);
           return rho * std::cos(x.half_angle) - h * std::sin(x.half_angle);
-        } else {
+        } else if constexpr (std::is_same_v<T, Torus>) {
           radial(p - x.center, x.axis_dir, rho, h);
           return std::sqrt((rho - x.major_radius) * (rho - x.major_radius) + h * h) -
                  x.minor_radius;
+        } else {
+          const Eigen::Vector2d f = foot_parameters(x, p);
+          const BSplineJet j = evaluate(x, f[0], f[1]);
+          const Eigen::Vector3d d = p - j.point;
+          return d.dot(j.du.cross(j.dv)) >= 0 ? d.norm() : -d.norm();
         }
       },
       s);
@@ -98,10 +111,13 @@ Eigen::Vector3d surface_normal(const Surface& s, const Eigen::Vector3d& p) {
         } else if constexpr (std::is_same_v<T, Cone>) {
           const Eigen::Vector3d n = radial(p - x.apex, x.axis_dir, rho, h);
           return std::cos(x.half_angle) * n - std::sin(x.half_angle) * x.axis_dir;
-        } else {
+        } else if constexpr (std::is_same_v<T, Torus>) {
           const Eigen::Vector3d n = radial(p - x.center, x.axis_dir, rho, h);
           const Eigen::Vector3d d = (rho - x.major_radius) * n + h * x.axis_dir;
           return d.norm() > 0 ? Eigen::Vector3d(d.normalized()) : n;
+        } else {
+          const Eigen::Vector2d f = foot_parameters(x, p);
+          return normal_at(x, f[0], f[1]);
         }
       },
       s);
@@ -130,6 +146,10 @@ Surface canonical(const Surface& s, std::span<const Eigen::Vector3d> points) {
 }
 
 Eigen::Vector3d project(const Surface& s, const Eigen::Vector3d& p) {
+  if (const auto* b = std::get_if<BSpline>(&s)) {
+    const Eigen::Vector2d f = foot_parameters(*b, p);
+    return evaluate(*b, f[0], f[1]).point;
+  }
   return p - signed_distance(s, p) * surface_normal(s, p);
 }
 

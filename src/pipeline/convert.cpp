@@ -143,10 +143,14 @@ std::optional<Surface> snap_faces(ConvertResult& r, const std::vector<int>& know
                                   const std::vector<std::pair<int, int>>& adjacency, bool snap,
                                   double time_limit_s, int keep = -1) {
   const Segmentation& seg = r.segmentation;
+  // B-spline faces keep their fits: no relation involves them.
+  std::vector<int> analytic;
+  for (int f : known)
+    if (kind_of(*seg.faces[f].surface) != SurfaceKind::kBSpline) analytic.push_back(f);
   std::vector<SnapFace> in;
-  for (int f : known) in.push_back({*seg.faces[f].surface, pts[f]});
+  for (int f : analytic) in.push_back({*seg.faces[f].surface, pts[f]});
   std::vector<int> local(seg.faces.size(), -1);
-  for (std::size_t k = 0; k < known.size(); ++k) local[known[k]] = static_cast<int>(k);
+  for (std::size_t k = 0; k < analytic.size(); ++k) local[analytic[k]] = static_cast<int>(k);
   SnapOptions so;
   so.noise = std::max(seg.noise, 1e-6 * r.stats.bbox.diagonal());
   for (auto [a, b] : adjacency)
@@ -155,19 +159,21 @@ std::optional<Surface> snap_faces(ConvertResult& r, const std::vector<int>& know
   SnapResult s;
   if (snap) s = snap_relations(in, so);
   std::optional<Surface> kept;
-  for (std::size_t k = 0; k < known.size(); ++k) {
-    const Surface& surface = snap ? s.surfaces[k] : in[k].surface;
-    if (known[k] == keep) {
+  for (int f : known) {
+    const int k = local[f];
+    const bool snapped = snap && k >= 0;
+    const Surface& surface = snapped ? s.surfaces[k] : *seg.faces[f].surface;
+    if (f == keep) {
       kept = surface;
       continue;
     }
-    ConvertFace& face = r.faces[known[k]];
+    ConvertFace& face = r.faces[f];
     face.surface = surface;
-    face.rms_before = snap ? s.rms_before[k] : seg.faces[known[k]].rms;
-    face.rms_after = snap ? s.rms_after[k] : seg.faces[known[k]].rms;
+    face.rms_before = snapped ? s.rms_before[k] : seg.faces[f].rms;
+    face.rms_after = snapped ? s.rms_after[k] : seg.faces[f].rms;
   }
-  auto append = [&known](std::vector<Relation>& to, const std::vector<Relation>& v) {
-    for (Relation x : v) to.push_back({x.kind, known[x.a], known[x.b]});
+  auto append = [&analytic](std::vector<Relation>& to, const std::vector<Relation>& v) {
+    for (Relation x : v) to.push_back({x.kind, analytic[x.a], analytic[x.b]});
   };
   append(r.relations, s.relations);
   append(r.dropped, s.dropped);

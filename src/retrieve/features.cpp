@@ -28,8 +28,10 @@ Anchor anchor(const Surface& s) {
           return {AnchorKind::kPoint, x.center, Eigen::Vector3d::Zero()};
         else if constexpr (std::is_same_v<T, Cone>)
           return {AnchorKind::kPoint, x.apex, x.axis_dir};
-        else
+        else if constexpr (std::is_same_v<T, Torus>)
           return {AnchorKind::kPoint, x.center, x.axis_dir};
+        else  // a free-form face: its base plane's origin
+          return {AnchorKind::kPoint, x.origin, Eigen::Vector3d::Zero()};
       },
       s);
 }
@@ -49,7 +51,7 @@ std::optional<Eigen::Vector3d> direction(const Surface& s) {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, Plane>)
           return x.normal;
-        else if constexpr (std::is_same_v<T, Sphere>)
+        else if constexpr (std::is_same_v<T, Sphere> || std::is_same_v<T, BSpline>)
           return std::nullopt;
         else
           return x.axis_dir;
@@ -103,6 +105,8 @@ bool same_size(const Surface& a, const Surface& b, double tol, double angle_tol_
         else if constexpr (std::is_same_v<T, Torus>)
           return std::abs(x.major_radius - y.major_radius) < tol &&
                  std::abs(x.minor_radius - y.minor_radius) < tol;
+        else if constexpr (std::is_same_v<T, BSpline>)
+          return false;  // free-form faces have no size to compare
         else
           return std::abs(x.radius - y.radius) < tol;
       },
@@ -126,9 +130,13 @@ Surface transformed(const Surface& s, const Eigen::Isometry3d& T) {
         } else if constexpr (std::is_same_v<T_, Cone>) {
           y.apex = T * x.apex;
           y.axis_dir = R * x.axis_dir;
-        } else {
+        } else if constexpr (std::is_same_v<T_, Torus>) {
           y.center = T * x.center;
           y.axis_dir = R * x.axis_dir;
+        } else {  // rigid: the heights over the moved base plane stay
+          y.origin = T * x.origin;
+          y.u_axis = R * x.u_axis;
+          y.v_axis = R * x.v_axis;
         }
         return y;
       },

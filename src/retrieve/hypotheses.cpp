@@ -13,7 +13,8 @@ double feature_size(const Surface& s) {
   return std::visit(
       [](const auto& x) {
         using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, Plane> || std::is_same_v<T, Cone>)
+        if constexpr (std::is_same_v<T, Plane> || std::is_same_v<T, Cone> ||
+                      std::is_same_v<T, BSpline>)
           return 0.0;
         else if constexpr (std::is_same_v<T, Torus>)
           return x.major_radius;
@@ -51,7 +52,7 @@ void add_constraints(const Surface& scan, const Surface& model, const Eigen::Mat
           const V d = s.axis_point - R * m.axis_point;
           rows.push_back(u), rhs.push_back(u.dot(d));
           rows.push_back(v), rhs.push_back(v.dot(d));
-        } else {
+        } else if constexpr (!std::is_same_v<T, BSpline>) {  // a free-form face pins nothing
           V ps, pm;
           if constexpr (std::is_same_v<T, Sphere>)
             ps = std::get<Sphere>(scan).center, pm = m.center;

@@ -2,6 +2,8 @@
 // selection and refits on a face's points, and the result.
 #include "segmenter.h"
 
+#include "c2c/fit/bspline.h"
+
 namespace c2c::segment_detail {
 
 Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighbours,
@@ -81,6 +83,7 @@ Segmentation Segmenter::run(const ProgressFn& progress) {
     merge_faces();
     if (pass == 1 || !free_misfits(tried)) break;
   }
+  merge_free_form();
   split_double_walls();
   mark_unknown_regions();
   report_progress(progress, "segmenting", 1.0);
@@ -191,6 +194,18 @@ Segmentation Segmenter::finish() {
     remap[f] = static_cast<int>(out.faces.size());
     out.faces.push_back(
         SegmentFace{faces_[f].surface, std::move(members[f]), 0.0, 0.0, faces_[f].kind_rule});
+  }
+  // An unknown region that one B-spline explains within the noise becomes a free-form face;
+  // rough regions stay unknown.
+  BSplineFitOptions free_form;
+  free_form.noise = noise_;
+  for (SegmentFace& f : out.faces) {
+    if (f.surface) continue;
+    const auto r = fit_bspline(subset(f.points, false), free_form);
+    if (r && r->rms <= kFreeFormSigmas * noise_) {
+      f.surface = r->surface;
+      f.kind_rule = "a B-spline: no analytic kind explains the points, it does within the noise";
+    }
   }
   out.labels.assign(pts_.size(), -1);
   out.residuals.assign(pts_.size(), 0);

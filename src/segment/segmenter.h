@@ -23,6 +23,7 @@ namespace c2c::segment_detail {
 
 using Vec3 = Eigen::Vector3d;
 constexpr std::size_t kFitPoints = 2048;  // refits use at most this many (strided) points
+constexpr double kFreeFormSigmas = 1.5;   // a B-spline face's rms may reach this many sigmas
 
 // A surface explains points clearly worse than another when its rms is over this many times the
 // other's (or the noise's, when that is larger): fragments of one surface refit at 0.99-1.05 of
@@ -262,6 +263,14 @@ class Segmenter {
   // (their fitted normals agree across the boundary) and whose union one surface explains
   // become one face. Smallest pairs first.
   void merge_fragments();
+
+  // Free-form regions: a smooth surface no analytic kind explains comes out of growth as many
+  // analytic fragments, each within the noise on its own part. A component of three or more
+  // faces joined by smooth boundaries (fitted normals within 10 degrees across them) becomes one
+  // B-spline face when one B-spline explains the union within kFreeFormSigmas noise and costs
+  // less than the fragments, on an even subsample of n of its points: RSS / sigma^2 + poles ln n
+  // against the fragments' RSS on their own surfaces / sigma^2 + their parameters ln n.
+  void merge_free_form();
 
   // Boundary points go to the neighbouring face that explains them best, ring after ring (a
   // region grown across a tangent edge gives its intruding points back); free points next to a

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "c2c/core/error.h"
+
 namespace c2c::snap_detail {
 
 namespace {
@@ -26,6 +28,8 @@ int param_count(SurfaceKind k) {
       return 7;
     case SurfaceKind::kTorus:
       return 8;
+    case SurfaceKind::kBSpline:  // refused by Problem's constructor
+      return 0;
   }
   return 0;
 }
@@ -49,7 +53,7 @@ void pack(const Surface& s, double* x) {
         } else if constexpr (std::is_same_v<T, Cone>) {
           put(0, v.apex), put(3, v.axis_dir);
           x[kConeAngleAt] = v.half_angle;
-        } else {
+        } else if constexpr (std::is_same_v<T, Torus>) {
           put(0, v.center), put(3, v.axis_dir);
           x[kTorusMajorAt] = v.major_radius, x[kTorusMinorAt] = v.minor_radius;
         }
@@ -76,6 +80,8 @@ Surface unpack(SurfaceKind k, const double* x, const Vec3& centroid) {
       return Cone{at3(x, 0), at3(x, 3).normalized(), x[kConeAngleAt]};
     case SurfaceKind::kTorus:
       return Torus{at3(x, 0), at3(x, 3).normalized(), x[kTorusMajorAt], x[kTorusMinorAt]};
+    case SurfaceKind::kBSpline:  // refused by Problem's constructor
+      break;
   }
   return Sphere{Vec3::Zero(), 0.0};
 }
@@ -87,6 +93,8 @@ Problem::Problem(const std::vector<SnapFace>& faces, std::size_t max_points) {
   for (const SnapFace& sf : faces) {
     FaceVars fv;
     fv.kind = kind_of(sf.surface);
+    if (fv.kind == SurfaceKind::kBSpline)
+      throw Error(ErrorCode::kInternal, "snap_relations: B-spline faces are not snapped");
     fv.at = total;
     fv.n = param_count(fv.kind);
     total += fv.n;

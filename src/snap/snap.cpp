@@ -99,6 +99,7 @@ VectorXd honour(const Problem& pb, const snap_detail::Detected& found,
 
 SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions& opt) {
   if (!(opt.noise > 0)) throw Error(ErrorCode::kInternal, "snap_relations: noise must be positive");
+  if (faces.empty()) return {};
   const Problem pb(faces, opt.max_points_per_face);
   SnapResult out;
   for (int i = 0; i < pb.faces(); ++i) out.rms_before.push_back(pb.rms(pb.start(), i));

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "c2c/core/draws.h"
+#include "c2c/fit/bspline.h"
 
 namespace c2c::synth {
 
@@ -16,6 +17,7 @@ Eigen::Matrix3d random_rotation(std::mt19937_64& rng) {
 
 Surface random_surface(SurfaceKind kind, double scale, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);
+  const double two_pi = 2 * std::numbers::pi;
   const Eigen::Matrix3d rot = random_rotation(rng);
   const Eigen::Vector3d t = scale * (draw_vector(u, rng) - Eigen::Vector3d::Constant(0.5)) * 4;
   const Eigen::Vector3d axis = rot.col(2);
@@ -31,6 +33,22 @@ Surface random_surface(SurfaceKind kind, double scale, std::mt19937_64& rng) {
     case SurfaceKind::kTorus: {
       const double minor = scale * (0.2 + 0.2 * u(rng));
       return Torus{t, axis, minor * (2 + 2 * u(rng)), minor};
+    }
+    case SurfaceKind::kBSpline: {
+      // Swells of one to two and a half waves across, up to a quarter of the side high.
+      BSpline b{t,
+                rot.col(0),
+                rot.col(1),
+                uniform_knots(-scale, scale, 4),
+                uniform_knots(-scale, scale, 4),
+                Eigen::MatrixXd(7, 7)};
+      const double wu = (1 + 1.5 * u(rng)) / scale, wv = (1 + 1.5 * u(rng)) / scale;
+      const double pu = two_pi * u(rng), pv = two_pi * u(rng);
+      const BSpline::Knots gu = greville(b.knots_u), gv = greville(b.knots_v);
+      for (int i = 0; i < 7; ++i)
+        for (int j = 0; j < 7; ++j)
+          b.heights(i, j) = 0.25 * scale * std::sin(wu * gu(i) + pu) * std::cos(wv * gv(j) + pv);
+      return b;
     }
   }
   return Plane{t, axis};
@@ -83,6 +101,12 @@ Sample sample_surface(const Surface& s, double coverage, int n, double sigma, st
             p = x.apex + t * x.axis_dir + r * (std::cos(a) * e1 + std::sin(a) * e2);
             out.size = std::hypot(t1 - t0, (t1 - t0) * std::tan(x.half_angle)) +
                        2 * t1 * std::tan(x.half_angle);
+          } else if constexpr (std::is_same_v<T, BSpline>) {
+            const double u0 = x.knots_u(0), u1 = x.knots_u(x.knots_u.size() - 1);
+            const double v0 = x.knots_v(0), v1 = x.knots_v(x.knots_v.size() - 1);
+            const std::array<double, 2> c = draws<2>(u, rng);
+            p = evaluate(x, u0 + coverage * (u1 - u0) * c[0], v0 + (v1 - v0) * c[1]).point;
+            out.size = std::max(u1 - u0, v1 - v0);
           } else {
             frame(x.axis_dir, e1, e2);
             double a, b;

@@ -67,10 +67,10 @@ Case make_case(const std::string& model, double noise_frac, double deg, double s
             x.axis_dir = tilt(x.axis_dir, rng, deg);
             x.axis_point += move;
             x.radius += sd * n(rng);
-          } else {
+          } else if constexpr (std::is_same_v<T, Torus>) {
             x.axis_dir = tilt(x.axis_dir, rng, deg);
             x.center += move;
-          }
+          }  // (the library's truth has no B-spline faces to snap)
           return x;
         },
         s));

@@ -8,9 +8,11 @@ namespace c2c::eval {
 
 struct ParamError {
   bool same_kind = false;
-  double position = 0;  // |position error| / size (plane offset, centre, apex, axis line distance)
-  double radius = 0;    // max relative error of the radii (for cones: half-angle error, radians)
-  double angle = 0;     // axis / normal angle, radians
+  // |position error| / size (plane offset, centre, apex, axis line distance; a B-spline's largest
+  // distance from the truth over a grid of it)
+  double position = 0;
+  double radius = 0;  // max relative error of the radii (for cones: half-angle error, radians)
+  double angle = 0;   // axis / normal angle, radians
 };
 
 // Angle between directions; `oriented` false treats a and -a as the same axis.

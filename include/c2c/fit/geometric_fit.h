@@ -26,7 +26,8 @@ std::optional<FitResult> refine_geometric(const Surface& initial,
                                           const GeometricFitOptions& options = {});
 
 // d(residual_i) / d(local parameters) at s: N x parameter_count(kind). Its column space is the
-// tangent space of the residual map, whatever the chart.
+// tangent space of the residual map, whatever the chart. Analytic kinds only (throws
+// Error(kInternal) for a B-spline).
 Eigen::MatrixXd residual_jacobian(const Surface& s, std::span<const Eigen::Vector3d> points);
 
 // Standard errors of the CAD parameters at a least-squares solution: sigma^2 (J^T J)^-1 with

@@ -1,6 +1,7 @@
-// The exact surfaces cloud2cad fits: plane, sphere, cylinder, cone and torus, each with signed
-// orthogonal distance (positive on the side the normal points to), unit normal, projection and its
-// CAD parameters (the report schema of ARCHITECTURE.md). B-spline surfaces come later.
+// The surfaces cloud2cad fits: plane, sphere, cylinder, cone and torus, and a B-spline where none
+// of them explains the points, each with signed orthogonal distance (positive on the side the
+// normal points to), unit normal, projection and its CAD parameters (the report schema of
+// ARCHITECTURE.md).
 #pragma once
 
 #include <Eigen/Core>
@@ -11,12 +12,16 @@
 
 namespace c2c {
 
-// Ordered by complexity: model selection prefers the lower kind.
-enum class SurfaceKind { kPlane, kSphere, kCylinder, kCone, kTorus };
+// Ordered by complexity: model selection prefers the lower kind. B-splines come last: a face is one
+// only where no analytic kind explains its points.
+enum class SurfaceKind { kPlane, kSphere, kCylinder, kCone, kTorus, kBSpline };
 
 std::string kind_name(SurfaceKind k);  // "plane", "sphere", ...
-int parameter_count(SurfaceKind k);    // degrees of freedom: 3, 4, 5, 6, 7
-// Simpler means fewer curvatures that are not zero: plane 0, cylinder 1, cone 2, sphere 3, torus 4.
+// Degrees of freedom: 3, 4, 5, 6, 7; a B-spline's depend on its poles (at least 16, one bicubic
+// patch).
+int parameter_count(SurfaceKind k);
+// Simpler means fewer curvatures that are not zero: plane 0, cylinder 1, cone 2, sphere 3, torus 4,
+// B-spline 5.
 int curvature_rank(SurfaceKind k);
 
 struct Plane {
@@ -49,7 +54,26 @@ struct Torus {
   double minor_radius;       // tube radius
 };
 
-using Surface = std::variant<Plane, Sphere, Cylinder, Cone, Torus>;
+// A free-form surface: a bicubic B-spline height field over a base plane,
+//   p(u, v) = origin + u u_axis + v v_axis + h(u, v) n,   n = u_axis x v_axis,
+// with clamped knot vectors (end knots repeated kDegree + 1 times) over the domain
+// [knots_u(0), knots_u(end)] x [knots_v(0), knots_v(end)]. Its poles in space, origin + a_i u_axis
+// + b_j v_axis + heights(i, j) n at the knots' Greville abscissae a_i, b_j, make it exactly a CAD
+// B-spline surface (STEP's B_SPLINE_SURFACE_WITH_KNOTS). Distances are measured to the nearest
+// point of the domain's patch (a point beyond the border, to the border). Normals point to n's
+// side.
+struct BSpline {
+  static constexpr int kDegree = 3;
+  using Knots = Eigen::Array<double, 1, Eigen::Dynamic>;
+  Eigen::Vector3d origin;
+  Eigen::Vector3d u_axis;  // unit, orthogonal to v_axis
+  Eigen::Vector3d v_axis;
+  Knots knots_u;
+  Knots knots_v;
+  Eigen::MatrixXd heights;  // (knots_u.size() - kDegree - 1) x (knots_v.size() - kDegree - 1)
+};
+
+using Surface = std::variant<Plane, Sphere, Cylinder, Cone, Torus, BSpline>;
 
 SurfaceKind kind_of(const Surface& s);
 

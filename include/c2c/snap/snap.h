@@ -35,7 +35,7 @@ struct Relation {
 };
 
 struct SnapFace {
-  Surface surface;
+  Surface surface;  // analytic: B-spline faces take part in no relation (Error(kInternal))
   std::span<const Eigen::Vector3d> points;
 };
 
