@@ -60,6 +60,7 @@ add_dependencies(cli_test cloud2cad)
 target_compile_definitions(cli_test PRIVATE C2C_ARTIFACT_DIR="${CMAKE_BINARY_DIR}/test-artifacts")
 c2c_test(fit_test
   SOURCES fit/surface_test.cpp fit/geometric_fit_test.cpp fit/quadric_test.cpp fit/select_test.cpp
+          fit/bspline_test.cpp
   LIBS c2c::fit c2c::neigh c2c::synth c2c::eval)
 c2c_test(synth_test
   SOURCES synth/sample_model_test.cpp synth/virtual_scanner_test.cpp synth/truth_files_test.cpp
@@ -75,7 +76,7 @@ c2c_test(snap_test
   LIBS c2c::snap c2c::synth)
 c2c_test(pipeline_test
   SOURCES pipeline/convert_test.cpp pipeline/scene_test.cpp
-  LIBS c2c::pipeline c2c::synth c2c::eval)
+  LIBS c2c::pipeline c2c::synth c2c::eval c2c::export)
 c2c_test(real_scenes_test
   SOURCES pipeline/real_scenes_test.cpp
   LIBS c2c::pipeline c2c::io c2c::eval

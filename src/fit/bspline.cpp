@@ -163,12 +163,15 @@ Eigen::Vector2d foot_parameters(const BSpline& s, const Eigen::Vector3d& p) {
     if (h(0, 0) <= 0 || h.determinant() <= 0)  // not convex here: Gauss-Newton
       h << j.du.dot(j.du), j.du.dot(j.dv), j.du.dot(j.dv), j.dv.dot(j.dv);
     Eigen::Vector2d step = -h.inverse() * g;
+    // Steps are halved while they lengthen the distance, except the small last ones of the
+    // quadratic convergence, whose effect on the distance rounding hides.
+    const bool small = step.norm() < 1e-6 * size;
     bool improved = false;
     for (int halving = 0; halving < 8 && !improved; ++halving, step *= 0.5) {
       const Eigen::Vector2d next = clamp2(x + step);
       const BSplineJet jn = evaluate(s, next[0], next[1]);
       const double d2 = (jn.point - p).squaredNorm();
-      if (d2 <= dist2) {
+      if (small || d2 <= dist2) {
         improved = (next - x).norm() > 1e-12 * size;
         x = next;
         j = jn;

@@ -9,7 +9,7 @@ namespace c2c {
 namespace {
 
 const SurfaceKind kKinds[] = {SurfaceKind::kPlane, SurfaceKind::kSphere, SurfaceKind::kCylinder,
-                              SurfaceKind::kCone, SurfaceKind::kTorus};
+                              SurfaceKind::kCone,  SurfaceKind::kTorus,  SurfaceKind::kBSpline};
 
 TEST(Surface, DistanceNormalProjectionAgree) {
   std::mt19937_64 rng(1);

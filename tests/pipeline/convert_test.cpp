@@ -5,12 +5,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 #include <random>
 
+#include "../test_util.h"
 #include "c2c/core/draws.h"
+#include "c2c/eval/param_error.h"
 #include "c2c/eval/solid_metrics.h"
+#include "c2c/export/write_shape.h"
 #include "c2c/synth/model_library.h"
 #include "c2c/synth/sample_model.h"
+#include "c2c/synth/sample_surface.h"
 #include "c2c/synth/virtual_scanner.h"
 
 namespace c2c {
@@ -85,6 +90,33 @@ TEST(Convert, SingleViewGivesOpenFacesWithApproximateEdges) {
   const report::ConversionReport rep = conversion_report(r);
   EXPECT_FALSE(rep.solid.closed);
   EXPECT_FALSE(rep.solid.note.empty());
+}
+
+// A free-form sheet, which no analytic kind explains, is one B-spline face within 1.5 sigma and
+// within 3 sigma of the true surface, not a patchwork of cylinders and tori (27 of them before
+// B-splines); its patch in the STEP is a B-spline surface.
+TEST(Convert, FreeFormSheetIsOneBSplineFace) {
+  std::mt19937_64 rng(11);
+  const Surface truth = synth::random_surface(SurfaceKind::kBSpline, 50, rng);
+  const double sigma = 0.2;
+  PointCloud cloud;
+  cloud.positions = synth::sample_surface(truth, 1.0, 60000, sigma, rng).points;
+  const ConvertResult r = convert_scan(cloud);
+  const auto& faces = r.segmentation.faces;
+  ASSERT_FALSE(faces.empty());
+  const SegmentFace& big = *std::max_element(faces.begin(), faces.end(), [](auto& a, auto& b) {
+    return a.points.size() < b.points.size();
+  });
+  ASSERT_TRUE(big.surface);
+  EXPECT_EQ(kind_of(*big.surface), SurfaceKind::kBSpline) << big.kind_rule;
+  EXPECT_GT(big.points.size(), 0.95 * 60000);
+  EXPECT_LT(big.rms, 1.5 * sigma);
+  EXPECT_LT(eval::compare_surfaces(*big.surface, truth, 1.0).position, 3 * sigma);
+  const test::TempDir dir;
+  write_shape(dir / "sheet.step", r.model);
+  std::ifstream in(dir / "sheet.step");
+  const std::string step((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(step.find("B_SPLINE_SURFACE"), std::string::npos);
 }
 
 // A random walk has no surfaces: a few chance planes at most, no snapping, no solid attempted,

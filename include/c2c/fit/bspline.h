@@ -43,13 +43,15 @@ struct BSplineFitOptions {
   std::size_t max_points = 5000;  // fitted on an even subsample of at most this many points
   int max_spans = 16;             // knot spans along the longer side of the domain
   double margin = 0.1;            // the domain reaches this share of the points' extent past them
-  // A point whose surface slope over the base plane exceeds this is not on a height field over
-  // it: the fit returns nullopt.
+  // A fit whose slope over the base plane exceeds this at a point is refused: no height field
+  // over that plane describes the points.
   double max_slope = 3;
 };
 
-// nullopt for fewer than 50 points, points without a principal plane (collinear), or a surface
-// that is no height field over that plane. Residuals are orthogonal distances, on all the points.
+// nullopt for fewer than 50 points, points without a principal plane (collinear), or a fit
+// steeper than max_slope. Residuals are orthogonal distances, on all the points; the caller
+// judges them (points that are no height field at all, a closed tube, leave a residual far above
+// the noise).
 std::optional<FitResult> fit_bspline(std::span<const Eigen::Vector3d> points,
                                      const BSplineFitOptions& options);
 
