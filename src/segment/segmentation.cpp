@@ -40,14 +40,16 @@ double truncated_sigma(double m, double band) {
   return 0.5 * (lo + hi);
 }
 
-// The noise the faces show: per face with a surface, the sigma of its residuals (a Gaussian cut
-// off at the tolerance, from their median absolute value); the point-weighted median over faces.
+// The noise the faces show: per face with an analytic surface, the sigma of its residuals (a
+// Gaussian cut off at the tolerance, from their median absolute value); the point-weighted median
+// over faces. A B-spline's poles absorb part of the noise, so its residuals would understate it.
 double shown_noise(const Segmentation& s, double band) {
   std::vector<std::pair<double, std::size_t>> per_face;
   std::size_t total = 0;
   std::vector<double> r;
   for (const SegmentFace& f : s.faces) {
-    if (!f.surface || f.points.size() < 30) continue;
+    if (!f.surface || kind_of(*f.surface) == SurfaceKind::kBSpline || f.points.size() < 30)
+      continue;
     r.clear();
     for (PointId i : f.points) r.push_back(std::abs(s.residuals[i]));
     auto mid = r.begin() + std::ptrdiff_t(r.size() / 2);

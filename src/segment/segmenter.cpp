@@ -196,11 +196,12 @@ Segmentation Segmenter::finish() {
         SegmentFace{faces_[f].surface, std::move(members[f]), 0.0, 0.0, faces_[f].kind_rule});
   }
   // An unknown region that one B-spline explains within the noise becomes a free-form face;
-  // rough regions stay unknown.
+  // rough regions stay unknown, and so do small ones, too few points for even one bicubic patch
+  // to be told from the noise.
   BSplineFitOptions free_form;
   free_form.noise = noise_;
   for (SegmentFace& f : out.faces) {
-    if (f.surface) continue;
+    if (f.surface || f.points.size() < kFreeFormMinPoints) continue;
     const auto r = fit_bspline(subset(f.points, false), free_form);
     if (r && r->rms <= kFreeFormSigmas * noise_) {
       f.surface = r->surface;

@@ -24,6 +24,8 @@ namespace c2c::segment_detail {
 using Vec3 = Eigen::Vector3d;
 constexpr std::size_t kFitPoints = 2048;  // refits use at most this many (strided) points
 constexpr double kFreeFormSigmas = 1.5;   // a B-spline face's rms may reach this many sigmas
+// A B-spline face holds at least 30 points a pole of one bicubic patch (16 poles).
+constexpr std::size_t kFreeFormMinPoints = 30 * 16;
 
 // A surface explains points clearly worse than another when its rms is over this many times the
 // other's (or the noise's, when that is larger): fragments of one surface refit at 0.99-1.05 of
