@@ -136,7 +136,10 @@ c2c::eval::SegmentationMetrics score(const c2c::synth::ModelScan& scan,
                                      const c2c::eval::Labelled& labels) {
   c2c::eval::Labelled truth;
   truth.labels = scan.truth.group;
-  for (const auto& f : scan.truth.faces) truth.surfaces[f.group] = f.surface;
+  for (const auto& f : scan.truth.faces) {
+    truth.surfaces[f.group] = f.surface;
+    if (!f.surface) truth.free_form.insert(f.group);  // a B-spline face of the model
+  }
   return c2c::eval::evaluate_segmentation(truth, labels, scan.truth.diagonal);
 }
 

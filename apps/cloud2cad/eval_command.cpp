@@ -35,7 +35,10 @@ void run_eval(const Globals& g, const EvalArgs& a) {
   const synth::GroundTruth gt = synth::read_truth(a.truth, truth_json);
   eval::Labelled truth, pred;
   truth.labels = gt.group;
-  for (const FaceInfo& f : gt.faces) truth.surfaces[f.group] = f.surface;
+  for (const FaceInfo& f : gt.faces) {
+    truth.surfaces[f.group] = f.surface;
+    if (!f.surface) truth.free_form.insert(f.group);  // typed bspline
+  }
   const double diagonal = gt.diagonal;
   pred.labels = io::read_labels(a.labels);
   std::string unit = "MM";  // the scan's, which the solids are compared in

@@ -13,8 +13,8 @@ namespace {
 
 int kind_slot(const Labelled& l, int label) {
   const auto it = l.surfaces.find(label);
-  if (it == l.surfaces.end() || !it->second) return kKindSlots - 1;
-  return static_cast<int>(kind_of(*it->second));
+  if (it != l.surfaces.end() && it->second) return static_cast<int>(kind_of(*it->second));
+  return l.free_form.count(label) ? static_cast<int>(SurfaceKind::kBSpline) : kKindSlots - 1;
 }
 
 double median(std::vector<double> v) {

@@ -1,4 +1,5 @@
 // Free-form faces: B-splines for unions of smooth analytic fragments (see merge_free_form).
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -11,9 +12,34 @@ namespace c2c::segment_detail {
 void Segmenter::merge_free_form() {
   sync_points();
   const double smooth = std::cos(10 * std::numbers::pi / 180);
+  // A fragment of a free-form surface is a small piece of a large analytic surface: its fitted
+  // normals stay within 40 degrees of their mean. A designed curved face sweeps them further (a
+  // fillet a quarter turn, 45 degrees either way; a sphere's corner an octant, a bore all round).
+  // A group needs two curved fragments: planes alone are planes (fragments of a warped one are
+  // the scanner's systematic error), and a plane with one curved face is a plane and its blend.
+  const double gentle_cos = std::cos(60 * std::numbers::pi / 180);
+  std::vector<char> gentle(faces_.size(), 0);
+  for (std::size_t f = 0; f < faces_.size(); ++f) {
+    const SegmentFace& face = faces_[f];
+    if (!face.surface || face.points.empty()) continue;
+    std::vector<Vec3> n;
+    const std::size_t stride = std::max<std::size_t>(1, face.points.size() / 256);
+    for (std::size_t k = 0; k < face.points.size(); k += stride)
+      n.push_back(surface_normal(*face.surface, pts_[face.points[k]]));
+    Vec3 mean = Vec3::Zero();
+    for (const Vec3& v : n) mean += v;
+    if (!(mean.norm() > 0)) continue;
+    mean.normalize();
+    gentle[f] =
+        std::all_of(n.begin(), n.end(), [&](const Vec3& v) { return v.dot(mean) >= gentle_cos; });
+  }
   UnionFind groups(faces_.size());
+  std::vector<std::pair<std::pair<int, int>, int>> smooth_edges;  // face pair, graph edges
   for (const auto& [ab, c] : boundary_smoothness())
-    if (c.first >= 5 && c.second / c.first >= smooth) groups.join(ab.first, ab.second);
+    if (c.first >= 5 && c.second / c.first >= smooth && gentle[ab.first] && gentle[ab.second]) {
+      groups.join(ab.first, ab.second);
+      smooth_edges.push_back({ab, c.first});
+    }
   std::vector<std::vector<int>> members(faces_.size());
   for (std::size_t f = 0; f < faces_.size(); ++f)
     if (faces_[f].surface && !faces_[f].points.empty())
@@ -22,7 +48,10 @@ void Segmenter::merge_free_form() {
   BSplineFitOptions options;
   options.noise = noise_;
   for (const std::vector<int>& group : members) {
-    if (group.size() < 3) continue;
+    const auto curved = std::count_if(group.begin(), group.end(), [&](int f) {
+      return kind_of(*faces_[f].surface) != SurfaceKind::kPlane;
+    });
+    if (curved < 2) continue;
     std::vector<PointId> all;
     for (int f : group) all.insert(all.end(), faces_[f].points.begin(), faces_[f].points.end());
     std::sort(all.begin(), all.end());
@@ -35,6 +64,15 @@ void Segmenter::merge_free_form() {
                                static_cast<double>(b.heights.size()) * ln_n;
     double fragments_cost = 0;
     for (int f : group) fragments_cost += parameter_count(kind_of(*faces_[f].surface)) * ln_n;
+    // The fragments' boundaries are part of their description: a bit for each graph edge across
+    // them, at the subsample's density (a boundary's points thin as the square root).
+    const int root = groups.find(group.front());
+    double crossing = 0;
+    for (const auto& [ab, edges] : smooth_edges)
+      if (groups.find(ab.first) == root) crossing += edges;
+    fragments_cost +=
+        std::log(2.0) * crossing *
+        std::sqrt(static_cast<double>(sample.size()) / static_cast<double>(all.size()));
     const std::size_t n = all.size(), m = sample.size();
     for (std::size_t k = 0; k < m; ++k) {
       const PointId i = all[k * n / m];

@@ -21,6 +21,7 @@
 
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
+#include "free_form_models.h"
 #include "occt_shape.h"
 
 namespace c2c::synth {
@@ -95,7 +96,7 @@ struct Entry {
   Builder build;
 };
 
-const std::vector<Entry>& entries() {
+const std::vector<Entry>& analytic_entries() {
   constexpr double kPi = std::numbers::pi;
   static const std::vector<Entry> all = {
       {{"block", "60 x 40 x 20 block"}, [] { return box(0, 0, 0, 60, 40, 20); }},
@@ -213,6 +214,27 @@ const std::vector<Entry>& entries() {
        }},
       {{"cylinder", "plain cylinder"}, [] { return cyl(axis_z(0, 0, 0), 20, 50); }},
   };
+  return all;
+}
+
+// Free-form parts (issue 22), after the analytic ones: their B-spline faces have no analytic
+// ground truth.
+const std::vector<Entry> kFreeForm = {
+    {{"panel", "block under a swelling B-spline top", true}, detail::panel},
+    {{"knob", "cylinder under a B-spline cap", true}, detail::knob},
+    {{"bottle", "bottle: body, lofted B-spline shoulder, neck", true}, detail::bottle},
+    {{"blade", "twisted, cambered slab between two B-spline sheets", true}, detail::blade},
+    {{"variable_blend", "block with one edge rounded from radius 4 to 12", true},
+     detail::variable_blend},
+    {{"duct", "solid tube swept along a bent spine", true}, detail::duct},
+};
+
+const std::vector<Entry>& entries() {
+  static const std::vector<Entry> all = [] {
+    std::vector<Entry> v = analytic_entries();
+    v.insert(v.end(), kFreeForm.begin(), kFreeForm.end());
+    return v;
+  }();
   return all;
 }
 

@@ -71,11 +71,12 @@ TEST_P(ExactSolid, ClosedValidWithTheModelsVolume) {
   for (const SolidEdge& e : r.edges) EXPECT_NE(e.kind, EdgeKind::kApproximate);
 }
 
-// The tee is tested on its own below.
+// The tee is tested on its own below; free-form parts have no exact surface for their B-spline
+// faces (pipeline/convert_test.cpp converts them).
 std::vector<std::string> all_models() {
   std::vector<std::string> names;
   for (const auto& m : synth::model_library())
-    if (m.name != "tee") names.push_back(m.name);
+    if (m.name != "tee" && !m.free_form) names.push_back(m.name);
   return names;
 }
 

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "c2c/synth/model_library.h"
 #include "cli/cli_run.h"
 
 namespace c2c {
@@ -17,11 +18,12 @@ TEST(RetrieveCli, IndexesAFolderAndFindsTheScannedPart) {
   const auto index = dir / "lib.json";
   r = run("index " + (dir / "lib").string() + " -o " + index.string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  // `models` writes the 28 parts of synth/model_library.cpp, one STEP file each.
-  EXPECT_NE(r.err.find("28 added"), std::string::npos) << r.err;
+  // `models` writes the parts of synth/model_library.cpp, one STEP file each.
+  const std::string n = std::to_string(synth::model_library().size());
+  EXPECT_NE(r.err.find(n + " added"), std::string::npos) << r.err;
   r = run("index " + (dir / "lib").string() + " -o " + index.string(), dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("0 added, 0 updated, 28 unchanged"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("0 added, 0 updated, " + n + " unchanged"), std::string::npos) << r.err;
 
   // One oblique range image of the flange.
   const auto scan = dir / "flange.ply";
@@ -34,7 +36,7 @@ TEST(RetrieveCli, IndexesAFolderAndFindsTheScannedPart) {
   const auto& best = j["results"][0];
   EXPECT_EQ(std::filesystem::path(best["path"].get<std::string>()).filename(), "flange.step");
   EXPECT_LE(j["results"].size(), 3u);
-  EXPECT_EQ(j["models"], 28);
+  EXPECT_EQ(j["models"], synth::model_library().size());
   // The scan is in the model's own frame: the pose is the identity, up to the flange's four-fold
   // symmetry about its axis (z), which the result says it cannot tell apart.
   const auto& T = best["pose"];

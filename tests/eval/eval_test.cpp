@@ -110,7 +110,7 @@ TEST(SegmentationMetrics, OverSegmentationUnassignedPointsAndOutliers) {
   // Group 0 (499 inliers) matches segment 11 (250 points, all its own); group 1 keeps 400 of 500.
   EXPECT_NEAR(m.mean_iou, (250.0 / 499.0 + 400.0 / 500.0) / 2, 1e-12);
   EXPECT_EQ(m.confusion[0][0], 1);  // group 1 -> segment 20, a plane
-  EXPECT_EQ(m.confusion[0][5], 1);  // group 0 -> segment 11, of unknown kind
+  EXPECT_EQ(m.confusion[0][6], 1);  // group 0 -> segment 11, of unknown kind
   EXPECT_DOUBLE_EQ(m.type_accuracy, 0.5);
   EXPECT_THROW(eval::evaluate_segmentation(truth, eval::Labelled{{1, 2}, {}}, 1.0), std::exception);
 }

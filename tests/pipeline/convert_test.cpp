@@ -11,6 +11,7 @@
 #include "../test_util.h"
 #include "c2c/core/draws.h"
 #include "c2c/eval/param_error.h"
+#include "c2c/eval/segmentation_metrics.h"
 #include "c2c/eval/solid_metrics.h"
 #include "c2c/export/write_shape.h"
 #include "c2c/synth/model_library.h"
@@ -118,6 +119,43 @@ TEST(Convert, FreeFormSheetIsOneBSplineFace) {
   const std::string step((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(step.find("B_SPLINE_SURFACE"), std::string::npos);
 }
+
+// A free-form part whose B-spline face is a height field over its own plane (the panel's
+// swelling top): 50k points, noise 0.2% of the diagonal; the free-form face comes out typed
+// bspline, each true face is one face (mean IoU over 0.95, every kind right), and the solid
+// closes, valid, within 1% of the model's volume. The knob, blade, bottle, blend and duct do so
+// only on some scans or not at all yet (BENCHMARKS.md, 2026-12-21).
+class FreeFormPart : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FreeFormPart, ClosesWithItsBSplineFaces) {
+  const Shape model = synth::build_model(GetParam());
+  const synth::ModelScan scan =
+      synth::sample_model(model, {.points = 50000, .noise = 0.002, .seed = 3});
+  const ConvertResult r = convert_scan(positions_only(scan));
+  eval::Labelled truth, pred;
+  truth.labels = scan.truth.group;
+  for (const FaceInfo& f : scan.truth.faces) {
+    truth.surfaces[f.group] = f.surface;
+    if (!f.surface) truth.free_form.insert(f.group);
+  }
+  pred.labels = r.segmentation.labels;
+  for (std::size_t f = 0; f < r.segmentation.faces.size(); ++f)
+    pred.surfaces[static_cast<int>(f)] = r.segmentation.faces[f].surface;
+  const eval::SegmentationMetrics m = eval::evaluate_segmentation(truth, pred, scan.truth.diagonal);
+  EXPECT_GT(m.mean_iou, 0.95) << GetParam();
+  EXPECT_EQ(m.segments, m.groups) << GetParam();
+  EXPECT_EQ(m.type_accuracy, 1.0) << GetParam();
+  int free_form_truth = 0, bspline_faces = 0;
+  for (const FaceInfo& f : scan.truth.faces) free_form_truth += !f.surface;
+  for (const ConvertFace& f : r.faces)
+    bspline_faces += f.surface && kind_of(*f.surface) == SurfaceKind::kBSpline;
+  EXPECT_EQ(bspline_faces, free_form_truth);
+  EXPECT_TRUE(r.solid.closed && r.solid.valid) << r.solid.note;
+  EXPECT_NEAR(r.solid.mass.volume, scan.truth.volume, 0.01 * scan.truth.volume);
+}
+
+INSTANTIATE_TEST_SUITE_P(Library, FreeFormPart, ::testing::Values("panel"),
+                         [](const auto& info) { return info.param; });
 
 // A random walk has no surfaces: a few chance planes at most, no snapping, no solid attempted,
 // and the report says why (no run-away on fractal input).

@@ -44,7 +44,10 @@ SegRun segment_scan(synth::ModelScan scan, SegmentOptions opt = {}, ScanStats* l
   r.seg = segment_by_fitting(cloud, graph, normals, stats, opt);
   eval::Labelled truth, pred;
   truth.labels = r.scan.truth.group;
-  for (const auto& f : r.scan.truth.faces) truth.surfaces[f.group] = f.surface;
+  for (const auto& f : r.scan.truth.faces) {
+    truth.surfaces[f.group] = f.surface;
+    if (!f.surface) truth.free_form.insert(f.group);
+  }
   pred.labels = r.seg.labels;
   for (std::size_t f = 0; f < r.seg.faces.size(); ++f)
     pred.surfaces[int(f)] = r.seg.faces[f].surface;

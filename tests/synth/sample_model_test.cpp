@@ -16,8 +16,10 @@ namespace {
 TEST(ModelLibrary, EveryPartIsAValidClosedSolidAndSurvivesStep) {
   test::TempDir dir;
   const auto& lib = synth::model_library();
-  // synth/model_library.cpp has 28 parts (2026-12-17); 25 is a floor, not a count.
-  EXPECT_GE(lib.size(), 25u);
+  // synth/model_library.cpp has 28 analytic parts and 6 free-form ones (2026-12-21); the
+  // counts are floors.
+  EXPECT_GE(lib.size(), 31u);
+  EXPECT_GE(std::count_if(lib.begin(), lib.end(), [](const auto& m) { return m.free_form; }), 6);
   for (const auto& m : lib) {
     const Shape s = synth::build_model(m.name);
     const ShapeSummary sum = s.summary();

@@ -7,6 +7,7 @@
 #include <array>
 #include <map>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "c2c/fit/surface.h"
@@ -16,10 +17,13 @@ namespace c2c::eval {
 struct Labelled {
   std::vector<int> labels;                         // one per point; -1: unassigned / outlier
   std::map<int, std::optional<Surface>> surfaces;  // per label; nullopt: unknown kind
+  // Labels whose nullopt surface is a free-form face of known kind (ground truth typed bspline
+  // without params) rather than an unknown one.
+  std::set<int> free_form;
 };
 
-// Kinds in the confusion matrix: the five surface kinds, then "unknown".
-constexpr int kKindSlots = 6;
+// Kinds in the confusion matrix: the six surface kinds (bspline the last), then "unknown".
+constexpr int kKindSlots = 7;
 
 struct SegmentationMetrics {
   double mean_iou = 0;

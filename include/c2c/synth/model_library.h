@@ -1,7 +1,8 @@
 // The test-part library: deterministic CAD models built with OpenCASCADE in the spirit of the
 // seed's Figure 8 (blocks with holes, counterbores, bosses, slots, chamfers, fillets, domes,
 // revolved and grooved shafts, pipes and elbows, a doorknob, a wrench, near-tangent and
-// perpendicular faces). Millimetres.
+// perpendicular faces), and free-form parts (a panel, a knob, a bottle, a blade, a variable-radius
+// blend, a swept duct). Millimetres.
 #pragma once
 
 #include <filesystem>
@@ -15,6 +16,9 @@ namespace c2c::synth {
 struct ModelInfo {
   std::string name;
   std::string description;
+  // Has free-form faces (B-spline, swept): a lofted shoulder, a blend of varying radius, a
+  // height-field top; their ground truth is typed bspline without params.
+  bool free_form = false;
 };
 
 const std::vector<ModelInfo>& model_library();
