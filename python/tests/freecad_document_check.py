@@ -13,7 +13,7 @@ for obj in doc.Objects:
     closed = bool(shape.Shells) and all(s.isClosed() for s in shape.Shells)
     kinds = list(getattr(obj, "FaceKinds", []))
     surface = {"plane": "Plane", "cylinder": "Cylinder", "sphere": "Sphere", "cone": "Cone",
-               "torus": "Toroid"}
+               "torus": "Toroid", "bspline": "BSplineSurface"}
     wrong = sum(1 for face, kind in zip(shape.Faces, kinds)
                 if surface.get(kind.split(" ")[0]) != type(face.Surface).__name__)
     print("C2C_FEATURE %d %d %d %.9g %d %s %d" % (

@@ -87,9 +87,11 @@ SegmentationMetrics evaluate_segmentation(const Labelled& truth, const Labelled&
     const auto& ps = predicted.surfaces.at(seg);
     if (ts && ps) {
       const ParamError e = compare_surfaces(*ps, *ts, diagonal);
-      if (tk != static_cast<int>(SurfaceKind::kPlane) && tk != static_cast<int>(SurfaceKind::kCone))
+      const bool free_form = tk == static_cast<int>(SurfaceKind::kBSpline);  // position only
+      if (tk != static_cast<int>(SurfaceKind::kPlane) &&
+          tk != static_cast<int>(SurfaceKind::kCone) && !free_form)
         radius.push_back(e.radius);
-      if (tk != static_cast<int>(SurfaceKind::kSphere)) axis.push_back(e.angle);
+      if (tk != static_cast<int>(SurfaceKind::kSphere) && !free_form) axis.push_back(e.angle);
       position.push_back(e.position);
     }
   }

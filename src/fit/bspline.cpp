@@ -162,7 +162,21 @@ Eigen::Vector2d foot_parameters(const BSpline& s, const Eigen::Vector3d& p) {
         j.du.dot(j.dv) + r.dot(j.duv), j.dv.dot(j.dv) + r.dot(j.dvv);
     if (h(0, 0) <= 0 || h.determinant() <= 0)  // not convex here: Gauss-Newton
       h << j.du.dot(j.du), j.du.dot(j.dv), j.du.dot(j.dv), j.dv.dot(j.dv);
-    Eigen::Vector2d step = -h.inverse() * g;
+    // A coordinate on the domain's border whose descent leads out of it stays there; the step
+    // is Newton's in the other alone (projected Newton).
+    const double lo[2] = {s.knots_u(0), s.knots_v(0)};
+    const double hi[2] = {s.knots_u(s.knots_u.size() - 1), s.knots_v(s.knots_v.size() - 1)};
+    bool held[2];
+    for (int k = 0; k < 2; ++k)
+      held[k] = (x[k] <= lo[k] && g[k] > 0) || (x[k] >= hi[k] && g[k] < 0);
+    if (held[0] && held[1]) break;  // a corner of the domain
+    Eigen::Vector2d step = Eigen::Vector2d::Zero();
+    if (held[0] || held[1]) {
+      const int k = held[0] ? 1 : 0;
+      step[k] = -g[k] / h(k, k);
+    } else {
+      step = -h.inverse() * g;
+    }
     // Steps are halved while they lengthen the distance, except the small last ones of the
     // quadratic convergence, whose effect on the distance rounding hides.
     const bool small = step.norm() < 1e-6 * size;

@@ -29,7 +29,16 @@ BSpline::Knots knots_from(const nlohmann::json& a, const std::string& key, std::
   for (std::size_t i = 1; i < order; ++i)
     if (k[i] != k[0] || k[k.size() - 1 - i] != k.back())
       throw std::runtime_error(key + " is not clamped");
-  if (!(k.back() > k.front())) throw std::runtime_error(key + " spans nothing");
+  // Clamped exactly: each end repeated kDegree + 1 times, no inner knot more than kDegree.
+  if (!(k[order] > k[0]) || !(k[k.size() - 1 - order] < k.back()))
+    throw std::runtime_error(key + " repeats an end knot more than " + std::to_string(order) +
+                             " times");
+  for (std::size_t i = order, run = 1; i + order < k.size(); ++i) {
+    run = k[i] == k[i - 1] ? run + 1 : 1;
+    if (run > order - 1)
+      throw std::runtime_error(key + " repeats an inner knot more than " +
+                               std::to_string(order - 1) + " times");
+  }
   return Eigen::Map<const BSpline::Knots>(k.data(), static_cast<Eigen::Index>(k.size()));
 }
 

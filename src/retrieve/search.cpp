@@ -56,7 +56,8 @@ Query make_query(std::span<const V> positions, std::span<const V> normals,
         std::holds_alternative<Plane>(*faces[labels[i]]))
       members[labels[i]].push_back(positions[i]);
   for (std::size_t f = 0; f < faces.size(); ++f) {
-    if (!faces[f] || count[f] < min_points) continue;
+    // Free-form faces are no features: no model's index holds one to match them.
+    if (!faces[f] || kind_of(*faces[f]) == SurfaceKind::kBSpline || count[f] < min_points) continue;
     Surface s = *faces[f];
     if (auto* p = std::get_if<Plane>(&s)) {
       const V towards = !normals.empty() ? normal_sum[f]

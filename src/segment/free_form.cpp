@@ -12,11 +12,13 @@ namespace c2c::segment_detail {
 void Segmenter::merge_free_form() {
   sync_points();
   const double smooth = std::cos(10 * std::numbers::pi / 180);
-  // A fragment of a free-form surface is a small piece of a large analytic surface: its fitted
-  // normals stay within 40 degrees of their mean. A designed curved face sweeps them further (a
-  // fillet a quarter turn, 45 degrees either way; a sphere's corner an octant, a bore all round).
-  // A group needs two curved fragments: planes alone are planes (fragments of a warped one are
-  // the scanner's systematic error), and a plane with one curved face is a plane and its blend.
+  // A fragment of a free-form surface is a piece of a larger analytic surface: its fitted
+  // normals stay within 60 degrees of their mean (a fragment on a steep ridge of a sheet sweeps
+  // 54). A bore, a boss or a full cone sweeps them further and never joins; a fillet (45 either
+  // way) and a sphere's corner (54.7) are gentle by this test, and what keeps a plane with its
+  // fillets out is the next rule and the score. A group needs two curved fragments: planes alone
+  // are planes (fragments of a warped one are the scanner's systematic error), and a plane with
+  // one curved face is a plane and its blend.
   const double gentle_cos = std::cos(60 * std::numbers::pi / 180);
   std::vector<char> gentle(faces_.size(), 0);
   for (std::size_t f = 0; f < faces_.size(); ++f) {

@@ -268,15 +268,13 @@ class Segmenter {
 
   // Free-form regions: a smooth surface no analytic kind explains comes out of growth as many
   // analytic fragments, each within the noise on its own part, each curved but gently (its fitted
-  // normals within 40 degrees of their mean; a fillet, a sphere's corner or a bore sweeps them
-  // further). A component of such faces joined by smooth boundaries (fitted normals
-  // within 10 degrees across them), two of them curved at least (planes alone are planes; a plane
-  // and one curved face, a plane and its blend), becomes one B-spline face when one B-spline
-  // explains the union
-  // within kFreeFormSigmas noise and costs less than the fragments, on an even subsample of n of
-  // its points: RSS / sigma^2 + poles ln n against the fragments' RSS on their own surfaces /
-  // sigma^2 + their parameters ln n + a bit for each graph edge across their boundaries (at the
-  // subsample's density).
+  // normals within 60 degrees of their mean; a bore or a boss sweeps them further). A component of
+  // such faces joined by smooth boundaries (fitted normals within 10 degrees across them), two of
+  // them curved at least (planes alone are planes; a plane and one curved face, a plane and its
+  // blend), becomes one B-spline face when one B-spline explains the union within kFreeFormSigmas
+  // noise and costs less than the fragments, on an even subsample of n of its points: RSS / sigma^2
+  // + poles ln n against the fragments' RSS on their own surfaces / sigma^2 + their parameters ln n
+  // + a bit for each graph edge across their boundaries (at the subsample's density).
   void merge_free_form();
 
   // Boundary points go to the neighbouring face that explains them best, ring after ring (a

@@ -104,6 +104,12 @@ TEST(BSplineJson, MalformedParamsAreRefusedWithTheirPlace) {
   f["params"]["knots_u"].erase(0);
   refused(f, "knots_u");
   f = good;
+  f["params"]["knots_u"][4] = f["params"]["knots_u"][0];  // an end knot 5 times: an empty span
+  refused(f, "repeats an end knot");
+  f = good;
+  std::swap(f["params"]["knots_v"][4], f["params"]["knots_v"][5]);
+  refused(f, "not ascending");
+  f = good;
   f["params"]["degrees"] = {2, 3};
   refused(f, "degrees");
   f = good;
