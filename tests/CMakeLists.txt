@@ -75,7 +75,7 @@ c2c_test(snap_test
   SOURCES snap/snap_test.cpp
   LIBS c2c::snap c2c::synth)
 c2c_test(pipeline_test
-  SOURCES pipeline/convert_test.cpp pipeline/scene_test.cpp
+  SOURCES pipeline/convert_test.cpp pipeline/outputs_test.cpp pipeline/scene_test.cpp
   LIBS c2c::pipeline c2c::synth c2c::eval c2c::export)
 c2c_test(real_scenes_test
   SOURCES pipeline/real_scenes_test.cpp

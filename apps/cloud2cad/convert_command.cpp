@@ -98,9 +98,10 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const io::LengthUnit
     msg << "a support with " << r.objects.size() << " objects on it, " << closed
         << " of them closed solids";
     if (rep.solid.closed) msg << " (volume " << rep.solid.volume << ")";
-  } else if (rep.solid.closed)
+  } else if (rep.solid.closed) {
     msg << "closed solid, volume " << rep.solid.volume;
-  else
+    if (!rep.solid.valid) msg << ", NOT valid: " << rep.solid.note;
+  } else
     msg << "open faces: " << r.note;
   info(g, msg.str());
 }

@@ -116,7 +116,11 @@ def test_python_and_cli_give_identical_labels_and_faces(cli, example, kinect, tm
         assert np.array_equal(result.labels, np.loadtxt(labels, dtype=np.int32))
         cli_report = json.loads(report.read_text())
         assert comparable(result.faces) == comparable(cli_report["faces"])
-        assert result.solid == {k: v for k, v in cli_report["solid"].items()}
+        # The CLI read back the STEP it wrote; the module's conversion wrote no file.
+        read_back = cli_report["solid"].pop("read_back", None)
+        assert result.solid == cli_report["solid"]
+        if result.solid["closed"]:
+            assert read_back["solids"] == result.solid["solids"] and read_back["valid"]
 
 
 def test_a_scene_gives_its_support_and_objects(cli, kinect, tmp_path):

@@ -19,7 +19,9 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
 #include <gp_Trsf.hxx>
+#include <iomanip>
 #include <mutex>
+#include <sstream>
 
 #include "c2c/core/error.h"
 #include "guarded_occt.h"
@@ -149,9 +151,8 @@ TopoDS_Shape read_cad_here(const std::filesystem::path& path, const std::string&
   return shape;
 }
 
-}  // namespace
-
-Shape read_cad(const std::filesystem::path& path, const std::string& unit) {
+// The file's extension, lower case, once the file is known to exist and to be STEP, IGES or BREP.
+std::string cad_extension(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw Error(ErrorCode::kFileNotFound, path.string() + ": no such file");
@@ -161,6 +162,13 @@ Shape read_cad(const std::filesystem::path& path, const std::string& unit) {
     throw Error(ErrorCode::kFormat, path.string() +
                                         ": unknown CAD format (expected .step, "
                                         ".stp, .iges, .igs or .brep)");
+  return ext;
+}
+
+}  // namespace
+
+Shape read_cad(const std::filesystem::path& path, const std::string& unit) {
+  const std::string ext = cad_extension(path);
   // The readers are not hardened against hostile input: they read the file first in a child
   // process, so that one that crashes or hangs them is a format error here, not the end of `index`
   // over a whole library; then here, where the same reading of the same bytes gives the shape.
@@ -172,6 +180,28 @@ Shape read_cad(const std::filesystem::path& path, const std::string& unit) {
   if (!occt::run_in_child("OpenCASCADE's reader", probe, kReadTimeLimitSeconds, why))
     throw Error(ErrorCode::kFormat, path.string() + ": " + why);
   return make_shape(read_cad_here(path, ext, unit));
+}
+
+ShapeSummary read_cad_summary(const std::filesystem::path& path, const std::string& unit) {
+  const std::string ext = cad_extension(path);
+  const auto summarise = [&] {
+    const ShapeSummary s = make_shape(read_cad_here(path, ext, unit)).summary();
+    std::ostringstream out;
+    out << std::setprecision(17) << s.solids << ' ' << s.shells << ' ' << s.faces << ' ' << s.edges
+        << ' ' << s.vertices << ' ' << s.closed << ' ' << s.valid << ' ' << s.area << ' '
+        << s.volume;
+    return out.str();
+  };
+  std::string why;
+  const auto text =
+      occt::run_in_child("OpenCASCADE's reader", summarise, kReadTimeLimitSeconds, why);
+  if (!text) throw Error(ErrorCode::kFormat, path.string() + ": " + why);
+  ShapeSummary s;
+  std::istringstream in(*text);
+  in >> s.solids >> s.shells >> s.faces >> s.edges >> s.vertices >> s.closed >> s.valid >> s.area >>
+      s.volume;
+  if (!in) throw Error(ErrorCode::kInternal, path.string() + ": the reader's summary is garbled");
+  return s;
 }
 
 }  // namespace c2c

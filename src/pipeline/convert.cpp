@@ -532,7 +532,9 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
     rep.edges.push_back({e.face_a, e.face_b, edge_kind_name(e.kind), e.length});
   const MassProperties m = r.note.empty() ? r.solid.mass : mass_properties(r.model);
   rep.solid.closed = r.note.empty() && r.solid.closed;
-  rep.solid.valid = r.model.summary().valid;
+  const ShapeSummary built = r.model.summary();
+  rep.solid.valid = built.valid;
+  rep.solid.solids = built.solids;
   rep.solid.volume = rep.solid.closed ? m.volume : 0;
   rep.solid.area = m.area;
   rep.solid.centroid = m.centroid;

@@ -1,7 +1,11 @@
 #include "c2c/pipeline/outputs.h"
 
+#include <cmath>
+#include <iomanip>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "c2c/brep/shape.h"
 #include "c2c/brep/tessellation.h"
 #include "c2c/core/palette.h"
 #include "c2c/core/stopwatch.h"
@@ -77,7 +81,29 @@ std::vector<std::string> model_part_names(const ConvertResult& r) {
   return names;
 }
 
+// Relative volume difference within which the file read back holds the solid that was built (the
+// file's decimal coordinates and the reader's repairs move it by far less).
+constexpr double kReadBackVolumeTolerance = 1e-3;
+
 }  // namespace
+
+void check_read_back(const std::filesystem::path& model, const std::string& unit,
+                     report::SolidReport& solid) {
+  if (!solid.closed || cad_format_from_extension(model) == CadFormat::kStl) return;
+  const ShapeSummary s = read_cad_summary(model, unit);
+  solid.read_back = report::ReadBack{s.solids, s.faces, s.valid, s.volume};
+  const bool agrees =
+      s.valid && s.solids == solid.solids &&
+      std::abs(s.volume - solid.volume) <= kReadBackVolumeTolerance * std::abs(solid.volume);
+  if (agrees || !solid.valid) return;
+  solid.valid = false;
+  std::ostringstream why;
+  why << std::setprecision(6) << model.filename().string() << " read back holds " << s.solids
+      << (s.solids == 1 ? " solid" : " solids") << " (" << solid.solids << " built), "
+      << (s.valid ? "valid" : "not valid") << ", volume " << s.volume << " (built " << solid.volume
+      << ")";
+  solid.note = solid.note.empty() ? why.str() : solid.note + "; " + why.str();
+}
 
 report::ConversionReport write_conversion(const PointCloud& cloud, const ConvertResult& r,
                                           const io::LengthUnit& unit,
@@ -92,6 +118,7 @@ report::ConversionReport write_conversion(const PointCloud& cloud, const Convert
     options.face_names = model_face_names(r, rep);
     options.part_names = model_part_names(r);
     write_shape(files.model, r.model, options, progress);
+    check_read_back(files.model, unit.name, rep.solid);
     rep.timings.emplace_back("export", clock.lap());
   }
   const Segmentation& seg = r.segmentation;

@@ -31,12 +31,16 @@ nlohmann::json report_json(const ConversionReport& r) {
   timings["total"] = total;
   nlohmann::json solid = {{"closed", r.solid.closed},
                           {"valid", r.solid.valid},
+                          {"solids", r.solid.solids},
                           {"volume", r.solid.volume},
                           {"area", r.solid.area},
                           {"centroid", vector_json(r.solid.centroid)},
                           {"principal_moments", vector_json(r.solid.principal_moments)}};
   if (!r.solid.repair.empty()) solid["repair"] = r.solid.repair;
   if (!r.solid.note.empty()) solid["note"] = r.solid.note;
+  if (const auto& b = r.solid.read_back)
+    solid["read_back"] = {
+        {"solids", b->solids}, {"faces", b->faces}, {"valid", b->valid}, {"volume", b->volume}};
   nlohmann::json relations = nlohmann::json::array();
   for (const ReportRelation& x : r.relations)
     relations.push_back({{"kind", x.kind}, {"faces", {x.a, x.b}}, {"rms_change", x.rms_change}});
@@ -182,6 +186,13 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
     if (s.has("principal_moments")) r.solid.principal_moments = s.at("principal_moments").vector();
     if (s.has("repair")) r.solid.repair = s.at("repair").text();
     if (s.has("note")) r.solid.note = s.at("note").text();
+    if (s.has("solids")) r.solid.solids = static_cast<int>(count(s.at("solids")));
+    if (s.has("read_back")) {
+      const JsonField b = s.at("read_back");
+      r.solid.read_back =
+          ReadBack{static_cast<int>(count(b.at("solids"))), static_cast<int>(count(b.at("faces"))),
+                   b.at("valid").boolean(), b.at("volume").number(0)};
+    }
   }
   if (root.has("timings")) {
     const JsonField t = root.at("timings");

@@ -24,8 +24,11 @@ ConversionReport example() {
   r.relations.push_back({"perpendicular", 0, 1, 0.001});
   r.edges.push_back({0, 1, "exact", 31.4});
   r.edges.push_back({1, -1, "approximate", 3.0});
-  r.solid = {true, true, 785.4, 471.2, {0, 0, 5}, {1, 2, 3}, "ShapeFix_Shape: valid after repair",
-             ""};
+  r.solid = {true,      true,
+             1,         785.4,
+             471.2,     {0, 0, 5},
+             {1, 2, 3}, "ShapeFix_Shape: valid after repair",
+             "",        ReadBack{1, 3, true, 785.39}};
   r.timings = {{"normals", 0.25}, {"segmentation", 1.5}};
   r.rescan.push_back({"inferred", 3, {0, 0, -1}, 5.0, 0, "no point saw it"});
   r.files = {"/scans/a.ply", "/out/a.step", "/out/a.labels", "M", "given"};

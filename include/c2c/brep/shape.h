@@ -53,4 +53,8 @@ Shape compound_of(const std::vector<Shape>& parts);
 // minutes (the reader runs in a child process).
 Shape read_cad(const std::filesystem::path& path, const std::string& unit = "MM");
 
+// The summary of the model in the file, read and checked in a child process, as a CAD program
+// reading the file would find it; the same errors as read_cad.
+ShapeSummary read_cad_summary(const std::filesystem::path& path, const std::string& unit = "MM");
+
 }  // namespace c2c

@@ -35,4 +35,11 @@ report::ConversionReport write_conversion(const PointCloud& cloud, const Convert
                                           const ConversionFiles& files,
                                           const ProgressFn& progress = {});
 
+// A CAD program reads the file, not the shape in memory. For a closed `solid` written to a STEP,
+// IGES or BREP `model` file (in `unit`): records what the file read back holds, and calls the
+// solid not valid, saying why in its note, unless the file holds as many solids as were built,
+// valid, of the same volume.
+void check_read_back(const std::filesystem::path& model, const std::string& unit,
+                     report::SolidReport& solid);
+
 }  // namespace c2c

@@ -25,15 +25,27 @@ struct ReportFace {
   std::string kind_rule;  // SegmentFace::kind_rule; empty for unknown and inferred faces
 };
 
+// The model file as a CAD program reading it finds it (STEP, IGES and BREP files).
+struct ReadBack {
+  int solids = 0;
+  int faces = 0;
+  bool valid = false;  // BRepCheck_Analyzer accepts what was read
+  double volume = 0;
+};
+
 struct SolidReport {
   bool closed = false;
+  // BRepCheck_Analyzer accepts the model; for a closed solid written to a CAD file, the file read
+  // back holds as many solids, valid, of the same volume
   bool valid = false;
+  int solids = 0;  // in the model
   double volume = 0;
   double area = 0;
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   Eigen::Vector3d principal_moments = Eigen::Vector3d::Zero();  // unit density, about the centroid
-  std::string repair;  // what ShapeFix changed after the exact construction
-  std::string note;    // why there is no closed solid, when there is none
+  std::string repair;                 // what ShapeFix changed after the exact construction
+  std::string note;                   // why there is no closed solid, when there is none
+  std::optional<ReadBack> read_back;  // of a closed solid's CAD file
 };
 struct ReportRelation {
   std::string
