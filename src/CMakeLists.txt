@@ -23,7 +23,7 @@ set(C2C_OCCT_LIBS TKernel TKMath TKG3d TKGeomBase TKBRep TKTopAlgo TKPrim TKBO T
 
 c2c_module(brep
   SOURCES brep/shape.cpp brep/faceted.cpp brep/face_analysis.cpp brep/patches.cpp
-          brep/occt_geometry.cpp brep/arrangement.cpp brep/solid.cpp brep/closure.cpp
+          brep/occt_geometry.cpp brep/arrangement.cpp brep/merge_pieces.cpp brep/solid.cpp brep/closure.cpp
           brep/tessellation.cpp brep/guarded_occt.cpp
   PUBLIC_DEPS c2c::core c2c::fit
   PRIVATE_DEPS ${C2C_OCCT_LIBS})

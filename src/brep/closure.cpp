@@ -112,7 +112,6 @@ Closure close_solid(std::vector<SolidFace> faces, std::span<const Eigen::Vector3
     for (const Plane& p : closing) faces.push_back({p, {}, {}});
     SolidOptions again = opt.solid;
     again.span_box = faces.size() <= opt.max_faces_spanning_box;
-    if (c.solid.unify_failed) again.unify_time_limit_s = 0;
     again.time_limit_s = deadline.option_left(0.1);
     // On a support that leaves no side to close, spanning the box alone may close what the
     // margins left open (a side seen only in part, behind the next object).

@@ -6,16 +6,13 @@
 #include <unistd.h>
 
 #include <BRepTools.hxx>
-#include <BRepTools_History.hxx>
 #include <BRep_Builder.hxx>
 #include <ShapeBuild_ReShape.hxx>
 #include <ShapeFix_Shape.hxx>
-#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_IndexedMapOfShape.hxx>
-#include <TopTools_ListOfShape.hxx>
 #include <cerrno>
 #include <cmath>
 #include <sstream>
@@ -72,22 +69,6 @@ std::optional<Images> images_from_text(const std::string& text, std::size_t n_fa
     u.images.emplace_back(result_faces(r), k);
   }
   return u;
-}
-
-Images unify(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces) {
-  ShapeUpgrade_UnifySameDomain unify(shape, Standard_True, Standard_True, Standard_False);
-  unify.Build();
-  Images r{unify.Shape(), {}};
-  const Handle(BRepTools_History) hist = unify.History();
-  for (std::size_t k = 0; k < faces.size(); ++k) {
-    const TopTools_ListOfShape& mod = hist->Modified(faces[k]);
-    if (!mod.IsEmpty()) {
-      for (const TopoDS_Shape& m : mod) r.images.emplace_back(m, static_cast<int>(k));
-    } else if (!hist->IsRemoved(faces[k])) {
-      r.images.emplace_back(faces[k], static_cast<int>(k));
-    }
-  }
-  return r;
 }
 
 Images fix(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces) {
@@ -202,12 +183,6 @@ std::optional<Images> run_guarded(const std::string& what, const Operation& op,
       what, [&] { return images_to_text(op(shape, faces)); }, seconds, why);
   if (!text) return std::nullopt;
   return images_from_text(*text, faces.size(), what, why);
-}
-
-std::optional<Images> unify_same_domain(const TopoDS_Shape& shape,
-                                        const std::vector<TopoDS_Shape>& faces, double seconds,
-                                        std::string& why) {
-  return run_guarded("UnifySameDomain", unify, shape, faces, seconds, why);
 }
 
 std::optional<Images> fix_shape(const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,

@@ -1,7 +1,7 @@
 // OCCT 7.6 operations that can run for many minutes or crash on some arrangements of curved
-// pieces (ShapeUpgrade_UnifySameDomain has no progress or cancel hook; ShapeFix_Shape can recurse
-// without end through its reshape history and overflow the stack). Each runs in a forked child
-// that hands back the result as BREP text, and is killed when it runs out of time: the caller
+// pieces (the boolean arrangement's nested stages do not check its break; ShapeFix_Shape can
+// recurse without end through its reshape history and overflow the stack). Each runs in a forked
+// child that hands back the result as BREP text, and is killed when it runs out of time: the caller
 // gets nullopt and a reason instead of a hang or a crash.
 #pragma once
 
@@ -33,12 +33,6 @@ std::optional<std::string> run_in_child(const std::string& what,
 std::optional<Images> run_guarded(const std::string& what, const Operation& op,
                                   const TopoDS_Shape& shape, const std::vector<TopoDS_Shape>& faces,
                                   double seconds, std::string& why);
-
-// Faces of one surface in `shape` merged (edges too); `faces` are the faces whose images are
-// wanted. nullopt, with `why` set, when the unify failed or ran past `seconds`.
-std::optional<Images> unify_same_domain(const TopoDS_Shape& shape,
-                                        const std::vector<TopoDS_Shape>& faces, double seconds,
-                                        std::string& why);
 
 // ShapeFix_Shape's repair of `shape`, with the images of `faces`; nullopt, with `why` set, when
 // it failed, crashed or ran past `seconds`.

@@ -34,6 +34,7 @@
 #include "c2c/core/error.h"
 #include "c2c/core/union_find.h"
 #include "guarded_occt.h"
+#include "merge_pieces.h"
 #include "occt_geometry.h"
 #include "occt_shape.h"
 
@@ -167,42 +168,31 @@ void make_shells(Boundary& b) {
   b.shape = shells.size() == 1 ? single : TopoDS_Shape(solids);
 }
 
-// 5. Pieces of one surface merged and an invalid result repaired: the result, with each of its
-// face images' boundary face; out's valid, repair and unify_failed say what happened.
-// ShapeUpgrade_UnifySameDomain (OCCT 7.6) can run for minutes on a few hundred pieces of spheres
-// and tori, and on some arrangements of far fewer: beyond kMaxUnify pieces the solid keeps them,
-// and the unify runs under a time limit; either way the report says so.
+// 5. Pieces of one surface merged (merge_pieces.h) and an invalid result repaired: the result,
+// with each of its face images' boundary face; out's valid and repair say what happened.
 struct Merged {
   TopoDS_Shape shape;
   std::vector<std::pair<TopoDS_Shape, int>> images;  // result face, boundary face index
 };
 
 Merged merge_and_repair(const Boundary& b, const SolidOptions& opt, SolidResult& out) {
-  constexpr std::size_t kMaxUnify = 150;
-  Merged m{b.shape, {}};
-  bool unified = false;
-  if (b.faces.size() > kMaxUnify) {
-    out.repair =
-        "faces of one surface left unmerged (" + std::to_string(b.faces.size()) + " pieces)";
-  } else if (!(opt.unify_time_limit_s > 0)) {
-    out.repair =
-        "faces of one surface left unmerged (UnifySameDomain had already failed on these "
-        "surfaces)";
-  } else {
-    std::string why;
-    if (auto u = occt::unify_same_domain(b.shape, {b.faces.begin(), b.faces.end()},
-                                         opt.unify_time_limit_s, why)) {
-      m.shape = u->shape;
-      m.images = std::move(u->images);
-      unified = true;
-    } else {
-      out.repair = "faces of one surface left unmerged (" + why + ")";
-      out.unify_failed = true;
-    }
-  }
-  if (!unified)
+  const detail::PieceMerge pm = detail::merge_pieces(b.faces);
+  Boundary joined;
+  joined.faces = pm.faces;
+  make_shells(joined);
+  Merged m{joined.shape, {}};
+  for (std::size_t k = 0; k < b.faces.size(); ++k)
+    m.images.emplace_back(pm.faces[pm.face_of[k]], static_cast<int>(k));
+  if (pm.kept_groups > 0)
+    out.repair = "faces of one surface left in pieces on " + std::to_string(pm.kept_groups) +
+                 " surfaces (their edges did not chain into one valid face)";
+  if (pm.faces.size() < b.faces.size() && !BRepCheck_Analyzer(m.shape).IsValid() &&
+      BRepCheck_Analyzer(b.shape).IsValid()) {
+    m = Merged{b.shape, {}};
     for (std::size_t k = 0; k < b.faces.size(); ++k)
       m.images.emplace_back(b.faces[k], static_cast<int>(k));
+    out.repair = "faces of one surface left in pieces (merged, they made no valid solid)";
+  }
   out.valid = BRepCheck_Analyzer(m.shape).IsValid();
   if (out.valid) return m;
   // The faces ShapeFix rebuilt keep their pieces' evidence: follow its history.
@@ -420,14 +410,11 @@ SolidResult build_solid(const std::vector<SolidFace>& faces, const SolidOptions&
   for (const SolidFace& f : faces)
     for (const Vec3& p : f.points) box.extend(p);
   SolidOptions again = opt;
-  if (r.unify_failed) again.unify_time_limit_s = 0;
   if (deadline.limited()) {  // the retry has what the first try left of the time limit
     again.time_limit_s = deadline.seconds_left();
     if (again.time_limit_s <= 0) return r;
-    again.unify_time_limit_s = std::min(again.unify_time_limit_s, again.time_limit_s);
   }
   SolidResult fuzzy = build_solid_once(faces, again, 1e-5 * box.diagonal().norm());
-  fuzzy.unify_failed = fuzzy.unify_failed || r.unify_failed;
   if (!fuzzy.shape.is_null() && fuzzy.valid && fuzzy.closed) {
     fuzzy.repair += std::string(fuzzy.repair.empty() ? "" : "; ") +
                     "boolean with a fuzzy tolerance (" + r.note + ")";

@@ -83,39 +83,33 @@ std::vector<std::string> all_models() {
 INSTANTIATE_TEST_SUITE_P(Library, ExactSolid, ::testing::ValuesIn(all_models()),
                          [](const auto& info) { return info.param; });
 
-// Two crossing cylinders of equal radius meet in a singular curve: the boolean's raw result
-// fails BRepCheck and needs ShapeFix (reported), but the solid is right.
-TEST(ExactSolid, TeeOfEqualCylindersIsRepairedAndRight) {
+// Two crossing cylinders of equal radius meet in a singular curve (through UnifySameDomain the
+// result failed BRepCheck and needed ShapeFix; the merge of pieces leaves it valid): the solid is
+// right.
+TEST(ExactSolid, TeeOfEqualCylindersIsRight) {
   const ExactInput in = exact_input("tee", 20000);
   const SolidResult r = build_solid(in.faces, in.options);
   ASSERT_FALSE(r.shape.is_null()) << r.note;
   EXPECT_TRUE(r.valid);
   EXPECT_TRUE(r.closed);
-  EXPECT_FALSE(r.repair.empty());
   // Regression floors as in ClosedValidWithTheModelsVolume.
   EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
   EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
 }
 
-// The unify of faces on one surface runs in a child process under a time limit: one that runs
-// out leaves the pieces unmerged, says so, and the solid is still right.
-TEST(ExactSolid, UnifyOutOfTimeLeavesPiecesAndSaysSo) {
-  ExactInput in = exact_input("l_bracket", 10000);  // the inner planes cut the outer ones in two
-  const SolidResult merged = build_solid(in.faces, in.options);
-  ASSERT_FALSE(merged.shape.is_null()) << merged.note;
-  EXPECT_TRUE(merged.repair.empty()) << merged.repair;
-  EXPECT_EQ(merged.faces.size(), in.faces.size());
-  for (const SolidResultFace& f : merged.faces) EXPECT_GE(f.source, 0);
-  in.options.unify_time_limit_s = 1e-6;
-  const SolidResult pieces = build_solid(in.faces, in.options);
-  ASSERT_FALSE(pieces.shape.is_null()) << pieces.note;
-  EXPECT_NE(pieces.repair.find("ran past"), std::string::npos) << pieces.repair;
-  EXPECT_TRUE(pieces.unify_failed);  // a retry on these surfaces would not wait for it again
-  EXPECT_TRUE(pieces.valid);
-  EXPECT_TRUE(pieces.closed);
-  EXPECT_GT(pieces.faces.size(), merged.faces.size());
-  // The same cells with their faces left in pieces: equal volumes up to the integration's rounding.
-  EXPECT_NEAR(pieces.mass.volume, merged.mass.volume, 1e-6 * merged.mass.volume);
+// The inner planes of the L-bracket cut its outer ones in two: the solid has each surface's
+// pieces merged back into one face, and nothing left to say about it.
+TEST(ExactSolid, PiecesOfOneSurfaceMergeIntoOneFace) {
+  const ExactInput in = exact_input("l_bracket", 10000);
+  const SolidResult r = build_solid(in.faces, in.options);
+  ASSERT_FALSE(r.shape.is_null()) << r.note;
+  EXPECT_TRUE(r.valid);
+  EXPECT_TRUE(r.closed);
+  EXPECT_TRUE(r.repair.empty()) << r.repair;
+  EXPECT_EQ(r.faces.size(), in.faces.size());
+  EXPECT_EQ(r.shape.summary().faces, static_cast<int>(in.faces.size()));
+  for (const SolidResultFace& f : r.faces) EXPECT_GE(f.source, 0);
+  EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-6 * in.truth.volume);
 }
 
 // No closed cell: one plane alone encloses nothing, and the result says so.

@@ -2,8 +2,8 @@
 // Every surface is extended beyond its points, BOPAlgo_MakerVolume splits space into the cells
 // they enclose, each cell is labelled inside or outside by a minimum cut that weighs the oriented
 // point evidence on the cells' faces against boundary area that no point supports, and the
-// boundary of the inside cells, unified by ShapeUpgrade_UnifySameDomain, is the solid. Exact edges
-// and vertices (tangent contacts included) come out of the boolean.
+// boundary of the inside cells, its pieces of one surface merged into one face each, is the solid.
+// Exact edges and vertices (tangent contacts included) come out of the boolean.
 #pragma once
 #include <Eigen/Core>
 #include <string>
@@ -28,10 +28,9 @@ struct SolidFace {
 struct SolidOptions {
   double density = 0;  // scan points per unit area (required)
   double margin = 0;   // extension of each surface beyond its points; default 15% of the diagonal
-  bool span_box = false;          // extend every surface over the scan's whole bounding box too
-  double time_limit_s = 60;       // the boolean gives up past it (0: none)
-  double unify_time_limit_s = 8;  // merging the faces of one surface gives up past it (0: not run)
-  double fix_time_limit_s = 30;   // ShapeFix's repair of an invalid construction gives up past it
+  bool span_box = false;         // extend every surface over the scan's whole bounding box too
+  double time_limit_s = 60;      // the boolean gives up past it (0: none)
+  double fix_time_limit_s = 30;  // ShapeFix's repair of an invalid construction gives up past it
   std::size_t max_points_per_face = 1500;  // evidence is gathered on an even subsample
   double min_support = 0.2;  // a face piece with fewer points than this fraction of its expected
                              // count is unsupported
@@ -71,8 +70,6 @@ struct SolidResult {
   int cells = 0, inside_cells = 0;
   double explained = 0;   // fraction of the faces' points that lie on the solid's boundary
   int flipped_faces = 0;  // faces whose normals the labelling read reversed
-  // UnifySameDomain ran out of time or failed: a retry on these surfaces skips it
-  bool unify_failed = false;
   std::vector<SolidResultFace> faces;
   std::vector<SolidEdge> edges;
   MassProperties mass;
