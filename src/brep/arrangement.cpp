@@ -123,7 +123,7 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
   std::vector<TopoDS_Shape> args;
   std::vector<int> face_of_arg;  // the input face each argument extends (some extend to none)
   for (std::size_t i = 0; i < faces.size(); ++i) {
-    a.geoms.push_back(occt::geom_surface(faces[i].surface));
+    a.geoms.push_back(occt::geom_surface(faces[i].surface, faces[i].points));
     a.origin_of_surface[a.geoms.back().get()] = static_cast<int>(i);
     const TopoDS_Face f = extended_face(faces[i], a.geoms.back(), margin, corners, opt.span_box);
     if (f.IsNull()) continue;

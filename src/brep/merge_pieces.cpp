@@ -166,12 +166,15 @@ PieceMerge merge_pieces(const std::vector<TopoDS_Face>& pieces) {
       uses[i].push_back({p, e});
     }
   // Pieces on one surface (handle and location), one orientation, across an edge only they use,
-  // once each and in opposite senses, that is no seam of the surface.
+  // once each and in opposite senses.
   auto same_side = [&](int p, int q) {
     TopLoc_Location lp, lq;
     return BRep_Tool::Surface(pieces[p], lp) == BRep_Tool::Surface(pieces[q], lq) &&
            lp.IsEqual(lq) && pieces[p].Orientation() == pieces[q].Orientation();
   };
+  // Not across a seam of the surface: the pieces' parameters are in one period, so a face across
+  // it would need its curves on the surface moved by a period (the arrangement puts the seam where
+  // the face has no points, occt::geom_surface).
   UnionFind groups(pieces.size());
   std::vector<bool> between(uses.size(), false);  // an edge two joined pieces share
   for (std::size_t i = 0; i < uses.size(); ++i) {

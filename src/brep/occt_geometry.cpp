@@ -11,7 +11,10 @@
 #include <TColStd_HArray1OfInteger.hxx>
 #include <TColStd_HArray1OfReal.hxx>
 #include <TColgp_Array2OfPnt.hxx>
+#include <algorithm>
+#include <cmath>
 #include <gp_Ax3.hxx>
+#include <numbers>
 #include <vector>
 
 #include "c2c/fit/bspline.h"
@@ -54,31 +57,59 @@ Handle(Geom_Surface) bspline_surface(const BSpline& s) {
                                  BSpline::kDegree, BSpline::kDegree);
 }
 
+// The seam's direction about `axis` through `origin`: the frame's own (x) without points, else the
+// middle of the widest angle between the points' directions (an even subsample of them).
+gp_Dir seam_direction(const Eigen::Vector3d& origin, const Eigen::Vector3d& axis,
+                      std::span<const Eigen::Vector3d> points) {
+  constexpr std::size_t kSample = 4096;
+  constexpr double kTwoPi = 2 * std::numbers::pi;
+  Eigen::Vector3d x, y;
+  orthonormal_frame(axis, x, y);
+  std::vector<double> angle;
+  const std::size_t stride = std::max<std::size_t>(1, points.size() / kSample);
+  for (std::size_t k = 0; k < points.size(); k += stride) {
+    const Eigen::Vector3d d = points[k] - origin;
+    angle.push_back(std::atan2(d.dot(y), d.dot(x)));
+  }
+  if (angle.empty()) return dir(x);
+  std::sort(angle.begin(), angle.end());
+  double gap = angle.front() + kTwoPi - angle.back();
+  double at = angle.back() + gap / 2;
+  for (std::size_t k = 0; k + 1 < angle.size(); ++k)
+    if (angle[k + 1] - angle[k] > gap) {
+      gap = angle[k + 1] - angle[k];
+      at = angle[k] + gap / 2;
+    }
+  return dir(std::cos(at) * x + std::sin(at) * y);
+}
+
 }  // namespace
 
-Handle(Geom_Surface) geom_surface(const Surface& s) {
+Handle(Geom_Surface) geom_surface(const Surface& s, std::span<const Eigen::Vector3d> points) {
   return std::visit(
-      [](const auto& x) -> Handle(Geom_Surface) {
+      [points](const auto& x) -> Handle(Geom_Surface) {
         using T = std::decay_t<decltype(x)>;
         Eigen::Vector3d u, v;
         if constexpr (std::is_same_v<T, Plane>) {
           orthonormal_frame(x.normal, u, v);
           return new Geom_Plane(gp_Ax3(pnt(x.point), dir(x.normal), dir(u)));
         } else if constexpr (std::is_same_v<T, Sphere>) {
-          return new Geom_SphericalSurface(gp_Ax3(pnt(x.center), gp_Dir(0, 0, 1), gp_Dir(1, 0, 0)),
-                                           x.radius);
+          const Eigen::Vector3d z(0, 0, 1);
+          return new Geom_SphericalSurface(
+              gp_Ax3(pnt(x.center), dir(z), seam_direction(x.center, z, points)), x.radius);
         } else if constexpr (std::is_same_v<T, Cylinder>) {
-          orthonormal_frame(x.axis_dir, u, v);
-          return new Geom_CylindricalSurface(gp_Ax3(pnt(x.axis_point), dir(x.axis_dir), dir(u)),
-                                             x.radius);
+          return new Geom_CylindricalSurface(
+              gp_Ax3(pnt(x.axis_point), dir(x.axis_dir),
+                     seam_direction(x.axis_point, x.axis_dir, points)),
+              x.radius);
         } else if constexpr (std::is_same_v<T, Cone>) {
-          orthonormal_frame(x.axis_dir, u, v);
-          return new Geom_ConicalSurface(gp_Ax3(pnt(x.apex), dir(x.axis_dir), dir(u)), x.half_angle,
-                                         0.0);
+          return new Geom_ConicalSurface(
+              gp_Ax3(pnt(x.apex), dir(x.axis_dir), seam_direction(x.apex, x.axis_dir, points)),
+              x.half_angle, 0.0);
         } else if constexpr (std::is_same_v<T, Torus>) {
-          orthonormal_frame(x.axis_dir, u, v);
-          return new Geom_ToroidalSurface(gp_Ax3(pnt(x.center), dir(x.axis_dir), dir(u)),
-                                          x.major_radius, x.minor_radius);
+          return new Geom_ToroidalSurface(
+              gp_Ax3(pnt(x.center), dir(x.axis_dir), seam_direction(x.center, x.axis_dir, points)),
+              x.major_radius, x.minor_radius);
         } else {
           return bspline_surface(x);
         }
