@@ -148,14 +148,7 @@ std::optional<Surface> surface_from_json(const nlohmann::json& face, const std::
       return bspline_from_json(face["params"]);
     }
     const nlohmann::json& p = face.at("params");
-    auto v = [&p](const char* key) {
-      const auto& a = p.at(key);
-      if (!a.is_array() || a.size() != 3)
-        throw std::runtime_error(std::string(key) + " is not [x, y, z]");
-      const Eigen::Vector3d x(a[0].get<double>(), a[1].get<double>(), a[2].get<double>());
-      if (!x.allFinite()) throw std::runtime_error(std::string(key) + " is not finite");
-      return x;
-    };
+    auto v = [&p](const char* key) { return vector_from(p.at(key), key); };
     auto dir = [&v](const char* key) {
       const Eigen::Vector3d d = v(key);
       if (!(d.norm() > 0)) throw std::runtime_error(std::string(key) + " is the zero vector");

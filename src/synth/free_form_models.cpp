@@ -17,7 +17,6 @@
 #include <Geom_BSplineCurve.hxx>
 #include <Geom_BSplineSurface.hxx>
 #include <Precision.hxx>
-#include <ShapeUpgrade_UnifySameDomain.hxx>
 #include <TColStd_Array2OfReal.hxx>
 #include <TColgp_Array1OfPnt.hxx>
 #include <TopExp.hxx>
@@ -36,12 +35,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 using Height = std::function<double(double, double)>;
-
-TopoDS_Shape clean(const TopoDS_Shape& s) {
-  ShapeUpgrade_UnifySameDomain u(s, Standard_True, Standard_True, Standard_False);
-  u.Build();
-  return u.Shape();
-}
 
 // The B-spline through z = h(x, y) on a 25 x 25 grid over [x0, x1] x [y0, y1].
 TopoDS_Face height_face(const Height& h, double x0, double x1, double y0, double y1) {

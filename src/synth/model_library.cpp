@@ -28,6 +28,8 @@ namespace c2c::synth {
 
 namespace {
 
+using detail::clean;
+
 using Builder = std::function<TopoDS_Shape()>;
 
 gp_Ax2 axis_z(double x, double y, double z) { return gp_Ax2(gp_Pnt(x, y, z), gp_Dir(0, 0, 1)); }
@@ -45,13 +47,6 @@ TopoDS_Shape cut(const TopoDS_Shape& a, const TopoDS_Shape& b) {
 }
 TopoDS_Shape fuse(const TopoDS_Shape& a, const TopoDS_Shape& b) {
   return BRepAlgoAPI_Fuse(a, b).Shape();
-}
-
-// Merges faces that lie on one surface (left split by the booleans).
-TopoDS_Shape clean(const TopoDS_Shape& s) {
-  ShapeUpgrade_UnifySameDomain u(s, Standard_True, Standard_True, Standard_False);
-  u.Build();
-  return u.Shape();
 }
 
 // Straight edges of s whose direction is parallel to d (|cos| > 0.999) and whose midpoint passes
@@ -270,6 +265,12 @@ std::vector<std::filesystem::path> write_model_library(const std::filesystem::pa
     write_shape(out.back(), build_model(m.name));
   }
   return out;
+}
+
+TopoDS_Shape detail::clean(const TopoDS_Shape& s) {
+  ShapeUpgrade_UnifySameDomain u(s, Standard_True, Standard_True, Standard_False);
+  u.Build();
+  return u.Shape();
 }
 
 }  // namespace c2c::synth
