@@ -294,6 +294,34 @@ TEST_F(SearchFixture, FindsThePartAndItsPoseAmongOtherSizes) {
   }
 }
 
+// A part with a free-form face: a scan's B-spline faces are no query features (search.cpp's
+// make_query), so the part is found by its analytic faces, and posed by them, or said
+// ambiguous where they do not fix the pose.
+TEST(Search, FindsAPartWithAFreeFormFaceByItsOtherFaces) {
+  test::TempDir dir;
+  for (const char* name : {"panel", "knob", "block", "blade"})
+    write_shape(dir / (std::string(name) + ".step"), synth::build_model(name));
+  ModelIndex index;
+  update_index(index, dir.path());
+  const Eigen::Isometry3d truth = some_pose(7);
+  const SearchResult r = search(index, scan_query(synth::build_model("panel"), truth, 0, 11));
+  ASSERT_FALSE(r.results.empty());
+  EXPECT_EQ(std::filesystem::path(r.results[0].path).filename(), "panel.step");
+  const IndexedModel* panel = nullptr;
+  for (const auto& m : index.models)
+    if (std::filesystem::path(m.path).filename() == "panel.step") panel = &m;
+  ASSERT_NE(panel, nullptr);
+  // One view of the panel shows its top (the B-spline) and two sides: without the top as a
+  // feature the sides leave a translation free, and the search must say so rather than claim
+  // the pose (measured: ambiguous, ADD-S 0.033 of the diagonal).
+  const double error = add_s(*panel, r.results[0].pose, truth);
+  if (error > 0.003) {
+    EXPECT_TRUE(r.results[0].ambiguous) << "ADD-S " << error;
+    EXPECT_NE(r.results[0].ambiguity.find("translation"), std::string::npos)
+        << r.results[0].ambiguity;
+  }
+}
+
 TEST_F(SearchFixture, SaysWhenThePoseIsAmbiguous) {
   const Eigen::Isometry3d truth = some_pose(5);
   const SearchResult ball = search(*index_, scan_query(synth::build_model("sphere"), truth, 1, 4));
