@@ -100,7 +100,6 @@ void run_primitives(const Globals& g, const ConvertArgs& a, const io::LengthUnit
     if (rep.solid.closed) msg << " (volume " << rep.solid.volume << ")";
   } else if (rep.solid.closed) {
     msg << "closed solid, volume " << rep.solid.volume;
-    if (!rep.solid.valid) msg << ", NOT valid: " << rep.solid.note;
   } else
     msg << "open faces: " << r.note;
   info(g, msg.str());

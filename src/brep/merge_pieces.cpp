@@ -16,6 +16,7 @@
 #include <gp_Pnt2d.hxx>
 #include <gp_Vec2d.hxx>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <utility>
 
@@ -68,7 +69,9 @@ Ends ends_on(const TopoDS_Edge& e, const TopoDS_Face& on) {
 
 // The turn from direction a to direction b, in (-pi, pi]: positive to the left.
 double turn(const gp_Vec2d& a, const gp_Vec2d& b) {
-  return a.Magnitude() > 0 && b.Magnitude() > 0 ? a.Angle(b) : 0;
+  if (!(a.Magnitude() > 0 && b.Magnitude() > 0)) return 0;
+  const double t = a.Angle(b);  // -pi for a U-turn: it turns left as far as any can
+  return t <= -std::numbers::pi + 1e-12 ? std::numbers::pi : t;
 }
 
 // The oriented edges on the surface of `on` chained into closed wires. From the end of each edge

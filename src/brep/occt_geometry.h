@@ -20,7 +20,8 @@ inline Eigen::Vector3d vec(const gp_XYZ& p) { return {p.X(), p.Y(), p.Z()}; }
 // v runs along the generatrix from the apex; B-splines as Geom_BSplineSurface on their own
 // parameters. Given the face's points, the seam (u = 0) of a cylinder, cone, sphere or torus is
 // turned about the axis into the middle of the widest angle the points leave free, so that a face
-// that is no full turn does not cross it.
+// that is no full turn about the axis does not cross it (a torus's seam round its tube, v = 0 on
+// the outer equator, stays where it is).
 Handle(Geom_Surface) geom_surface(const Surface& s, std::span<const Eigen::Vector3d> points = {});
 
 // Parameters (u, v) of the foot of p on g = geom_surface(s); u in [0, 2 pi) for periodic

@@ -18,10 +18,13 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <cstdlib>
 #include <gp_Trsf.hxx>
 #include <iomanip>
 #include <mutex>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "c2c/core/error.h"
 #include "guarded_occt.h"
@@ -196,11 +199,23 @@ ShapeSummary read_cad_summary(const std::filesystem::path& path, const std::stri
   const auto text =
       occt::run_in_child("OpenCASCADE's reader", summarise, kReadTimeLimitSeconds, why);
   if (!text) throw Error(ErrorCode::kFormat, path.string() + ": " + why);
-  ShapeSummary s;
+  // strtod, not operator>>, so that a non-finite volume the reader's shape gave reads back.
   std::istringstream in(*text);
-  in >> s.solids >> s.shells >> s.faces >> s.edges >> s.vertices >> s.closed >> s.valid >> s.area >>
-      s.volume;
-  if (!in) throw Error(ErrorCode::kInternal, path.string() + ": the reader's summary is garbled");
+  std::vector<std::string> field;
+  for (std::string f; in >> f;) field.push_back(f);
+  if (field.size() != 9)
+    throw Error(ErrorCode::kInternal, path.string() + ": the reader's summary is garbled");
+  const auto number = [&field](int k) { return std::strtod(field[k].c_str(), nullptr); };
+  ShapeSummary s;
+  s.solids = static_cast<int>(number(0));
+  s.shells = static_cast<int>(number(1));
+  s.faces = static_cast<int>(number(2));
+  s.edges = static_cast<int>(number(3));
+  s.vertices = static_cast<int>(number(4));
+  s.closed = number(5) != 0;
+  s.valid = number(6) != 0;
+  s.area = number(7);
+  s.volume = number(8);
   return s;
 }
 

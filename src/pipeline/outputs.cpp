@@ -7,6 +7,7 @@
 
 #include "c2c/brep/shape.h"
 #include "c2c/brep/tessellation.h"
+#include "c2c/core/error.h"
 #include "c2c/core/palette.h"
 #include "c2c/core/stopwatch.h"
 #include "c2c/export/write_shape.h"
@@ -90,18 +91,22 @@ constexpr double kReadBackVolumeTolerance = 1e-3;
 void check_read_back(const std::filesystem::path& model, const std::string& unit,
                      report::SolidReport& solid) {
   if (!solid.closed || cad_format_from_extension(model) == CadFormat::kStl) return;
-  const ShapeSummary s = read_cad_summary(model, unit);
-  solid.read_back = report::ReadBack{s.solids, s.faces, s.valid, s.volume};
-  const bool agrees =
-      s.valid && s.solids == solid.solids &&
-      std::abs(s.volume - solid.volume) <= kReadBackVolumeTolerance * std::abs(solid.volume);
-  if (agrees || !solid.valid) return;
-  solid.valid = false;
   std::ostringstream why;
-  why << std::setprecision(6) << model.filename().string() << " read back holds " << s.solids
-      << (s.solids == 1 ? " solid" : " solids") << " (" << solid.solids << " built), "
-      << (s.valid ? "valid" : "not valid") << ", volume " << s.volume << " (built " << solid.volume
-      << ")";
+  why << std::setprecision(6) << model.filename().string();
+  try {
+    const ShapeSummary s = read_cad_summary(model, unit);
+    solid.read_back = report::ReadBack{s.solids, s.faces, s.valid, s.volume};
+    const bool agrees =
+        s.valid && s.solids == solid.solids &&
+        std::abs(s.volume - solid.volume) <= kReadBackVolumeTolerance * std::abs(solid.volume);
+    if (agrees || !solid.valid) return;
+    why << " read back holds " << s.solids << (s.solids == 1 ? " solid" : " solids") << " ("
+        << solid.solids << " built), " << (s.valid ? "valid" : "not valid") << ", volume "
+        << s.volume << " (built " << solid.volume << ")";
+  } catch (const Error& e) {  // the file is written; what it holds is unknown, not the end
+    why << " could not be read back: " << e.what();
+  }
+  solid.valid = false;
   solid.note = solid.note.empty() ? why.str() : solid.note + "; " + why.str();
 }
 

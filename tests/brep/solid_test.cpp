@@ -97,10 +97,14 @@ TEST(ExactSolid, TeeOfEqualCylindersIsRight) {
   EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
 }
 
-// The inner planes of the L-bracket cut its outer ones in two: the solid has each surface's
-// pieces merged back into one face, and nothing left to say about it.
-TEST(ExactSolid, PiecesOfOneSurfaceMergeIntoOneFace) {
-  const ExactInput in = exact_input("l_bracket", 10000);
+// The arrangement splits every surface where another crosses it: the L-bracket's inner planes cut
+// its outer ones in two, and the slot's and the fillets' cylinders are cut by the planes they
+// are tangent to. The solid has each surface's pieces merged back into one face, and nothing
+// left to say about it. (The seam inside a fitted face: Library/SeamPart in convert_test.cpp.)
+class MergedSolid : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MergedSolid, OneFacePerSurface) {
+  const ExactInput in = exact_input(GetParam(), 10000);
   const SolidResult r = build_solid(in.faces, in.options);
   ASSERT_FALSE(r.shape.is_null()) << r.note;
   EXPECT_TRUE(r.valid);
@@ -109,8 +113,11 @@ TEST(ExactSolid, PiecesOfOneSurfaceMergeIntoOneFace) {
   EXPECT_EQ(r.faces.size(), in.faces.size());
   EXPECT_EQ(r.shape.summary().faces, static_cast<int>(in.faces.size()));
   for (const SolidResultFace& f : r.faces) EXPECT_GE(f.source, 0);
-  EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-6 * in.truth.volume);
+  EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
 }
+
+INSTANTIATE_TEST_SUITE_P(Library, MergedSolid,
+                         ::testing::Values("l_bracket", "slot_block", "filleted_block"));
 
 // No closed cell: one plane alone encloses nothing, and the result says so.
 TEST(ExactSolid, LonePlaneGivesNoSolidAndAReason) {

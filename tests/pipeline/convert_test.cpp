@@ -157,6 +157,28 @@ TEST_P(FreeFormPart, ClosesWithItsBSplineFaces) {
 INSTANTIATE_TEST_SUITE_P(Library, FreeFormPart, ::testing::Values("panel"),
                          [](const auto& info) { return info.param; });
 
+// Fitted cylinders have frames of their own: where a cylinder's seam fell inside its face, the
+// solid kept that face in two pieces (pieces are not merged across a seam): 11 faces for the slot
+// block's and the filleted block's 10 (solid_bench's scans, 2026-12-22). The arrangement puts
+// each seam in the widest angle its face's points leave free.
+class SeamPart : public ::testing::TestWithParam<std::pair<std::string, std::uint64_t>> {};
+
+TEST_P(SeamPart, OneFacePerTrueFace) {
+  const auto& [name, seed] = GetParam();
+  const synth::ModelScan scan = synth::sample_model(
+      synth::build_model(name), {.points = 100000, .noise = 0.002, .seed = seed});
+  const ConvertResult r = convert_scan(positions_only(scan));
+  ASSERT_TRUE(r.solid.closed && r.solid.valid) << r.solid.note;
+  EXPECT_EQ(r.model.summary().faces, static_cast<int>(scan.truth.faces.size())) << r.solid.repair;
+}
+
+// Seeds as solid_bench gives them: 1 + the model's place in the library.
+INSTANTIATE_TEST_SUITE_P(Library, SeamPart,
+                         ::testing::Values(std::pair<std::string, std::uint64_t>{"slot_block", 7},
+                                           std::pair<std::string, std::uint64_t>{"filleted_block",
+                                                                                 9}),
+                         [](const auto& info) { return info.param.first; });
+
 // A random walk has no surfaces: a few chance planes at most, no snapping, no solid attempted,
 // and the report says why (no run-away on fractal input).
 TEST(Convert, RandomWalkIsNoPart) {

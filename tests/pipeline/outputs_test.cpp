@@ -58,6 +58,32 @@ TEST(CheckReadBack, FileWithMoreSolidsOrAnotherVolumeIsNotValid) {
   EXPECT_NE(big.note.find("volume"), std::string::npos) << big.note;
 }
 
+TEST(CheckReadBack, InMetresToo) {
+  test::TempDir dir;
+  WriteShapeOptions metres;
+  metres.unit = "M";
+  for (const char* name : {"cube.step", "cube.iges"}) {
+    write_shape(dir / name, build_faceted(test::cube_mesh()).shape, metres);
+    report::SolidReport s = cube_claim();
+    check_read_back(dir / name, "M", s);
+    ASSERT_TRUE(s.read_back) << name;
+    EXPECT_TRUE(s.valid) << name << ": " << s.note;
+    EXPECT_NEAR(s.read_back->volume, 24.0, 1e-6) << name;
+  }
+}
+
+// A file the reader refuses is no error of the conversion, which has its outputs still to write:
+// the solid is not called valid, and the note says why.
+TEST(CheckReadBack, UnreadableFileIsNotValidAndNoError) {
+  test::TempDir dir;
+  const auto path = test::write_file(dir / "broken.step", "ISO-10303-21;\nnot a step file\n");
+  report::SolidReport s = cube_claim();
+  EXPECT_NO_THROW(check_read_back(path, "MM", s));
+  EXPECT_FALSE(s.valid);
+  EXPECT_FALSE(s.read_back);
+  EXPECT_NE(s.note.find("broken.step could not be read back"), std::string::npos) << s.note;
+}
+
 TEST(CheckReadBack, OpenShellsAndStlAreNotReadBack) {
   test::TempDir dir;
   const Shape cube = build_faceted(test::cube_mesh()).shape;
