@@ -19,7 +19,8 @@ namespace {
 // Faces that show over this many times the local noise estimate: a scan whose errors are
 // shared by neighbouring points.
 constexpr double kShowsMore = 1.1;
-constexpr int kMorePasses = 3;  // segmentations after the first, at most
+constexpr int kMorePasses = 3;     // segmentations after the first, at most
+constexpr int kCoarserProbes = 3;  // noise doublings tried after the passes, at most
 
 double graph_degree(const Neighborhoods& graph) {
   return graph.size() ? double(graph.ids.size()) / double(graph.size()) : 12.0;
@@ -142,6 +143,29 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
     if (deadline.passed()) break;
     current = wider;
     s = std::move(again);
+    s.noise = current.noise;
+  }
+  // The passes stop at the first noise the faces show no more than, but an error that is
+  // correlated over the size of a face (a depth camera's warp, dented cardboard) has a lower fixed
+  // point: fragments whose curved surfaces follow the warp, each within the noise of the pass.
+  // Where the passes found shared error at all, twice their noise is tried: a scan whose faces at
+  // that noise still show it (within kShowsMore), with fewer faces, has that error at the scale of
+  // its faces, and the doubling goes on from there. Faces segmented with twice the noise they
+  // have show half of it, so a scan without such error keeps the passes' result.
+  for (int probe = 0; probe < kCoarserProbes && current.noise > stats.noise; ++probe) {
+    if (deadline.passed()) break;
+    ScanStats coarser = current;
+    coarser.noise *= 2;
+    const double eps =
+        derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), coarser, options).eps;
+    SegmentOptions rest = options;
+    rest.time_limit_s = deadline.option_left(0.1);
+    Segmentation c = segment_once(cloud, graph, normals, coarser, random_noise, rest, progress);
+    if (deadline.passed()) break;
+    if (!(shown_noise(c, eps) * kShowsMore >= coarser.noise) || c.faces.size() >= s.faces.size())
+      break;
+    current = coarser;
+    s = std::move(c);
     s.noise = current.noise;
   }
   return s;

@@ -68,6 +68,37 @@ TEST(ReportCli, HtmlReportWorksInARealBrowser) {
   EXPECT_EQ(second["clicked"], first["clicked"]);
 }
 
+// A B-spline face's parameters are a frame, knot vectors and a grid of poles: the table names the
+// grid's size and the knots' count, not hundreds of coordinates.
+TEST(ReportCli, HtmlReportSummarisesABSplineFace) {
+  test::TempDir dir;
+  const auto scan = dir / "panel.ply";
+  CliRun r = run("synth panel -o " + scan.string() + " --points 30000 --noise 0.001 --seed 3", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto report = dir / "panel.json", html = dir / "panel.html";
+  r = run("convert " + scan.string() + " -o " + (dir / "panel.step").string() + " --no-solid" +
+              " --report " + report.string() + " --html " + html.string(),
+          dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rep = nlohmann::json::parse(std::ifstream(report));
+  std::size_t spline = rep["faces"].size();
+  for (std::size_t f = 0; f < rep["faces"].size(); ++f)
+    if (rep["faces"][f]["type"] == "bspline") spline = f;
+  ASSERT_LT(spline, rep["faces"].size()) << "the panel's top is a B-spline face";
+  const nlohmann::json shown = open_in_browser(html, rep["faces"].size(), "report-bspline.png");
+  ASSERT_FALSE(shown.is_null());
+  const auto& params = rep["faces"][spline]["params"];
+  const std::string text = shown["params"][spline].get<std::string>();
+  EXPECT_NE(text.find("poles " + std::to_string(params["poles"].size()) + " \u00d7 " +
+                      std::to_string(params["poles"][0].size()) + " grid"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("knots_u " + std::to_string(params["knots_u"].size()) + " values"),
+            std::string::npos)
+      << text;
+  EXPECT_LT(text.size(), 400u) << text;
+}
+
 TEST(ReportCli, RebuildNamesWhatIsMissingOrWrong) {
   test::TempDir dir;
   const auto bare = test::write_file(dir / "bare.json", R"({"points": 3, "faces": []})");

@@ -50,5 +50,28 @@ TEST(RealScene, OneSideSeenWithoutAScannerPosition) {
   EXPECT_GE(large, 3);
 }
 
+// One cardboard box (../shared/data/real/pyransac3d-boxes/caixa.ply, a single RGB-D view of its
+// top and two sides): what a person sees is three planes. Its sides are dented and the camera's
+// error is shared over whole faces, so fragments of a side follow that error with curved kinds
+// until the scan is segmented with the noise the faces show at twice the passes' noise (issue
+// 18: every face of 2% of the points or more a plane, at most eight of them; measured
+// 2026-12-22: the three sides, with 97% of the points, where the passes alone gave 63 faces).
+TEST(RealScan, CardboardBoxIsItsThreeVisiblePlanes) {
+  C2C_REQUIRE_SHARED("real/pyransac3d-boxes/caixa.ply");
+  const PointCloud cloud = io::read_scan(shared_file);
+  const ConvertResult r = convert_scan(cloud);
+  std::size_t large = 0, on_large = 0;
+  for (const SegmentFace& f : r.segmentation.faces) {
+    if (f.points.size() * 50 < cloud.size()) continue;
+    ++large;
+    on_large += f.points.size();
+    ASSERT_TRUE(f.surface);
+    EXPECT_EQ(kind_of(*f.surface), SurfaceKind::kPlane) << f.points.size() << " points";
+  }
+  EXPECT_GE(large, 3u);
+  EXPECT_LE(large, 8u);
+  EXPECT_GT(on_large, cloud.size() * 8 / 10);
+}
+
 }  // namespace
 }  // namespace c2c

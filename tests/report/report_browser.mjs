@@ -63,6 +63,11 @@ try {
   const result = { openMs };
   result.rows = await page.locator('#face-table tbody tr').count();
   if (result.rows !== Number(expectedFaces)) fail(`face table has ${result.rows} rows, expected ${expectedFaces}`);
+  // Each face's parameters as the table shows them, for the caller to check against report.json.
+  result.params = await page.locator('#face-table tbody tr td.params').allInnerTexts();
+  for (const [f, text] of result.params.entries()) {
+    if (text.includes('[object')) fail(`face ${f}'s parameters show an object as text: ${text}`);
+  }
   result.faceColours = await colours();
   if (result.faceColours < 8) fail(`the canvas shows ${result.faceColours} colours`);
 

@@ -203,6 +203,34 @@ TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
   EXPECT_EQ(i.metrics.segments_per_group, 1.0);
 }
 
+// A warp of four noise sigmas (a depth camera's calibration error, or a part that is not quite
+// flat): the passes stop where fragments of each face follow the warp within their noise, and
+// only twice that noise, which the faces then still show, makes the block's faces one each
+// (measured: mean IoU 0.837 over seeds 1-3 with the passes alone, 0.922 with the doubling; the
+// faces of seed 2 show less at twice the noise and keep the passes' result).
+TEST(Segmentation, FacesFollowNoWarpTheyStillShowAtTwiceTheNoise) {
+  double iou = 0;
+  int whole = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    ScanStats local;
+    const SegRun r =
+        segment_scan(synth::scan_model(synth::build_model("block"), synth::turntable_views(1),
+                                       {.width = 240,
+                                        .height = 240,
+                                        .range_noise = 0.004,
+                                        .sensor = synth::SensorModel::kDepthCamera,
+                                        .warp = 4,
+                                        .table = true,
+                                        .seed = seed}),
+                     {}, &local);
+    iou += r.metrics.mean_iou / 3;
+    whole += r.metrics.segments_per_group == 1.0;
+    EXPECT_EQ(r.metrics.type_accuracy, 1.0) << "seed " << seed;
+  }
+  EXPECT_GT(iou, 0.9);
+  EXPECT_GE(whole, 2);
+}
+
 TEST(Segmentation, EveryPointHasItsFaceAndResidual) {
   const SegRun r = segment_model("stepped_shaft", 20000, 0.002);
   ASSERT_EQ(r.seg.labels.size(), 20000u);

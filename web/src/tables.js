@@ -13,9 +13,21 @@ function vec(v) {
   return `[${v.map((c) => fmt(c)).join(', ')}]`;
 }
 
-// A surface parameter as a person reads it: vectors bracketed, the cone's angle in degrees.
+// A surface parameter as a person reads it: vectors bracketed, the cone's angle in degrees; a
+// B-spline's pole grid by its size and its knot vectors by their length and range, a frame by
+// its vectors.
 function paramValue(k, v) {
+  if (Array.isArray(v) && v.length && Array.isArray(v[0])) {
+    const inner = Array.isArray(v[0][0]) ? ` \u00d7 ${v[0].length}` : '';
+    return `${v.length}${inner} grid`;
+  }
+  if (Array.isArray(v) && v.length > 4) return `${v.length} values, ${fmt(v[0])} to ${fmt(v[v.length - 1])}`;
   if (Array.isArray(v)) return vec(v);
+  if (v !== null && typeof v === 'object') {
+    return Object.entries(v)
+      .map(([key, x]) => `${key} ${paramValue(key, x)}`)
+      .join(', ');
+  }
   if (k === 'half_angle') return `${fmt((v * 180) / Math.PI)}\u00b0`;
   return fmt(v);
 }
