@@ -9,8 +9,10 @@
 // point-weighted median over faces, when faces hold half the points or more), the errors are shared
 // by neighbouring points, as a depth camera's are, and the scan is segmented again with the noise
 // the faces showed (Segmentation::noise): up to three more segmentations, while each shows less
-// excess than the one before (a pass that runs out of time is not kept). An explicit
-// SegmentOptions::tolerance is kept as it is.
+// excess than the one before (a pass that runs out of time is not kept). Where the passes ran,
+// twice their noise is tried next, and kept while its faces still show it (within 1.1 times) and
+// are fewer: an error correlated over whole faces (a warp, dents) otherwise leaves fragments that
+// each follow it within the passes' noise. An explicit SegmentOptions::tolerance is kept as it is.
 #pragma once
 
 #include <optional>
