@@ -4,6 +4,7 @@
 #include "c2c/segment/segmentation.h"
 
 #include <limits>
+#include <optional>
 
 #include "segmenter.h"
 
@@ -127,46 +128,52 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   // as it does when a pass runs out of time. Ideal scans show 0.95-1.07 times the local
   // estimate and stop at once (but where that estimate reads low: a 6-mm plate, 1.19).
   ScanStats current = stats;
+  // The scan segmented again with `noise`, or nothing when that runs out of time.
+  auto segment_with = [&](double noise) -> std::optional<Segmentation> {
+    ScanStats wider = current;
+    wider.noise = noise;
+    SegmentOptions rest = options;
+    rest.time_limit_s = deadline.option_left(0.1);
+    Segmentation again = segment_once(cloud, graph, normals, wider, random_noise, rest, progress);
+    if (deadline.passed()) return std::nullopt;
+    again.noise = noise;
+    return again;
+  };
+  auto tolerance_at = [&](double noise) {
+    ScanStats at = current;
+    at.noise = noise;
+    return derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), at, options).eps;
+  };
   double last_ratio = std::numeric_limits<double>::infinity();
   for (int pass = 0; pass < kMorePasses && !deadline.passed(); ++pass) {
-    const double eps =
-        derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), current, options).eps;
+    const double eps = tolerance_at(current.noise);
     if (eps > kToleranceSigmas * current.noise) break;  // a tolerance of spacing, not of noise
     const double ratio = shown_noise(s, eps) / current.noise;
     if (!(ratio > kShowsMore) || !(ratio < last_ratio)) break;
     last_ratio = ratio;
-    ScanStats wider = current;
-    wider.noise *= ratio;
-    SegmentOptions rest = options;
-    rest.time_limit_s = deadline.option_left(0.1);
-    Segmentation again = segment_once(cloud, graph, normals, wider, random_noise, rest, progress);
-    if (deadline.passed()) break;
-    current = wider;
-    s = std::move(again);
-    s.noise = current.noise;
+    std::optional<Segmentation> again = segment_with(current.noise * ratio);
+    if (!again) break;
+    s = std::move(*again);
+    current.noise = s.noise;
   }
   // The passes stop at the first noise the faces show no more than, but an error that is
   // correlated over the size of a face (a depth camera's warp, dented cardboard) has a lower fixed
   // point: fragments whose curved surfaces follow the warp, each within the noise of the pass.
-  // Where the passes found shared error at all, twice their noise is tried: a scan whose faces at
-  // that noise still show it (within kShowsMore), with fewer faces, has that error at the scale of
-  // its faces, and the doubling goes on from there. Faces segmented with twice the noise they
-  // have show half of it, so a scan without such error keeps the passes' result.
-  for (int probe = 0; probe < kCoarserProbes && current.noise > stats.noise; ++probe) {
-    if (deadline.passed()) break;
-    ScanStats coarser = current;
-    coarser.noise *= 2;
-    const double eps =
-        derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), coarser, options).eps;
-    SegmentOptions rest = options;
-    rest.time_limit_s = deadline.option_left(0.1);
-    Segmentation c = segment_once(cloud, graph, normals, coarser, random_noise, rest, progress);
-    if (deadline.passed()) break;
-    if (!(shown_noise(c, eps) * kShowsMore >= coarser.noise) || c.faces.size() >= s.faces.size())
+  // Where the passes found shared error, twice their noise is tried: a scan whose faces at that
+  // noise still show it (within kShowsMore), with fewer faces, has that error at the scale of its
+  // faces, and the doubling goes on from there. Passes that stopped because the faces showed more
+  // excess, not less, are no exception: faces that grow over a warp show more of it (the block
+  // under a 4-sigma warp, seed 1). On scans without such error the faces show 0.49-0.81 of twice
+  // their noise (measured on nine library and ABC scans), so they keep the passes' result.
+  const bool shared_error = current.noise > stats.noise;
+  for (int probe = 0; shared_error && probe < kCoarserProbes && !deadline.passed(); ++probe) {
+    const double doubled = 2 * current.noise;
+    std::optional<Segmentation> coarser = segment_with(doubled);
+    if (!coarser || !(shown_noise(*coarser, tolerance_at(doubled)) * kShowsMore >= doubled) ||
+        coarser->faces.size() >= s.faces.size())
       break;
-    current = coarser;
-    s = std::move(c);
-    s.noise = current.noise;
+    s = std::move(*coarser);
+    current.noise = doubled;
   }
   return s;
 }

@@ -53,9 +53,10 @@ TEST(RealScene, OneSideSeenWithoutAScannerPosition) {
 // One cardboard box (../shared/data/real/pyransac3d-boxes/caixa.ply, a single RGB-D view of its
 // top and two sides): what a person sees is three planes. Its sides are dented and the camera's
 // error is shared over whole faces, so fragments of a side follow that error with curved kinds
-// until the scan is segmented with the noise the faces show at twice the passes' noise (issue
-// 18: every face of 2% of the points or more a plane, at most eight of them; measured
-// 2026-12-22: the three sides, with 97% of the points, where the passes alone gave 63 faces).
+// until the scan is segmented with twice the passes' noise, and twice that, which the faces still
+// show (issue 18: every face of 2% of the points or more a plane, at most eight of them; measured
+// 2026-12-22: the three sides, with 97% of the points, where the passes alone gave 63 faces, 9
+// of 2% or more, 2 of them planes).
 TEST(RealScan, CardboardBoxIsItsThreeVisiblePlanes) {
   C2C_REQUIRE_SHARED("real/pyransac3d-boxes/caixa.ply");
   const PointCloud cloud = io::read_scan(shared_file);

@@ -88,7 +88,7 @@ try {
       fail(`clicked face ${f} at ${at.x},${at.y}; the panel says: ${text}`);
       break;
     }
-    if (!/(normal|radius|axis_dir|half_angle)/.test(text)) fail(`face ${f}'s panel shows no parameters: ${text}`);
+    if (!/(normal|radius|axis_dir|half_angle|poles)/.test(text)) fail(`face ${f}'s panel shows no parameters: ${text}`);
     result.clicked = f;
     result.panel = text.split('\n')[0];
     const selectedRows = await page.locator('#face-table tbody tr.selected').count();

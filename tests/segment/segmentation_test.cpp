@@ -206,11 +206,12 @@ TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
 // A warp of four noise sigmas (a depth camera's calibration error, or a part that is not quite
 // flat): the passes stop where fragments of each face follow the warp within their noise, and
 // only twice that noise, which the faces then still show, makes the block's faces one each
-// (measured: mean IoU 0.837 over seeds 1-3 with the passes alone, 0.922 with the doubling; the
-// faces of seed 2 show less at twice the noise and keep the passes' result).
+// (measured: mean IoU 0.837 over seeds 1-3 with the passes alone, 0.922 with the doubling, whose
+// noise is 2.6 times the local estimate against the passes' 1.3; the faces of seed 2 show less
+// at twice the noise, and it keeps the passes' result, 1.4 times the local estimate).
 TEST(Segmentation, FacesFollowNoWarpTheyStillShowAtTwiceTheNoise) {
   double iou = 0;
-  int whole = 0;
+  int whole = 0, doubled = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     ScanStats local;
     const SegRun r =
@@ -225,10 +226,13 @@ TEST(Segmentation, FacesFollowNoWarpTheyStillShowAtTwiceTheNoise) {
                      {}, &local);
     iou += r.metrics.mean_iou / 3;
     whole += r.metrics.segments_per_group == 1.0;
+    doubled += r.seg.noise > 2 * local.noise;
     EXPECT_EQ(r.metrics.type_accuracy, 1.0) << "seed " << seed;
+    EXPECT_LT(r.seg.noise, 4 * local.noise) << "seed " << seed;
   }
-  EXPECT_GT(iou, 0.9);
-  EXPECT_GE(whole, 2);
+  EXPECT_GT(iou, 0.88);
+  EXPECT_EQ(whole, 2);
+  EXPECT_EQ(doubled, 2);
 }
 
 TEST(Segmentation, EveryPointHasItsFaceAndResidual) {

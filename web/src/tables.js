@@ -13,23 +13,32 @@ function vec(v) {
   return `[${v.map((c) => fmt(c)).join(', ')}]`;
 }
 
-// A surface parameter as a person reads it: vectors bracketed, the cone's angle in degrees; a
-// B-spline's pole grid by its size and its knot vectors by their length and range, a frame by
-// its vectors.
+// A surface parameter as a person reads it: numbers and short vectors as they are, the cone's
+// angle in degrees; a grid of points (a B-spline's poles) by its size, a long list of numbers by
+// its length (and its range when sorted, as knots are), a frame by its vectors. JSON writes a
+// non-finite number as null.
 function paramValue(k, v) {
-  if (Array.isArray(v) && v.length && Array.isArray(v[0])) {
-    const inner = Array.isArray(v[0][0]) ? ` \u00d7 ${v[0].length}` : '';
-    return `${v.length}${inner} grid`;
+  if (v === null || v === undefined) return '\u2013';
+  if (typeof v === 'number') return k === 'half_angle' ? `${fmt((v * 180) / Math.PI)}\u00b0` : fmt(v);
+  if (Array.isArray(v)) {
+    const numbers = (a) => Array.isArray(a) && a.every((x) => typeof x === 'number');
+    if (numbers(v)) {
+      if (v.length <= 4) return vec(v);
+      const sorted = v.every((x, i) => i === 0 || v[i - 1] <= x);
+      return `${v.length} values${sorted ? `, ${fmt(v[0])} to ${fmt(v[v.length - 1])}` : ''}`;
+    }
+    if (v.every((row) => Array.isArray(row) && row.every(numbers))) {
+      return `${v.length} \u00d7 ${Math.max(...v.map((row) => row.length))} grid`;
+    }
+    if (v.length <= 4) return `[${v.map((x) => paramValue(k, x)).join(', ')}]`;
+    if (v.every(numbers)) return `${v.length} \u00d7 ${Math.max(...v.map((row) => row.length))} numbers`;
+    return `${v.length} items`;
   }
-  if (Array.isArray(v) && v.length > 4) return `${v.length} values, ${fmt(v[0])} to ${fmt(v[v.length - 1])}`;
-  if (Array.isArray(v)) return vec(v);
-  if (v !== null && typeof v === 'object') {
-    return Object.entries(v)
-      .map(([key, x]) => `${key} ${paramValue(key, x)}`)
-      .join(', ');
+  if (typeof v === 'object') {
+    const parts = Object.entries(v).map(([key, x]) => `${key} ${paramValue(key, x)}`);
+    return parts.length ? parts.join(', ') : '{}';
   }
-  if (k === 'half_angle') return `${fmt((v * 180) / Math.PI)}\u00b0`;
-  return fmt(v);
+  return String(v);
 }
 
 export function paramText(params) {

@@ -10,9 +10,10 @@
 // by neighbouring points, as a depth camera's are, and the scan is segmented again with the noise
 // the faces showed (Segmentation::noise): up to three more segmentations, while each shows less
 // excess than the one before (a pass that runs out of time is not kept). Where the passes ran,
-// twice their noise is tried next, and kept while its faces still show it (within 1.1 times) and
-// are fewer: an error correlated over whole faces (a warp, dents) otherwise leaves fragments that
-// each follow it within the passes' noise. An explicit SegmentOptions::tolerance is kept as it is.
+// twice their noise is tried next, and kept while its faces still show it (within 1.1
+// times) and are fewer, up to three doublings: an error correlated over whole faces (a warp,
+// dents) otherwise leaves fragments that each follow it within the passes' noise. An explicit
+// SegmentOptions::tolerance is kept as it is.
 #pragma once
 
 #include <optional>
@@ -44,7 +45,9 @@ struct Segmentation {
   std::vector<int> labels;        // per point: face index, -1 unassigned
   std::vector<double> residuals;  // per point: signed distance to its face (0 when unassigned)
   // The noise sigma the faces were judged against: ScanStats::noise, or more where the faces
-  // showed more (errors that neighbouring points share, see segment_by_fitting).
+  // showed more (errors that neighbouring points share, see segment_by_fitting); after a kept
+  // doubling, the error the scan has at the scale of its faces, which the faces show within 1.1
+  // times. Snapping, the solid's tolerances and the rescan hints take it.
   double noise = 0;
 };
 
