@@ -508,6 +508,7 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
   rep.points = r.segmentation.labels.size();
   rep.spacing = r.stats.spacing;
   rep.noise = r.segmentation.noise;
+  rep.noise_rule = r.segmentation.noise_rule;
   const Segmentation& seg = r.segmentation;
   for (std::size_t f = 0; f < r.faces.size(); ++f) {
     report::ReportFace rf;

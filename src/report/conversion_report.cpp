@@ -60,9 +60,11 @@ nlohmann::json report_json(const ConversionReport& r) {
                                 {"labels", r.files.labels},
                                 {"unit", r.files.unit},
                                 {"unit_source", r.files.unit_source}};
-  nlohmann::json out = {{"points", r.points}, {"spacing", r.spacing},        {"noise", r.noise},
-                        {"faces", faces},     {"relations", relations},      {"edges", edges},
-                        {"solid", solid},     {"timings", timings},          {"rescan", rescan},
+  nlohmann::json out = {{"points", r.points}, {"spacing", r.spacing},
+                        {"noise", r.noise},   {"noise_rule", r.noise_rule},
+                        {"faces", faces},     {"relations", relations},
+                        {"edges", edges},     {"solid", solid},
+                        {"timings", timings}, {"rescan", rescan},
                         {"files", files},     {"model_faces", r.model_faces}};
   if (r.support)
     out["support"] = {{"face", r.support->face},
@@ -142,6 +144,7 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
   if (root.has("points")) r.points = count(root.at("points"));
   if (root.has("spacing")) r.spacing = root.at("spacing").number(0);
   if (root.has("noise")) r.noise = root.at("noise").number(0);
+  if (root.has("noise_rule")) r.noise_rule = root.at("noise_rule").text();
   const JsonField faces = root.at("faces");
   const std::size_t n = faces.size();
   for (std::size_t i = 0; i < n; ++i) {

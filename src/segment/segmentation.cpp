@@ -3,8 +3,10 @@
 // noise its faces show where that is clearly more than the scan's local estimate.
 #include "c2c/segment/segmentation.h"
 
+#include <iomanip>
 #include <limits>
 #include <optional>
+#include <sstream>
 
 #include "segmenter.h"
 
@@ -117,6 +119,7 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   const double random_noise = kShowsMore * stats.noise;
   Segmentation s = segment_once(cloud, graph, normals, stats, random_noise, options, progress);
   s.noise = stats.noise;
+  s.noise_rule = "the local estimate: a quadratic's residuals over each point's neighbours";
   if (options.tolerance) return s;
   // Errors that neighbouring points share (a depth camera matches blocks of pixels, and its
   // disparities come in steps) hide from ScanStats::noise, whose fit over a few dozen neighbours
@@ -145,6 +148,7 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
     return derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), at, options).eps;
   };
   double last_ratio = std::numeric_limits<double>::infinity();
+  int passes = 0, doublings = 0;
   for (int pass = 0; pass < kMorePasses && !deadline.passed(); ++pass) {
     const double eps = tolerance_at(current.noise);
     if (eps > kToleranceSigmas * current.noise) break;  // a tolerance of spacing, not of noise
@@ -155,6 +159,7 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
     if (!again) break;
     s = std::move(*again);
     current.noise = s.noise;
+    ++passes;
   }
   // The passes stop at the first noise the faces show no more than, but an error that is
   // correlated over the size of a face (a depth camera's warp, dented cardboard) has a lower fixed
@@ -174,7 +179,24 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
       break;
     s = std::move(*coarser);
     current.noise = doubled;
+    ++doublings;
   }
+  auto times = [&](double x) {
+    std::ostringstream o;
+    o << std::setprecision(3) << x << " times the local estimate";
+    return o.str();
+  };
+  auto count = [](int n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+  };
+  if (doublings)
+    s.noise_rule = times(current.noise / stats.noise) + ": what the faces showed after " +
+                   count(passes, "pass", "passes") + ", doubled " +
+                   count(doublings, "time", "times") +
+                   " while the faces still showed it (an error shared over whole faces)";
+  else if (passes)
+    s.noise_rule = times(current.noise / stats.noise) + ": what the faces showed after " +
+                   count(passes, "pass", "passes") + " (an error neighbouring points share)";
   return s;
 }
 

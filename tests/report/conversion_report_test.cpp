@@ -16,6 +16,7 @@ ConversionReport example() {
   r.points = 1234;
   r.spacing = 0.5;
   r.noise = 0.01;
+  r.noise_rule = "1.3 times the local estimate: what the faces showed after 1 pass";
   r.faces.push_back({Plane{{0, 0, 1}, {0, 0, 1}}, 600, 0.01, 0.05, 100.0, false, ""});
   r.faces.push_back({Cylinder{{0, 0, 0}, {0, 0, 1}, 5.0}, 500, 0.02, 0.07, 80.0, false,
                      "the lowest score against the noise (BIC)"});
@@ -45,6 +46,7 @@ TEST(ConversionReport, ReadsBackWhatItWrote) {
   ASSERT_EQ(back.faces.size(), 4u);
   ASSERT_TRUE(back.faces[1].surface);
   EXPECT_EQ(std::get<Cylinder>(*back.faces[1].surface).radius, 5.0);
+  EXPECT_EQ(back.noise_rule, r.noise_rule);
   EXPECT_EQ(back.faces[1].kind_rule, "the lowest score against the noise (BIC)");
   EXPECT_FALSE(report_json(r)["faces"][0].contains("kind_rule"));  // written only when known
   EXPECT_FALSE(back.faces[2].surface);

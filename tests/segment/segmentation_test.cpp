@@ -227,6 +227,9 @@ TEST(Segmentation, FacesFollowNoWarpTheyStillShowAtTwiceTheNoise) {
     iou += r.metrics.mean_iou / 3;
     whole += r.metrics.segments_per_group == 1.0;
     doubled += r.seg.noise > 2 * local.noise;
+    // The report says which: the passes' noise doubled, or what the faces showed.
+    EXPECT_EQ(r.seg.noise_rule.find("doubled") != std::string::npos, r.seg.noise > 2 * local.noise)
+        << r.seg.noise_rule;
     EXPECT_EQ(r.metrics.type_accuracy, 1.0) << "seed " << seed;
     EXPECT_LT(r.seg.noise, 4 * local.noise) << "seed " << seed;
   }

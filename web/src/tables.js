@@ -75,7 +75,9 @@ function rows(table, items, fill, none) {
 export function buildTables(report, scene, onPickFace, onPickHint) {
   document.getElementById('title').textContent = `cloud2cad report: ${scene.title}`;
   const shown = scene.positions.length / 3;
-  document.getElementById('summary').textContent =
+  const summary = document.getElementById('summary');
+  if (report.noise_rule) summary.title = `noise: ${report.noise_rule}`;
+  summary.textContent =
     `${report.points.toLocaleString()} points` +
     (shown < report.points ? ` (${shown.toLocaleString()} shown)` : '') +
     `, spacing ${fmt(report.spacing)} ${scene.unit}, noise ${fmt(report.noise)} ${scene.unit}, ` +

@@ -103,6 +103,7 @@ struct ConversionReport {
   // The noise sigma the faces were judged against (Segmentation::noise): the scan's local
   // estimate, or what its faces showed where that was clearly more.
   double noise = 0;
+  std::string noise_rule;         // how that noise was found (Segmentation::noise_rule)
   std::vector<ReportFace> faces;  // id = index
   std::vector<ReportRelation> relations;
   std::vector<ReportEdge> edges;

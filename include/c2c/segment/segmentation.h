@@ -49,6 +49,7 @@ struct Segmentation {
   // doubling, the error the scan has at the scale of its faces, which the faces show within 1.1
   // times. Snapping, the solid's tolerances and the rescan hints take it.
   double noise = 0;
+  std::string noise_rule;  // how `noise` was found, for the report
 };
 
 struct SegmentOptions {
