@@ -22,8 +22,9 @@ namespace {
 // Faces that show over this many times the local noise estimate: a scan whose errors are
 // shared by neighbouring points.
 constexpr double kShowsMore = 1.1;
-constexpr int kMorePasses = 3;     // segmentations after the first, at most
-constexpr int kCoarserProbes = 3;  // noise doublings tried after the passes, at most
+constexpr int kMorePasses = 3;               // segmentations after the first, at most
+constexpr int kCoarserProbes = 3;            // noise doublings tried after the passes, at most
+constexpr std::size_t kProbePoints = 15000;  // a doubling is first tried on a subsample of this
 
 double graph_degree(const Neighborhoods& graph) {
   return graph.size() ? double(graph.ids.size()) / double(graph.size()) : 12.0;
@@ -71,20 +72,30 @@ double shown_noise(const Segmentation& s, double band) {
   return per_face.back().first;
 }
 
-// One segmentation with `stats`' noise, of a scan whose random error alone is `random_noise`.
-Segmentation segment_once(const PointCloud& cloud, const Neighborhoods& graph,
-                          const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
-                          double random_noise, const SegmentOptions& options,
-                          const ProgressFn& progress) {
+// The tolerances of a segmentation with `stats`' noise, of a scan whose random error alone is
+// `random_noise`.
+Tolerances tolerances(std::size_t n, const Neighborhoods& graph, const ScanStats& stats,
+                      double random_noise, const SegmentOptions& options) {
+  Tolerances t = derive_tolerances(n, stats.spacing, graph_degree(graph), stats, options);
+  t.random_noise = std::min(t.random_noise, random_noise);
+  return t;
+}
+
+struct Subsample {
+  CoarseGraph coarse;  // its points, their cells and graph
+  Segmentation seg;    // of the subsample's points
+};
+
+// An even subsample, one point in about `stride` (CoarseGraph), segmented with the scan's own
+// distance, angle and noise (`fine`), with its sizes (seed patches, the smallest face, border
+// rings) in its own points.
+Subsample segment_subsample(const PointCloud& cloud, const Neighborhoods& graph,
+                            const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
+                            const Tolerances& fine, const SegmentOptions& options,
+                            std::size_t stride, const ProgressFn& progress) {
   const std::size_t n = cloud.size();
-  Tolerances fine = derive_tolerances(n, stats.spacing, graph_degree(graph), stats, options);
-  fine.random_noise = std::min(fine.random_noise, random_noise);
-  if (!options.coarse_points || n <= 2 * options.coarse_points)
-    return Segmenter(cloud, graph, normals, fine, options).run(progress);
-  // The subsample is segmented with the scan's own distance, angle and noise, with its sizes
-  // (seed patches, the smallest face, border rings) in its own points.
-  const CoarseGraph coarse =
-      coarsen(graph, (n + options.coarse_points - 1) / options.coarse_points);
+  Subsample out{coarsen(graph, stride), {}};
+  const CoarseGraph& coarse = out.coarse;
   const std::size_t m = coarse.points.size();
   PointCloud sub;
   std::vector<Eigen::Vector3d> sub_normals;
@@ -105,8 +116,24 @@ Segmentation segment_once(const PointCloud& cloud, const Neighborhoods& graph,
   t.cos_max = fine.cos_max;
   t.noise = fine.noise;
   t.random_noise = fine.random_noise;
-  const Segmentation s = Segmenter(sub, coarse.graph, sub_normals, t, sub_options).run(progress);
-  return Segmenter(cloud, graph, normals, fine, options).refine_from(s, coarse.cell);
+  out.seg = Segmenter(sub, coarse.graph, sub_normals, t, sub_options).run(progress);
+  return out;
+}
+
+// One segmentation with `stats`' noise, of a scan whose random error alone is `random_noise`:
+// of every point, or of a subsample whose labels are then settled on every point.
+Segmentation segment_once(const PointCloud& cloud, const Neighborhoods& graph,
+                          const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
+                          double random_noise, const SegmentOptions& options,
+                          const ProgressFn& progress) {
+  const std::size_t n = cloud.size();
+  const Tolerances fine = tolerances(n, graph, stats, random_noise, options);
+  if (!options.coarse_points || n <= 2 * options.coarse_points)
+    return Segmenter(cloud, graph, normals, fine, options).run(progress);
+  const Subsample sub =
+      segment_subsample(cloud, graph, normals, stats, fine, options,
+                        (n + options.coarse_points - 1) / options.coarse_points, progress);
+  return Segmenter(cloud, graph, normals, fine, options).refine_from(sub.seg, sub.coarse.cell);
 }
 
 }  // namespace
@@ -171,12 +198,27 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   // under a 4-sigma warp, seed 1). On scans without such error the faces show 0.49-0.81 of twice
   // their noise (measured on nine library and ABC scans), so they keep the passes' result.
   const bool shared_error = current.noise > stats.noise;
+  auto shows = [&](const Segmentation& seg, double noise) {
+    return shown_noise(seg, tolerance_at(noise)) * kShowsMore >= noise;
+  };
+  // Most doublings are not kept, and an even subsample of kProbePoints tells which at a fraction
+  // of the time (its faces show the noise as all the points' do); those it keeps are tried on
+  // every point.
+  const std::size_t n = cloud.size();
   for (int probe = 0; shared_error && probe < kCoarserProbes && !deadline.passed(); ++probe) {
     const double doubled = 2 * current.noise;
+    if (n > 2 * kProbePoints) {
+      ScanStats at = current;
+      at.noise = doubled;
+      SegmentOptions rest = options;
+      rest.time_limit_s = deadline.option_left(0.1);
+      const Subsample sub =
+          segment_subsample(cloud, graph, normals, at, tolerances(n, graph, at, random_noise, rest),
+                            rest, (n + kProbePoints - 1) / kProbePoints, nullptr);
+      if (deadline.passed() || !shows(sub.seg, doubled)) break;
+    }
     std::optional<Segmentation> coarser = segment_with(doubled);
-    if (!coarser || !(shown_noise(*coarser, tolerance_at(doubled)) * kShowsMore >= doubled) ||
-        coarser->faces.size() >= s.faces.size())
-      break;
+    if (!coarser || !shows(*coarser, doubled) || coarser->faces.size() >= s.faces.size()) break;
     s = std::move(*coarser);
     current.noise = doubled;
     ++doublings;
