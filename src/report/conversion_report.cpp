@@ -60,12 +60,11 @@ nlohmann::json report_json(const ConversionReport& r) {
                                 {"labels", r.files.labels},
                                 {"unit", r.files.unit},
                                 {"unit_source", r.files.unit_source}};
-  nlohmann::json out = {{"points", r.points}, {"spacing", r.spacing},
-                        {"noise", r.noise},   {"noise_rule", r.noise_rule},
-                        {"faces", faces},     {"relations", relations},
-                        {"edges", edges},     {"solid", solid},
-                        {"timings", timings}, {"rescan", rescan},
+  nlohmann::json out = {{"points", r.points}, {"spacing", r.spacing},        {"noise", r.noise},
+                        {"faces", faces},     {"relations", relations},      {"edges", edges},
+                        {"solid", solid},     {"timings", timings},          {"rescan", rescan},
                         {"files", files},     {"model_faces", r.model_faces}};
+  if (!r.noise_rule.empty()) out["noise_rule"] = r.noise_rule;  // written only when known
   if (r.support)
     out["support"] = {{"face", r.support->face},
                       {"plane", surface_params_json(Surface(r.support->plane))}};

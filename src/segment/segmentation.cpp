@@ -1,6 +1,7 @@
 // Segmentation by surface fitting: the whole scan, or a subsample of a large one whose labels are
 // carried to every point (the stages are in the segmenter's files), segmented again with the
-// noise its faces show where that is clearly more than the scan's local estimate.
+// noise its faces show where that is clearly more than the scan's local estimate, and with twice
+// that where the faces still show it (each doubling judged first on a subsample).
 #include "c2c/segment/segmentation.h"
 
 #include <iomanip>
@@ -147,7 +148,10 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   Segmentation s = segment_once(cloud, graph, normals, stats, random_noise, options, progress);
   s.noise = stats.noise;
   s.noise_rule = "the local estimate: a quadratic's residuals over each point's neighbours";
-  if (options.tolerance) return s;
+  if (options.tolerance) {
+    s.noise_rule += " (the distance tolerance was given: no more passes)";
+    return s;
+  }
   // Errors that neighbouring points share (a depth camera matches blocks of pixels, and its
   // disparities come in steps) hide from ScanStats::noise, whose fit over a few dozen neighbours
   // follows them; the faces show them. Where the faces show clearly more noise than they were
@@ -201,20 +205,21 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   auto shows = [&](const Segmentation& seg, double noise) {
     return shown_noise(seg, tolerance_at(noise)) * kShowsMore >= noise;
   };
-  // Most doublings are not kept, and an even subsample of kProbePoints tells which at a fraction
-  // of the time (its faces show the noise as all the points' do); those it keeps are tried on
-  // every point.
+  // Most doublings are not kept, and an even subsample of kProbePoints (at most coarse_points)
+  // tells which at a fraction of the time (its faces show the noise as all the points' do); those
+  // it keeps are tried on every point. With coarse_points 0 (segment every point) there is none.
   const std::size_t n = cloud.size();
+  const std::size_t probe_points = std::min(kProbePoints, options.coarse_points);
   for (int probe = 0; shared_error && probe < kCoarserProbes && !deadline.passed(); ++probe) {
     const double doubled = 2 * current.noise;
-    if (n > 2 * kProbePoints) {
+    if (probe_points && n > 2 * probe_points) {
       ScanStats at = current;
       at.noise = doubled;
       SegmentOptions rest = options;
       rest.time_limit_s = deadline.option_left(0.1);
       const Subsample sub =
           segment_subsample(cloud, graph, normals, at, tolerances(n, graph, at, random_noise, rest),
-                            rest, (n + kProbePoints - 1) / kProbePoints, nullptr);
+                            rest, (n + probe_points - 1) / probe_points, nullptr);
       if (deadline.passed() || !shows(sub.seg, doubled)) break;
     }
     std::optional<Segmentation> coarser = segment_with(doubled);

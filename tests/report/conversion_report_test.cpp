@@ -47,6 +47,7 @@ TEST(ConversionReport, ReadsBackWhatItWrote) {
   ASSERT_TRUE(back.faces[1].surface);
   EXPECT_EQ(std::get<Cylinder>(*back.faces[1].surface).radius, 5.0);
   EXPECT_EQ(back.noise_rule, r.noise_rule);
+  EXPECT_FALSE(report_json(ConversionReport{}).contains("noise_rule"));  // written only when known
   EXPECT_EQ(back.faces[1].kind_rule, "the lowest score against the noise (BIC)");
   EXPECT_FALSE(report_json(r)["faces"][0].contains("kind_rule"));  // written only when known
   EXPECT_FALSE(back.faces[2].surface);

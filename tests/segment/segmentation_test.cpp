@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iomanip>
 #include <map>
 #include <random>
+#include <sstream>
 
 #include "c2c/core/draws.h"
 #include "c2c/eval/segmentation_metrics.h"
@@ -160,6 +162,13 @@ TEST(Segmentation, NarrowFacesOfAPlateKeepTheirKinds) {
   EXPECT_EQ(kinds[SurfaceKind::kSphere] + kinds[SurfaceKind::kTorus], 0);
 }
 
+// The factor over the local estimate as noise_rule writes it (three significant digits).
+std::string noise_factor(const Segmentation& s, const ScanStats& local) {
+  std::ostringstream o;
+  o << std::setprecision(3) << s.noise / local.noise;
+  return o.str();
+}
+
 // A depth camera's noise is mostly shared by neighbouring pixels, so the local estimate reads it
 // at about half (BENCHMARKS.md, "The depth-camera sensor model"); segmented with that, the table
 // splits along its warp. The faces show more noise, and the scan segmented again with it splits
@@ -191,6 +200,14 @@ TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
     EXPECT_LE(r.metrics.segments_per_group, kept.metrics.segments_per_group) << "seed " << seed;
     EXPECT_GE(r.metrics.mean_iou, kept.metrics.mean_iou - 0.03) << "seed " << seed;
     gain += (r.metrics.mean_iou - kept.metrics.mean_iou) / 4;
+    // The report says how the noise was found: the passes here, the given tolerance there.
+    EXPECT_EQ(r.seg.noise_rule.rfind(noise_factor(r.seg, local) + " times the local estimate: " +
+                                         "what the faces showed after ",
+                                     0),
+              0u)
+        << r.seg.noise_rule;
+    EXPECT_NE(kept.seg.noise_rule.find("the distance tolerance was given"), std::string::npos)
+        << kept.seg.noise_rule;
   }
   EXPECT_GT(gain, 0.03);
   // An ideal scanner's faces show the noise the local estimate reads: no second pass.
@@ -200,15 +217,17 @@ TEST(Segmentation, DepthCameraScanIsSegmentedWithTheNoiseItsFacesShow) {
                         {.width = 240, .height = 240, .range_noise = 0.004, .table = true}),
       {}, &ideal);
   EXPECT_EQ(i.seg.noise, ideal.noise);
+  EXPECT_EQ(i.seg.noise_rule.rfind("the local estimate", 0), 0u) << i.seg.noise_rule;
   EXPECT_EQ(i.metrics.segments_per_group, 1.0);
 }
 
 // A warp of four noise sigmas (a depth camera's calibration error, or a part that is not quite
 // flat): the passes stop where fragments of each face follow the warp within their noise, and
-// only twice that noise, which the faces then still show, makes the block's faces one each
-// (measured: mean IoU 0.837 over seeds 1-3 with the passes alone, 0.922 with the doubling, whose
-// noise is 2.6 times the local estimate against the passes' 1.3; the faces of seed 2 show less
-// at twice the noise, and it keeps the passes' result, 1.4 times the local estimate).
+// only twice that noise, which the faces then still show, makes the block's faces one each. The
+// floors lie between what each gives (measured: mean IoU 0.837 over seeds 1-3 with the passes
+// alone, 0.922 with the doubling, whose noise is 2.6 times the local estimate against the passes'
+// 1.3; the faces of seed 2 show less at twice the noise, and it keeps the passes' result, 1.4
+// times the local estimate).
 TEST(Segmentation, FacesFollowNoWarpTheyStillShowAtTwiceTheNoise) {
   double iou = 0;
   int whole = 0, doubled = 0;
@@ -227,7 +246,12 @@ TEST(Segmentation, FacesFollowNoWarpTheyStillShowAtTwiceTheNoise) {
     iou += r.metrics.mean_iou / 3;
     whole += r.metrics.segments_per_group == 1.0;
     doubled += r.seg.noise > 2 * local.noise;
-    // The report says which: the passes' noise doubled, or what the faces showed.
+    // The report says which, and by how much: the passes' noise doubled, or what the faces
+    // showed. These scans are over twice 15,000 points, so each doubling was judged first on a
+    // subsample.
+    EXPECT_GT(r.scan.cloud.size(), 30000u);
+    EXPECT_EQ(r.seg.noise_rule.rfind(noise_factor(r.seg, local) + " times", 0), 0u)
+        << r.seg.noise_rule;
     EXPECT_EQ(r.seg.noise_rule.find("doubled") != std::string::npos, r.seg.noise > 2 * local.noise)
         << r.seg.noise_rule;
     EXPECT_EQ(r.metrics.type_accuracy, 1.0) << "seed " << seed;

@@ -11,9 +11,10 @@
 // the faces showed (Segmentation::noise): up to three more segmentations, while each shows less
 // excess than the one before (a pass that runs out of time is not kept). Where the passes ran,
 // twice their noise is tried next, and kept while its faces still show it (within 1.1
-// times) and are fewer, up to three doublings: an error correlated over whole faces (a warp,
-// dents) otherwise leaves fragments that each follow it within the passes' noise. An explicit
-// SegmentOptions::tolerance is kept as it is.
+// times) and are fewer, up to three doublings (each judged first on an even subsample of 15,000
+// points, when there are over twice as many and coarse_points is not 0): an error correlated over
+// whole faces (a warp, dents) otherwise leaves fragments that each follow it within the passes'
+// noise. An explicit SegmentOptions::tolerance is kept as it is.
 #pragma once
 
 #include <optional>
