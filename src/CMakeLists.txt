@@ -48,7 +48,8 @@ c2c_module(fit
   PRIVATE_DEPS TBB::tbb)
 
 c2c_module(synth
-  SOURCES synth/sample_surface.cpp synth/model_library.cpp synth/free_form_models.cpp synth/sample_model.cpp
+  SOURCES synth/sample_surface.cpp synth/model_library.cpp synth/free_form_models.cpp synth/complex_models.cpp
+          synth/sample_model.cpp
           synth/virtual_scanner.cpp synth/sensor_model.cpp synth/model_truth.cpp
           synth/truth_files.cpp synth/scene_model.cpp
   PUBLIC_DEPS c2c::fit c2c::brep

@@ -3,8 +3,11 @@
 #include <BOPAlgo_MakerVolume.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
 #include <BRepGProp.hxx>
+#include <BRepTools.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
 #include <BRep_Tool.hxx>
+#include <Bnd_Box2d.hxx>
+#include <Eigen/Geometry>
 #include <GProp_GProps.hxx>
 #include <Message_ProgressIndicator.hxx>
 #include <Message_ProgressScope.hxx>
@@ -13,8 +16,10 @@
 #include <TopTools_ListOfShape.hxx>
 #include <TopoDS.hxx>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "c2c/core/deadline.h"
@@ -66,6 +71,21 @@ TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface) & g, do
   }
   BRepBuilderAPI_MakeFace mf(g, u0, u1, v0, v1, 1e-7);
   return mf.IsDone() ? mf.Face() : TopoDS_Face();
+}
+
+// How far a face's surface reaches past its points: half the points' extent, to meet its
+// neighbours across the band the segmentation left between them, and at least 10 point
+// spacings (a narrow face, a fillet's strip, reaches past the gap its boundary noise leaves), up
+// to the margin; the margin without points. A part with hundreds of faces (a pocket's wall next
+// to the next pocket's) thus meets its near neighbours without crossing every other face: the
+// arrangement's pairs and cells grow with the face count, not its square.
+double reach(const SolidFace& f, double margin, const SolidOptions& opt) {
+  constexpr double kOwnShare = 0.5, kSpacings = 10;
+  if (f.points.empty()) return margin;
+  Eigen::AlignedBox3d own;
+  for (const Vec3& p : f.points) own.extend(p);
+  const double spacing = 1 / std::sqrt(opt.density);
+  return std::min(margin, std::max(kOwnShare * own.diagonal().norm(), kSpacings * spacing));
 }
 
 Vec3 surface_normal_at(const Handle(Geom_Surface) & g, double u, double v) {
@@ -125,7 +145,8 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
   for (std::size_t i = 0; i < faces.size(); ++i) {
     a.geoms.push_back(occt::geom_surface(faces[i].surface, faces[i].points));
     a.origin_of_surface[a.geoms.back().get()] = static_cast<int>(i);
-    const TopoDS_Face f = extended_face(faces[i], a.geoms.back(), margin, corners, opt.span_box);
+    const TopoDS_Face f = extended_face(faces[i], a.geoms.back(), reach(faces[i], margin, opt),
+                                        corners, opt.span_box);
     if (f.IsNull()) continue;
     args.push_back(f);
     face_of_arg.push_back(static_cast<int>(i));
@@ -220,9 +241,17 @@ std::vector<PieceEvidence> gather_evidence(const Arrangement& a,
   for (std::size_t i = 0; i < faces.size(); ++i) {
     const auto& pts = faces[i].points;
     if (pts.empty() || pieces_of[i].empty()) continue;
-    std::vector<BRepTopAdaptor_FClass2d> cls;
-    cls.reserve(pieces_of[i].size());
-    for (int s : pieces_of[i]) cls.emplace_back(TopoDS::Face(a.pieces(s + 1)), 1e-9);
+    // A piece's classifier is built when a point first falls in its parameter box: a face
+    // split into hundreds of pieces (a plane crossing many others) tests each point against
+    // the few whose box holds it.
+    std::vector<std::optional<BRepTopAdaptor_FClass2d>> cls(pieces_of[i].size());
+    std::vector<Bnd_Box2d> box(pieces_of[i].size());
+    for (std::size_t j = 0; j < box.size(); ++j) {
+      double u0, u1, v0, v1;
+      BRepTools::UVBounds(TopoDS::Face(a.pieces(pieces_of[i][j] + 1)), u0, u1, v0, v1);
+      box[j].Update(u0, v0, u1, v1);
+      box[j].Enlarge(1e-9);
+    }
     const std::size_t stride = std::max<std::size_t>(1, pts.size() / opt.max_points_per_face);
     const double scale = static_cast<double>(stride);
     std::size_t last = 0;
@@ -233,7 +262,9 @@ std::vector<PieceEvidence> gather_evidence(const Arrangement& a,
       // Points of one face cluster: try the piece that took the previous point first.
       for (std::size_t t = 0; t < cls.size(); ++t) {
         const std::size_t j = (last + t) % cls.size();
-        const TopAbs_State st = cls[j].Perform(uv, Standard_False);
+        if (box[j].IsOut(uv)) continue;
+        if (!cls[j]) cls[j].emplace(TopoDS::Face(a.pieces(pieces_of[i][j] + 1)), 1e-9);
+        const TopAbs_State st = cls[j]->Perform(uv, Standard_False);
         if (st != TopAbs_IN && st != TopAbs_ON) continue;
         PieceEvidence& e = ev[pieces_of[i][j]];
         e.points += scale;

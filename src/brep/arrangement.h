@@ -37,8 +37,8 @@ struct PieceEvidence {
   double area = 0;
 };
 
-// The arrangement of the faces' surfaces, each extended by margin beyond its points (and over
-// the box of `corners` with options.span_box), or none with `note` saying why the boolean gave
+// The arrangement of the faces' surfaces, each extended beyond its points by at most margin (and
+// over the box of `corners` with options.span_box), or none with `note` saying why the boolean gave
 // none. fuzzy > 0 lets the boolean treat entities that close as coincident.
 std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const SolidOptions& options,
                                    double fuzzy, double margin,

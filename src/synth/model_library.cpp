@@ -21,6 +21,7 @@
 
 #include "c2c/core/error.h"
 #include "c2c/export/write_shape.h"
+#include "complex_models.h"
 #include "free_form_models.h"
 #include "occt_shape.h"
 
@@ -224,10 +225,33 @@ const std::vector<Entry> kFreeForm = {
     {{"duct", "solid tube swept along a bent spine", true}, detail::duct},
 };
 
+// The tier of many faces (issue 23), last: each name ends in its face count.
+const std::vector<Entry> kComplex = {
+    {{"hole_plate_10", "plate with 4 through holes (10 faces)", false, true},
+     [] { return detail::hole_plate(4); }},
+    {{"hole_plate_50", "plate with 44 through holes (50 faces)", false, true},
+     [] { return detail::hole_plate(44); }},
+    {{"hole_plate_100", "plate with 94 through holes (100 faces)", false, true},
+     [] { return detail::hole_plate(94); }},
+    {{"hole_plate_200", "plate with 194 through holes (200 faces)", false, true},
+     [] { return detail::hole_plate(194); }},
+    {{"hole_plate_400", "plate with 394 through holes (400 faces)", false, true},
+     [] { return detail::hole_plate(394); }},
+    {{"pocket_plate_105", "plate with 11 pockets, their corners rounded (105 faces)", false, true},
+     [] { return detail::pocket_plate(11); }},
+    {{"pocket_plate_204", "plate with 22 pockets, their corners rounded (204 faces)", false, true},
+     [] { return detail::pocket_plate(22); }},
+    {{"boss_plate_101", "plate with 19 chamfered, bored bosses (101 faces)", false, true},
+     [] { return detail::boss_plate(19); }},
+    {{"boss_plate_201", "plate with 39 chamfered, bored bosses (201 faces)", false, true},
+     [] { return detail::boss_plate(39); }},
+};
+
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> all = [] {
     std::vector<Entry> v = analytic_entries();
     v.insert(v.end(), kFreeForm.begin(), kFreeForm.end());
+    v.insert(v.end(), kComplex.begin(), kComplex.end());
     return v;
   }();
   return all;

@@ -72,11 +72,11 @@ TEST_P(ExactSolid, ClosedValidWithTheModelsVolume) {
 }
 
 // The tee is tested on its own below; free-form parts have no exact surface for their B-spline
-// faces (pipeline/convert_test.cpp converts them).
+// faces (pipeline/convert_test.cpp converts them); the tier of many faces has its own test.
 std::vector<std::string> all_models() {
   std::vector<std::string> names;
   for (const auto& m : synth::model_library())
-    if (m.name != "tee" && !m.free_form) names.push_back(m.name);
+    if (m.name != "tee" && !m.free_form && !m.complex) names.push_back(m.name);
   return names;
 }
 
@@ -95,6 +95,23 @@ TEST(ExactSolid, TeeOfEqualCylindersIsRight) {
   // Regression floors as in ClosedValidWithTheModelsVolume.
   EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
   EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
+}
+
+// A part of 105 faces on 67 surfaces: each surface reaches its neighbours, not across the plate.
+// Every surface extended by 15% of the diagonal crosses the walls and corners of the pockets
+// beside it: 368 cells (measured 2026-12-22); with the faces' own reach 212. The bound lies
+// between: a regression floor, not a derived one.
+TEST(ExactSolid, ManyFacesMeetTheirNeighboursOnly) {
+  const ExactInput in = exact_input("pocket_plate_105", 40000);
+  ASSERT_EQ(in.faces.size(),
+            67u);  // the walls of one row of pockets, and their floors, share planes
+  const SolidResult r = build_solid(in.faces, in.options);
+  ASSERT_FALSE(r.shape.is_null()) << r.note;
+  EXPECT_TRUE(r.valid);
+  EXPECT_TRUE(r.closed);
+  EXPECT_EQ(r.shape.summary().faces, 105);
+  EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
+  EXPECT_LT(r.cells, 260);
 }
 
 // The arrangement splits every surface where another crosses it: the L-bracket's inner planes cut

@@ -16,9 +16,9 @@ namespace {
 TEST(ModelLibrary, EveryPartIsAValidClosedSolidAndSurvivesStep) {
   test::TempDir dir;
   const auto& lib = synth::model_library();
-  // synth/model_library.cpp has 28 analytic parts and 6 free-form ones (2026-12-21); the
-  // counts are floors.
-  EXPECT_GE(lib.size(), 31u);
+  // synth/model_library.cpp has 28 analytic parts, 6 free-form ones and 9 of the tier of many
+  // faces (2026-12-22); the counts are floors.
+  EXPECT_GE(lib.size(), 43u);
   EXPECT_GE(std::count_if(lib.begin(), lib.end(), [](const auto& m) { return m.free_form; }), 6);
   for (const auto& m : lib) {
     const Shape s = synth::build_model(m.name);
@@ -35,6 +35,21 @@ TEST(ModelLibrary, EveryPartIsAValidClosedSolidAndSurvivesStep) {
     EXPECT_NEAR(back.volume, sum.volume, 1e-6 * sum.volume) << m.name;
   }
   EXPECT_THROW(synth::build_model("no such part"), Error);
+}
+
+// The tier of many faces (issue 23): each name ends in the part's face count, and the tier spans
+// 10 to 400 faces for the scaling curve.
+TEST(ModelLibrary, ManyFaceTierHasTheFaceCountsItsNamesSay) {
+  int tier = 0, most = 0;
+  for (const auto& m : synth::model_library()) {
+    if (!m.complex) continue;
+    ++tier;
+    const int faces = std::stoi(m.name.substr(m.name.rfind('_') + 1));
+    EXPECT_EQ(synth::build_model(m.name).summary().faces, faces) << m.name;
+    most = std::max(most, faces);
+  }
+  EXPECT_GE(tier, 9);
+  EXPECT_EQ(most, 400);
 }
 
 TEST(SampleModel, PointsLieOnTheirFacesWithOutwardNormals) {

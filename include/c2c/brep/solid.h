@@ -27,7 +27,9 @@ struct SolidFace {
 
 struct SolidOptions {
   double density = 0;  // scan points per unit area (required)
-  double margin = 0;   // extension of each surface beyond its points; default 15% of the diagonal
+  // extension of each surface beyond its points, at most: default 15% of the diagonal (a face
+  // reaches half its points' extent past them, or 10 point spacings, when that is less)
+  double margin = 0;
   bool span_box = false;         // extend every surface over the scan's whole bounding box too
   double time_limit_s = 60;      // the boolean gives up past it (0: none)
   double fix_time_limit_s = 30;  // ShapeFix's repair of an invalid construction gives up past it

@@ -2,7 +2,8 @@
 // seed's Figure 8 (blocks with holes, counterbores, bosses, slots, chamfers, fillets, domes,
 // revolved and grooved shafts, pipes and elbows, a doorknob, a wrench, near-tangent and
 // perpendicular faces), and free-form parts (a panel, a knob, a bottle, a blade, a variable-radius
-// blend, a swept duct). Millimetres.
+// blend, a swept duct), and a tier of plates with patterns of holes, pockets and bosses of 50 to
+// 400 faces. Millimetres.
 #pragma once
 
 #include <filesystem>
@@ -19,6 +20,9 @@ struct ModelInfo {
   // Has free-form faces (B-spline, swept): a lofted shoulder, a blend of varying radius, a
   // height-field top; their ground truth is typed bspline without params.
   bool free_form = false;
+  // In the tier of 50 to 400 faces (issue 23): a pattern of one feature on a plate; the stages'
+  // cost against the face count is measured on it. After the other parts in the list.
+  bool complex = false;
 };
 
 const std::vector<ModelInfo>& model_library();
