@@ -326,10 +326,18 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
     corners.push_back(box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
   const double diagonal = box.diagonal().norm();
   const double margin = opt.margin > 0 ? opt.margin : 0.15 * diagonal;
+  const Deadline deadline = Deadline::limit(opt.time_limit_s);
   try {
     const std::optional<Arrangement> a =
         detail::arrange(faces, opt, fuzzy, margin, corners, out.note);
     if (!a) return out;
+    // Finished in the boolean's grace second, past the limit: the evidence, the labelling and
+    // a repair would take seconds more (the mug's 52 faces: 3.3 s), beyond the stage's time.
+    if (deadline.passed()) {
+      out.note = "the boolean arrangement finished past the stage's " +
+                 std::to_string(std::lround(opt.time_limit_s)) + " s";
+      return out;
+    }
     out.cells = a->cells;
     if (a->cells == 0) {
       out.note = "the surfaces enclose no volume (the scan does not surround the part)";
