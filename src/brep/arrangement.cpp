@@ -34,14 +34,14 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
-// The surface of f over its points' parameter range plus the margin (full turns for periodic
+// The surface of f over its points' parameter range plus its reach (full turns for periodic
 // directions, whole spheres and tori, a B-spline's whole domain): large enough to meet its
 // neighbours across a gap.
-TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface) & g, double margin,
+TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface) & g, double reach,
                           const std::vector<Vec3>& corners, bool span_box) {
   double u0 = 0, u1 = kTwoPi, v0 = 0, v1 = kTwoPi;
   const SurfaceKind kind = kind_of(f.surface);
-  // A face spans its points plus the margin; with span_box (or without points) also the scan's
+  // A face spans its points plus its reach; with span_box (or without points) also the scan's
   // bounding box, where an unseen neighbour may meet it.
   std::vector<Vec3> extent;
   if (span_box || f.points.empty()) extent = corners;
@@ -61,11 +61,11 @@ TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface) & g, do
         hi[k] = std::max(hi[k], uv[k]);
       }
     }
-    v0 = lo[1] - margin;
-    v1 = hi[1] + margin;
+    v0 = lo[1] - reach;
+    v1 = hi[1] + reach;
     if (kind == SurfaceKind::kPlane) {
-      u0 = lo[0] - margin;
-      u1 = hi[0] + margin;
+      u0 = lo[0] - reach;
+      u1 = hi[0] + reach;
     }
     if (kind == SurfaceKind::kCone) v0 = std::max(v0, 0.0);
   }
@@ -76,9 +76,9 @@ TopoDS_Face extended_face(const SolidFace& f, const Handle(Geom_Surface) & g, do
 // How far a face's surface reaches past its points: half the points' extent, to meet its
 // neighbours across the band the segmentation left between them, and at least 10 point
 // spacings (a narrow face, a fillet's strip, reaches past the gap its boundary noise leaves), up
-// to the margin; the margin without points. A part with hundreds of faces (a pocket's wall next
-// to the next pocket's) thus meets its near neighbours without crossing every other face: the
-// arrangement's pairs and cells grow with the face count, not its square.
+// to the margin; the margin without points. A small face of a part with hundreds (a pocket's
+// wall next to the next pocket's) thus meets its near neighbours without crossing every other
+// face: pocket_plate_204's arrangement had 652 cells with the margin everywhere, 230 with it.
 double reach(const SolidFace& f, double margin, const SolidOptions& opt) {
   constexpr double kOwnShare = 0.5, kSpacings = 10;
   if (f.points.empty()) return margin;
@@ -243,7 +243,8 @@ std::vector<PieceEvidence> gather_evidence(const Arrangement& a,
     if (pts.empty() || pieces_of[i].empty()) continue;
     // A piece's classifier is built when a point first falls in its parameter box: a face
     // split into hundreds of pieces (a plane crossing many others) tests each point against
-    // the few whose box holds it.
+    // the few whose box holds it. (A point within the classifier's ON band of an edge, just
+    // outside the box, now counts for the piece across it or none.)
     std::vector<std::optional<BRepTopAdaptor_FClass2d>> cls(pieces_of[i].size());
     std::vector<Bnd_Box2d> box(pieces_of[i].size());
     for (std::size_t j = 0; j < box.size(); ++j) {

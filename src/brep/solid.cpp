@@ -332,10 +332,9 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
         detail::arrange(faces, opt, fuzzy, margin, corners, out.note);
     if (!a) return out;
     // Finished in the boolean's grace second, past the limit: the evidence, the labelling and
-    // a repair would take seconds more (the mug's 52 faces: 3.3 s), beyond the stage's time.
+    // a repair would take seconds more (the mug: 3.3 s), beyond the stage's time.
     if (deadline.passed()) {
-      out.note = "the boolean arrangement finished past the stage's " +
-                 std::to_string(std::lround(opt.time_limit_s)) + " s";
+      out.note = "the boolean arrangement finished past its time limit";
       return out;
     }
     out.cells = a->cells;

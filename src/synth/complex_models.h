@@ -1,4 +1,4 @@
-// Internal to synth: the library's tier of parts with 50 to 400 faces (issue 23), patterns of one
+// Internal to synth: the library's tier of parts with 10 to 400 faces (issue 23), patterns of one
 // feature on a plate as machined parts have them, so that the stages' cost can be measured against
 // the face count. Millimetres.
 #pragma once

@@ -97,14 +97,15 @@ TEST(ExactSolid, TeeOfEqualCylindersIsRight) {
   EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);
 }
 
-// A part of 105 faces on 67 surfaces: each surface reaches its neighbours, not across the plate.
-// Every surface extended by 15% of the diagonal crosses the walls and corners of the pockets
-// beside it: 368 cells (measured 2026-12-22); with the faces' own reach 212. The bound lies
-// between: a regression floor, not a derived one.
+// A part of 105 faces on 67 surfaces: a pocket's corner reaches its neighbours, not across the
+// plate (the planes a row's or a column's walls share span it anyway). Every surface extended by
+// 15% of the diagonal crosses the walls and corners of the pockets beside it: 368 cells
+// (measured 2026-12-22); with the faces' own reach 212. The bound lies between: a regression
+// floor, not a derived one.
 TEST(ExactSolid, ManyFacesMeetTheirNeighboursOnly) {
   const ExactInput in = exact_input("pocket_plate_105", 40000);
-  ASSERT_EQ(in.faces.size(),
-            67u);  // the walls of one row of pockets, and their floors, share planes
+  // The walls of a row of pockets, of a column, and all their floors share planes.
+  ASSERT_EQ(in.faces.size(), 67u);
   const SolidResult r = build_solid(in.faces, in.options);
   ASSERT_FALSE(r.shape.is_null()) << r.note;
   EXPECT_TRUE(r.valid);

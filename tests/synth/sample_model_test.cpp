@@ -40,15 +40,17 @@ TEST(ModelLibrary, EveryPartIsAValidClosedSolidAndSurvivesStep) {
 // The tier of many faces (issue 23): each name ends in the part's face count, and the tier spans
 // 10 to 400 faces for the scaling curve.
 TEST(ModelLibrary, ManyFaceTierHasTheFaceCountsItsNamesSay) {
-  int tier = 0, most = 0;
+  int tier = 0, most = 0, fewest = 1 << 30;
   for (const auto& m : synth::model_library()) {
     if (!m.complex) continue;
     ++tier;
     const int faces = std::stoi(m.name.substr(m.name.rfind('_') + 1));
     EXPECT_EQ(synth::build_model(m.name).summary().faces, faces) << m.name;
     most = std::max(most, faces);
+    fewest = std::min(fewest, faces);
   }
   EXPECT_GE(tier, 9);
+  EXPECT_EQ(fewest, 10);
   EXPECT_EQ(most, 400);
 }
 

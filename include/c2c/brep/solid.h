@@ -28,7 +28,7 @@ struct SolidFace {
 struct SolidOptions {
   double density = 0;  // scan points per unit area (required)
   // extension of each surface beyond its points, at most: default 15% of the diagonal (a face
-  // reaches half its points' extent past them, or 10 point spacings, when that is less)
+  // reaches the larger of half its points' extent and 10 point spacings, when that is less)
   double margin = 0;
   bool span_box = false;         // extend every surface over the scan's whole bounding box too
   double time_limit_s = 60;      // the boolean gives up past it (0: none)

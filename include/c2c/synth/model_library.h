@@ -2,7 +2,7 @@
 // seed's Figure 8 (blocks with holes, counterbores, bosses, slots, chamfers, fillets, domes,
 // revolved and grooved shafts, pipes and elbows, a doorknob, a wrench, near-tangent and
 // perpendicular faces), and free-form parts (a panel, a knob, a bottle, a blade, a variable-radius
-// blend, a swept duct), and a tier of plates with patterns of holes, pockets and bosses of 50 to
+// blend, a swept duct), and a tier of plates with patterns of holes, pockets and bosses of 10 to
 // 400 faces. Millimetres.
 #pragma once
 
@@ -20,7 +20,7 @@ struct ModelInfo {
   // Has free-form faces (B-spline, swept): a lofted shoulder, a blend of varying radius, a
   // height-field top; their ground truth is typed bspline without params.
   bool free_form = false;
-  // In the tier of 50 to 400 faces (issue 23): a pattern of one feature on a plate; the stages'
+  // In the tier of 10 to 400 faces (issue 23): a pattern of one feature on a plate; the stages'
   // cost against the face count is measured on it. After the other parts in the list.
   bool complex = false;
 };
