@@ -4,6 +4,9 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <tuple>
+#include <utility>
 
 #include "c2c/core/error.h"
 
@@ -162,104 +165,185 @@ std::vector<Constraint> Problem::gauge() const {
   return out;
 }
 
-VectorXd Problem::solve(const std::vector<Constraint>& cons, bool& converged) const {
-  VectorXd x = x0_;
-  const int n = static_cast<int>(x.size());
-  std::vector<bool> free(f_.size(), false);
+namespace {
+
+// Which faces move in a solve and where: each moving face's first column, -1 for a face that
+// keeps its fit; and the constraints that read a moving face.
+struct Layout {
+  std::vector<int> col;
+  int n = 0;
+  std::vector<const Constraint*> live;
+};
+
+// f with parameter `at` of xw moved up and down by a step relative to its size, and the step.
+template <class F>
+auto central(VectorXd& xw, int at, double rel, const F& f) {
+  const double keep = xw[at], step = rel * std::max(1.0, std::abs(keep));
+  xw[at] = keep + step;
+  auto plus = f();
+  xw[at] = keep - step;
+  auto minus = f();
+  xw[at] = keep;
+  return std::make_tuple(std::move(plus), std::move(minus), step);
+}
+
+// The Gauss-Newton data block at x: the lower triangle of J^T W J over the moving faces (with a
+// tiny ridge) into `h`, J^T W r into `grad`; returns the largest diagonal entry.
+double data_block(const std::vector<FaceVars>& f, const VectorXd& x, const Layout& lay,
+                  std::vector<Eigen::Triplet<double>>& h, VectorXd& grad) {
+  std::vector<Eigen::MatrixXd> blocks;
+  VectorXd xw = x;
+  grad = VectorXd::Zero(lay.n);
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (lay.col[i] < 0) continue;
+    const FaceVars& fv = f[i];
+    const int m = static_cast<int>(fv.pts.size());
+    const auto surface_at = [&fv](const VectorXd& v) {
+      return unpack(fv.kind, v.data() + fv.at, fv.centroid);
+    };
+    Eigen::MatrixXd jac(m, fv.n);
+    VectorXd r(m);
+    const Surface s0 = surface_at(x);
+    for (int k = 0; k < m; ++k) r[k] = signed_distance(s0, fv.pts[k]);
+    for (int c = 0; c < fv.n; ++c) {
+      const auto [sp, sm, step] = central(xw, fv.at + c, 1e-6, [&] { return surface_at(xw); });
+      for (int k = 0; k < m; ++k)
+        jac(k, c) = (signed_distance(sp, fv.pts[k]) - signed_distance(sm, fv.pts[k])) / (2 * step);
+    }
+    blocks.push_back(fv.weight * jac.transpose() * jac);
+    grad.segment(lay.col[i], fv.n) = fv.weight * jac.transpose() * r;
+  }
+  double hmax = 1e-300;
+  for (const Eigen::MatrixXd& b : blocks) hmax = std::max(hmax, b.diagonal().maxCoeff());
+  h.clear();
+  for (std::size_t i = 0, b = 0; i < f.size(); ++i) {
+    if (lay.col[i] < 0) continue;
+    for (int r = 0; r < f[i].n; ++r)
+      for (int c = 0; c <= r; ++c)
+        if (const double v = blocks[b](r, c) + (r == c ? 1e-9 * hmax : 0); v != 0)
+          h.emplace_back(lay.col[i] + r, lay.col[i] + c, v);
+    ++b;
+  }
+  return hmax;
+}
+
+// The step dx minimising dx^T H dx / 2 + grad^T dx with the live constraints linearised at x
+// holding, through the KKT system; nothing when it cannot be factored.
+std::optional<VectorXd> kkt_step(const std::vector<FaceVars>& f, const VectorXd& x,
+                                 const Layout& lay, std::vector<Eigen::Triplet<double>> kkt,
+                                 const VectorXd& grad, double hmax) {
+  const int n = lay.n;
+  std::vector<VectorXd> gv;
+  int rows = 0;
+  for (const Constraint* c : lay.live) {
+    gv.push_back(c->g(x));
+    rows += static_cast<int>(gv.back().size());
+  }
+  // Constraint rows scaled like the data block, so that the KKT matrix stays well conditioned.
+  VectorXd rhs(n + rows), xw = x;
+  rhs.head(n) = -grad;
+  int row = 0;
+  for (std::size_t ci = 0; ci < lay.live.size(); ++ci) {
+    const Constraint& con = *lay.live[ci];
+    const int m = static_cast<int>(gv[ci].size());
+    rhs.segment(n + row, m) = -std::sqrt(hmax) * gv[ci];
+    for (int fi : con.faces)
+      for (int c = 0; c < f[fi].n && lay.col[fi] >= 0; ++c) {
+        const auto [gp, gm, step] = central(xw, f[fi].at + c, 1e-7, [&] { return con.g(xw); });
+        const VectorXd d = std::sqrt(hmax) * (gp - gm) / (2 * step);
+        for (int k = 0; k < m; ++k)
+          if (d[k] != 0) kkt.emplace_back(n + row + k, lay.col[fi] + c, d[k]);
+      }
+    // A small negative diagonal makes the system quasi-definite: factorable as it is, and
+    // solvable with redundant constraints (parallel a-b, b-c and a-c).
+    for (int k = 0; k < m; ++k)
+      kkt.emplace_back(n + row + k, n + row + k, -kKktRegularisation * hmax);
+    row += m;
+  }
+  Eigen::SparseMatrix<double> a(n + rows, n + rows);
+  a.setFromTriplets(kkt.begin(), kkt.end());
+  // In the natural order the block-diagonal, positive definite data block is eliminated first
+  // (a fill-reducing order would pivot on the constraints' tiny diagonal and lose H's digits).
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+      ldlt(a);
+  if (ldlt.info() != Eigen::Success) return std::nullopt;
+  // Iterative refinement against the system without the regularisation: the constraints hold
+  // to its square after each step.
+  VectorXd sol = ldlt.solve(rhs);
+  for (int refine = 0; refine < 2; ++refine) {
+    VectorXd r = rhs - a.selfadjointView<Eigen::Lower>() * sol;
+    r.tail(rows) -= kKktRegularisation * hmax * sol.tail(rows);
+    sol += ldlt.solve(r);
+  }
+  if (!sol.head(n).allFinite()) return std::nullopt;
+  return VectorXd(sol.head(n));
+}
+
+}  // namespace
+
+// x plus the step on the moving faces, each direction back at unit length (a plane's offset
+// scaled with its normal): the surfaces are those of the step, the unit-length constraints hold.
+void Problem::advance(VectorXd& x, const std::vector<int>& col, const VectorXd& dx,
+                      double& moved) const {
+  moved = 0;
+  for (std::size_t i = 0; i < f_.size(); ++i) {
+    if (col[i] < 0) continue;
+    const FaceVars& fv = f_[i];
+    x.segment(fv.at, fv.n) += dx.segment(col[i], fv.n);
+    moved += dx.segment(col[i], fv.n).squaredNorm();
+    const int d = dir_at(static_cast<int>(i));
+    if (d < 0) continue;
+    const double len = at3(x.data(), fv.at + d).norm();
+    x.segment(fv.at + d, 3) /= len;
+    if (fv.kind == SurfaceKind::kPlane) x[fv.at + kPlaneOffsetAt] /= len;
+  }
+  moved = std::sqrt(moved);
+}
+
+std::vector<bool> Problem::read_by(const std::vector<Constraint>& cons) const {
+  std::vector<bool> out(f_.size(), false);
   for (const Constraint& c : cons)
     if (c.relation >= 0)
-      for (int i : c.faces) free[i] = true;
-  converged = false;
-  for (int it = 0; it < 15; ++it) {
-    Eigen::MatrixXd h = Eigen::MatrixXd::Zero(n, n);
-    VectorXd grad = VectorXd::Zero(n);
-    for (std::size_t i = 0; i < f_.size(); ++i) {
-      const FaceVars& fv = f_[i];
-      if (!free[i]) {
-        h.block(fv.at, fv.at, fv.n, fv.n).setIdentity();
-        continue;
-      }
-      const int m = static_cast<int>(fv.pts.size());
-      Eigen::MatrixXd jac(m, fv.n);
-      VectorXd r(m);
-      const Surface s0 = surface(x, static_cast<int>(i));
-      for (int k = 0; k < m; ++k) r[k] = signed_distance(s0, fv.pts[k]);
-      for (int c = 0; c < fv.n; ++c) {
-        VectorXd xp = x, xm = x;
-        const double step = 1e-6 * std::max(1.0, std::abs(x[fv.at + c]));
-        xp[fv.at + c] += step;
-        xm[fv.at + c] -= step;
-        const Surface sp = surface(xp, static_cast<int>(i)), sm = surface(xm, static_cast<int>(i));
-        for (int k = 0; k < m; ++k)
-          jac(k, c) =
-              (signed_distance(sp, fv.pts[k]) - signed_distance(sm, fv.pts[k])) / (2 * step);
-      }
-      h.block(fv.at, fv.at, fv.n, fv.n) += fv.weight * jac.transpose() * jac;
-      grad.segment(fv.at, fv.n) += fv.weight * jac.transpose() * r;
-    }
-    std::vector<VectorXd> gv;
-    int rows = 0;
-    for (const Constraint& c : cons) {
-      gv.push_back(c.g(x));
-      rows += static_cast<int>(gv.back().size());
-    }
-    // Constraint rows scaled like the data block, so that the KKT matrix stays well conditioned.
-    const double hmax = h.diagonal().cwiseAbs().maxCoeff() + 1e-300;
-    std::vector<Eigen::Triplet<double>> kkt;
-    for (std::size_t i = 0; i < f_.size(); ++i) {
-      const FaceVars& fv = f_[i];
-      const double scale = free[i] ? 1.0 : hmax;
-      for (int r = 0; r < fv.n; ++r)
-        for (int c = 0; c <= r; ++c)
-          if (const double v = scale * h(fv.at + r, fv.at + c) + (r == c ? 1e-9 * hmax : 0); v != 0)
-            kkt.emplace_back(fv.at + r, fv.at + c, v);
-    }
-    VectorXd rhs(n + rows);
-    rhs.head(n) = -grad;
-    int row = 0;
-    for (std::size_t ci = 0; ci < cons.size(); ++ci) {
-      const int m = static_cast<int>(gv[ci].size());
-      rhs.segment(n + row, m) = -std::sqrt(hmax) * gv[ci];
-      for (int fi : cons[ci].faces)
-        for (int c = 0; c < f_[fi].n; ++c) {
-          VectorXd xp = x, xm = x;
-          const int col = f_[fi].at + c;
-          const double step = 1e-7 * std::max(1.0, std::abs(x[col]));
-          xp[col] += step;
-          xm[col] -= step;
-          const VectorXd d = std::sqrt(hmax) * (cons[ci].g(xp) - cons[ci].g(xm)) / (2 * step);
-          for (int k = 0; k < m; ++k)
-            if (d[k] != 0) kkt.emplace_back(n + row + k, col, d[k]);
-        }
-      // A small negative diagonal makes the system quasi-definite: factorable as it is, and
-      // solvable with redundant constraints (parallel a-b, b-c and a-c).
-      for (int k = 0; k < m; ++k)
-        kkt.emplace_back(n + row + k, n + row + k, -kKktRegularisation * hmax);
-      row += m;
-    }
-    Eigen::SparseMatrix<double> a(n + rows, n + rows);
-    a.setFromTriplets(kkt.begin(), kkt.end());
-    // In the natural order the block-diagonal, positive definite data block is eliminated first
-    // (a fill-reducing order would pivot on the constraints' tiny diagonal and lose H's digits).
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
-        ldlt(a);
-    if (ldlt.info() != Eigen::Success) return x0_;
-    // Iterative refinement against the system without the regularisation: the constraints hold
-    // to its square after each step, not only after the Gauss-Newton iteration converged.
-    VectorXd sol = ldlt.solve(rhs);
-    for (int refine = 0; refine < 2; ++refine) {
-      VectorXd r = rhs - a.selfadjointView<Eigen::Lower>() * sol;
-      r.tail(rows) -= kKktRegularisation * hmax * sol.tail(rows);
-      sol += ldlt.solve(r);
-    }
-    const VectorXd dx = sol.head(n);
-    if (!dx.allFinite()) return x0_;
-    x += dx;
-    if (dx.norm() < 1e-12 * (1 + x.norm())) break;
+      for (int i : c.faces) out[i] = true;
+  return out;
+}
+
+VectorXd Problem::solve(const std::vector<Constraint>& cons, const std::vector<bool>& moving,
+                        const VectorXd& start, bool& converged) const {
+  // Only the moving faces and the constraints on them enter the system: a relation checked on
+  // its own two faces costs two faces, not the whole part.
+  Layout lay;
+  lay.col.assign(f_.size(), -1);
+  for (std::size_t i = 0; i < f_.size(); ++i)
+    if (moving[i]) lay.col[i] = std::exchange(lay.n, lay.n + f_[i].n);
+  for (const Constraint& c : cons)
+    if (std::any_of(c.faces.begin(), c.faces.end(), [&lay](int i) { return lay.col[i] >= 0; }))
+      lay.live.push_back(&c);
+  const auto violation = [&cons](const VectorXd& x) {
+    double worst = 0;
+    for (const Constraint& c : cons) worst = std::max(worst, c.g(x).cwiseAbs().maxCoeff());
+    return worst;
+  };
+  VectorXd x = start, grad;
+  const double exact = 1e-9 * (1 + x0_.cwiseAbs().maxCoeff());
+  std::vector<Eigen::Triplet<double>> h;
+  double hmax = 0, moved = 0;
+  // Gauss-Newton until the step is small against the part (on small noisy faces it converges
+  // only linearly); then, with the last data block, steps onto the constraints alone, which
+  // converge quadratically: the relations hold exactly, the fit is optimal to the step.
+  for (int it = 0; it < 15 && lay.n > 0; ++it) {
+    hmax = data_block(f_, x, lay, h, grad);
+    const std::optional<VectorXd> dx = kkt_step(f_, x, lay, h, grad, hmax);
+    if (!dx) return start;
+    advance(x, lay.col, *dx, moved);
+    if (moved < 1e-8 * (1 + x.norm())) break;
   }
-  double worst = 0;
-  for (const Constraint& c : cons) worst = std::max(worst, c.g(x).cwiseAbs().maxCoeff());
-  converged = worst < 1e-9 * (1 + x.cwiseAbs().maxCoeff());
+  for (int it = 0; it < 4 && lay.n > 0 && violation(x) >= exact; ++it) {
+    const std::optional<VectorXd> dx = kkt_step(f_, x, lay, h, VectorXd::Zero(lay.n), hmax);
+    if (!dx) return start;
+    advance(x, lay.col, *dx, moved);
+  }
+  converged = violation(x) < exact;
   return x;
 }
 

@@ -64,11 +64,18 @@ class Problem {
   // The gauge and unit-length constraints, always on.
   std::vector<Constraint> gauge() const;
 
-  // Gauss-Newton from the start with the constraints; faces no relation reads keep their fits.
-  VectorXd solve(const std::vector<Constraint>& cons, bool& converged) const;
+  // Gauss-Newton with the constraints from `start`, moving only the faces `moving` says (the
+  // others keep their values in `start`); `start` itself when the system cannot be solved.
+  VectorXd solve(const std::vector<Constraint>& cons, const std::vector<bool>& moving,
+                 const VectorXd& start, bool& converged) const;
+  // The faces the relations among `cons` read.
+  std::vector<bool> read_by(const std::vector<Constraint>& cons) const;
+
+  const std::vector<Vec3>& points(int i) const { return f_[i].pts; }  // face i's subsample
 
  private:
   int dir_at(int i) const;
+  void advance(VectorXd& x, const std::vector<int>& col, const VectorXd& dx, double& moved) const;
   std::vector<FaceVars> f_;
   VectorXd x0_;
 };

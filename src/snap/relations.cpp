@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <optional>
+#include <tuple>
 
 #include "c2c/core/union_find.h"
 
@@ -14,18 +16,28 @@ namespace {
 
 using SK = SurfaceKind;
 
-// Per member of `sets`: its set's member with the most points (among those `eligible`), or -1.
-template <class Eligible>
-std::vector<int> largest(UnionFind& sets, const std::vector<std::size_t>& points,
-                         const Eligible& eligible) {
-  const int n = static_cast<int>(sets.size());
-  std::vector<int> best(n, -1), out(n, -1);
-  for (int i = 0; i < n; ++i) {
+// Per face: the leader of its group, or -1 for a face not `eligible`. In decreasing order of
+// points, each face joins the leader it is nearest to (by `gap(face, leader)`, near under 1) or
+// leads a group of its own. Every member is near its own leader: a chain of near pairs (radii
+// 4.0, 4.6, 5.2, ...) does not relate faces far apart, as a union of the near pairs would.
+template <class Eligible, class Gap>
+std::vector<int> leaders(const std::vector<std::size_t>& points, const Eligible& eligible,
+                         const Gap& gap) {
+  const int n = static_cast<int>(points.size());
+  std::vector<int> order(n), out(n, -1), heads;
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&points](int a, int b) { return points[a] > points[b]; });
+  for (int i : order) {
     if (!eligible(i)) continue;
-    const int c = sets.find(i);
-    if (best[c] < 0 || points[i] > points[best[c]]) best[c] = i;
+    double nearest = 1;
+    for (int h : heads)
+      if (const double g = gap(i, h); g < nearest) {
+        nearest = g;
+        out[i] = h;
+      }
+    if (out[i] < 0) heads.push_back(out[i] = i);
   }
-  for (int i = 0; i < n; ++i) out[i] = best[sets.find(i)];
   return out;
 }
 
@@ -36,14 +48,22 @@ class Detector {
 
   Detected take() { return std::move(out_); }
 
-  // Parallel classes (spanning stars on the largest member) and perpendicular class roots.
+  // Parallel classes (stars on their largest members) and perpendicular class roots. Unlike
+  // offsets and radii, directions chain: a class holds every direction a path of near-parallel
+  // pairs reaches, so that two axes of different classes are never nearly parallel.
   void parallel_and_perpendicular() {
     UnionFind par(n_);
     for (int a = 0; a < n_; ++a)
       for (int b = a + 1; b < n_; ++b)
         if (pb_->has_dir(a) && pb_->has_dir(b) && dir(a).cross(dir(b)).norm() < tol_.sin_angle)
           par.join(a, b);
-    class_root_ = largest(par, points_, [this](int i) { return pb_->has_dir(i); });
+    std::vector<int> best(n_, -1);
+    for (int i = 0; i < n_; ++i)
+      if (pb_->has_dir(i) && (best[par.find(i)] < 0 || points_[i] > points_[best[par.find(i)]]))
+        best[par.find(i)] = i;
+    class_root_.assign(n_, -1);
+    for (int i = 0; i < n_; ++i)
+      if (pb_->has_dir(i)) class_root_[i] = best[par.find(i)];
     for (int i = 0; i < n_; ++i)
       if (pb_->has_dir(i) && class_root_[i] != i)
         add(RelationKind::kParallel, class_root_[i], i, parallel_g(class_root_[i], i));
@@ -62,26 +82,26 @@ class Detector {
 
   // Coplanar planes (same sense) and coaxial axes within a parallel class.
   void coplanar_and_coaxial() {
-    UnionFind grp(n_);
-    for (int a = 0; a < n_; ++a)
-      for (int b = a + 1; b < n_; ++b) {
-        if (!pb_->has_dir(a) || class_root_[a] != class_root_[b]) continue;
-        if (is(a, SK::kPlane) && is(b, SK::kPlane) && dir(a).dot(dir(b)) > 0 &&
-            std::abs(pb_->offset(x0_, a) - pb_->offset(x0_, b)) < tol_.distance)
-          grp.join(a, b);
-        if (pb_->is_axial(a) && pb_->is_axial(b)) {
-          // Slack of 5% of the smaller radius among them (not a cone's: it has an angle).
-          double rmin = std::numeric_limits<double>::infinity();
-          for (int i : {a, b})
-            if (!is(i, SK::kCone)) rmin = std::min(rmin, axial_radius(i));
-          const double slack = std::isfinite(rmin) ? 0.05 * rmin : 0;
-          if (axis_line_distance(a, b) < tol_.distance + slack) grp.join(a, b);
-        }
-      }
-    const std::vector<int> root = largest(grp, points_, [](int) { return true; });
+    const auto gap = [this](int a, int b) {
+      constexpr double kFar = std::numeric_limits<double>::infinity();
+      if (class_root_[a] != class_root_[b]) return kFar;
+      if (is(a, SK::kPlane) && is(b, SK::kPlane))
+        return dir(a).dot(dir(b)) > 0
+                   ? std::abs(pb_->offset(x0_, a) - pb_->offset(x0_, b)) / tol_.distance
+                   : kFar;
+      if (!pb_->is_axial(a) || !pb_->is_axial(b)) return kFar;
+      // Slack of 5% of the smaller radius among them (not a cone's: it has an angle).
+      double rmin = std::numeric_limits<double>::infinity();
+      for (int i : {a, b})
+        if (!is(i, SK::kCone)) rmin = std::min(rmin, axial_radius(i));
+      const double slack = std::isfinite(rmin) ? 0.05 * rmin : 0;
+      return axis_line_distance(a, b) / (tol_.distance + slack);
+    };
+    const std::vector<int> root = leaders(
+        points_, [this](int i) { return pb_->has_dir(i); }, gap);
     for (int i = 0; i < n_; ++i) {
       const int r = root[i];
-      if (r == i) continue;
+      if (r < 0 || r == i) continue;
       if (is(i, SK::kPlane))
         add(RelationKind::kCoplanar, r, i, [pb = pb_, r, i](const VectorXd& x) {
           return VectorXd::Constant(1, pb->offset(x, i) - pb->offset(x, r));
@@ -93,35 +113,36 @@ class Detector {
 
   // Equal radii of cylinders, concentric spheres.
   void equal_radius_and_concentric() {
-    UnionFind eq(n_);
     for (int a = 0; a < n_; ++a)
       for (int b = a + 1; b < n_; ++b) {
-        if (is(a, SK::kCylinder) && is(b, SK::kCylinder) &&
-            std::abs(radius(a) - radius(b)) < tol_.distance)
-          eq.join(a, b);
         if (is(a, SK::kSphere) && is(b, SK::kSphere) && (pos(a) - pos(b)).norm() < tol_.distance)
           add(RelationKind::kConcentric, a, b, [pb = pb_, a, b](const VectorXd& x) -> VectorXd {
             return pb->pos(x, a) - pb->pos(x, b);
           });
       }
-    const std::vector<int> root = largest(eq, points_, [](int) { return true; });
+    const std::vector<int> root = leaders(
+        points_, [this](int i) { return is(i, SK::kCylinder); },
+        [this](int a, int b) { return std::abs(radius(a) - radius(b)) / tol_.distance; });
     for (int i = 0; i < n_; ++i) {
       const int r = root[i];
-      if (r != i && is(i, SK::kCylinder))
+      if (r >= 0 && r != i)
         add(RelationKind::kEqualRadius, r, i, [pb = pb_, r, i](const VectorXd& x) {
           return VectorXd::Constant(1, pb->radius(x, i) - pb->radius(x, r));
         });
     }
   }
 
-  // Axes that cross within the tolerance cross exactly: two equal cylinders whose axes miss by a
-  // hair meet in a nearly singular curve that defeats the surface intersection (a pipe tee).
+  // Axes that cross within the tolerance, where the faces are, cross exactly: two equal cylinders
+  // whose axes miss by a hair meet in a nearly singular curve that defeats the surface
+  // intersection (a pipe tee). Axes that would cross far from either face (two bores of a plate
+  // whose fits lean a few degrees apart) are no relation.
   void intersecting_axes() {
     for (int a = 0; a < n_; ++a)
       for (int b = a + 1; b < n_; ++b) {
         if (!pb_->is_axial(a) || !pb_->is_axial(b) || class_root_[a] == class_root_[b]) continue;
         const Vec3 n = dir(a).cross(dir(b));
         if (std::abs((pos(b) - pos(a)).dot(n.normalized())) >= tol_.distance) continue;
+        if (!crossing_on_faces(a, b)) continue;
         add(RelationKind::kIntersectingAxes, a, b, [pb = pb_, a, b](const VectorXd& x) {
           const Vec3 n = pb->dir(x, a).cross(pb->dir(x, b)).normalized();
           return VectorXd::Constant(1, (pb->pos(x, b) - pb->pos(x, a)).dot(n));
@@ -169,6 +190,32 @@ class Detector {
   static double touching_radius(const Problem& pb, const VectorXd& x, int i) {
     return pb.kind(i) == SK::kTorus ? pb.minor_radius(x, i) : pb.radius(x, i);
   }
+  // Whether the points where the axes of a and b pass closest lie along each face's points, give
+  // or take the other face's distance from its axis (a branch ends on the main pipe's wall).
+  bool crossing_on_faces(int a, int b) const {
+    const Vec3 da = dir(a), db = dir(b), w = pos(a) - pos(b);
+    const double c = da.dot(db), den = 1 - c * c, d = da.dot(w), e = db.dot(w);
+    const double along_a = (c * e - d) / den, along_b = (e - c * d) / den;
+    const auto [lo_a, hi_a, wide_a] = axial_extent(a);
+    const auto [lo_b, hi_b, wide_b] = axial_extent(b);
+    const double slack_a = wide_b + tol_.distance, slack_b = wide_a + tol_.distance;
+    return along_a > lo_a - slack_a && along_a < hi_a + slack_a && along_b > lo_b - slack_b &&
+           along_b < hi_b + slack_b;
+  }
+
+  // Face i's points along its axis from pos(i) (lowest, highest) and their largest distance
+  // from the axis.
+  std::tuple<double, double, double> axial_extent(int i) const {
+    const Vec3 d = dir(i), p = pos(i);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, wide = 0;
+    for (const Vec3& q : pb_->points(i)) {
+      const double t = (q - p).dot(d);
+      lo = std::min(lo, t), hi = std::max(hi, t);
+      wide = std::max(wide, (q - p - t * d).norm());
+    }
+    return {lo, hi, wide};
+  }
+
   double axis_line_distance(int a, int b) const {
     const Vec3 d = dir(a), w = pos(b) - pos(a);
     return (w - w.dot(d) * d).norm();

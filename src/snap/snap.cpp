@@ -39,19 +39,70 @@ using snap_detail::Constraint;
 using snap_detail::Problem;
 using snap_detail::VectorXd;
 
-// The joint fit honouring as many of the relations as the residual bounds allow: while a face's
-// residual grows past sqrt(rms_before^2 + (growth_sigmas noise)^2), drop the last-detected
-// active relation on that face and solve again. `active` says which relations stand.
+// Whether a relation holds on its own: the face of its pair with fewer points, brought with the
+// relation's constraint alone to the other's own refit (a class's leader: the face that moves
+// least in the joint fit), stays within its bound. One-face solves, whatever the part's size.
+class AloneCheck {
+ public:
+  AloneCheck(const Problem& pb, const snap_detail::Detected& found,
+             const std::vector<std::size_t>& points, const std::vector<Constraint>& gauge,
+             const std::vector<double>& bounds)
+      : pb_(pb),
+        found_(found),
+        points_(points),
+        gauge_(gauge),
+        bounds_(bounds),
+        fitted_(pb.start()),
+        refit_(pb.faces(), false) {}
+
+  bool holds(std::size_t k) {
+    const Relation& r = found_.relations[k];
+    const auto [held, moved] =
+        points_[r.a] >= points_[r.b] ? std::pair(r.a, r.b) : std::pair(r.b, r.a);
+    std::vector<bool> moving(pb_.faces(), false);
+    bool converged = false;
+    if (!refit_[held]) {
+      moving[held] = refit_[held] = true;
+      fitted_ = pb_.solve(gauge_, moving, fitted_, converged);
+      moving[held] = false;
+    }
+    moving[moved] = true;
+    std::vector<Constraint> alone = gauge_;
+    alone.push_back(found_.constraints[k]);
+    const VectorXd x = pb_.solve(alone, moving, fitted_, converged);
+    return converged && pb_.rms(x, moved) <= bounds_[moved];
+  }
+
+ private:
+  const Problem& pb_;
+  const snap_detail::Detected& found_;
+  const std::vector<std::size_t>& points_;
+  const std::vector<Constraint>& gauge_;
+  const std::vector<double>& bounds_;
+  VectorXd fitted_;          // the start, with the held faces refitted on their own
+  std::vector<bool> refit_;  // which faces fitted_ holds refitted
+};
+
+// The joint fit honouring as many of the relations as the residual bounds allow. A face's
+// residual may grow to sqrt(rms_before^2 + (growth_sigmas noise)^2). First every relation that
+// fails alone goes; then, while a face outgrows its bound in the joint fit, the conflict is among
+// several relations: the last-detected active one on the worst face goes, and the fit is solved
+// again. `active` says which relations stand.
 VectorXd honour(const Problem& pb, const snap_detail::Detected& found,
-                const std::vector<double>& rms_before, const SnapOptions& opt,
-                std::vector<bool>& active) {
+                const std::vector<std::size_t>& points, const std::vector<double>& rms_before,
+                const SnapOptions& opt, std::vector<bool>& active) {
   const std::vector<Relation>& rel = found.relations;
   const int nf = pb.faces();
   const VectorXd& x0 = pb.start();
   const std::vector<Constraint> base = pb.gauge();
-  active.assign(rel.size(), true);
-  VectorXd x = x0;
+  std::vector<double> bounds;
+  for (double r : rms_before)
+    bounds.push_back(std::sqrt(r * r + std::pow(opt.growth_sigmas * opt.noise, 2)));
   const Deadline deadline = Deadline::limit(opt.time_limit_s);
+  active.assign(rel.size(), true);
+  AloneCheck alone(pb, found, points, base, bounds);
+  for (std::size_t k = 0; k < rel.size() && !deadline.passed(); ++k) active[k] = alone.holds(k);
+  VectorXd x = x0;
   for (;;) {
     if (deadline.passed()) {
       std::fill(active.begin(), active.end(), false);
@@ -61,15 +112,13 @@ VectorXd honour(const Problem& pb, const snap_detail::Detected& found,
     for (const Constraint& c : found.constraints)
       if (active[c.relation]) now.push_back(c);
     bool converged = false;
-    x = pb.solve(now, converged);
+    x = pb.solve(now, pb.read_by(now), x0, converged);
     int worst = -1;
     double excess = 0;
     for (int i = 0; i < nf; ++i) {
-      const double bound =
-          std::sqrt(std::pow(rms_before[i], 2) + std::pow(opt.growth_sigmas * opt.noise, 2));
       const double r = pb.rms(x, i);
-      if (r > bound && r / bound > excess) {
-        excess = r / bound;
+      if (r > bounds[i] && r / bounds[i] > excess) {
+        excess = r / bounds[i];
         worst = i;
       }
     }
@@ -109,7 +158,7 @@ SnapResult snap_relations(const std::vector<SnapFace>& faces, const SnapOptions&
                                     opt.distance_sigmas * opt.noise};
   const snap_detail::Detected found = snap_detail::detect_relations(pb, points, opt.adjacent, tol);
   std::vector<bool> active;
-  const VectorXd x = honour(pb, found, out.rms_before, opt, active);
+  const VectorXd x = honour(pb, found, points, out.rms_before, opt, active);
   for (std::size_t k = 0; k < found.relations.size(); ++k)
     (active[k] ? out.relations : out.dropped).push_back(found.relations[k]);
   for (int i = 0; i < pb.faces(); ++i) {
