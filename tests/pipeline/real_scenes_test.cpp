@@ -27,8 +27,11 @@ TEST_P(RealScene, ObjectsAndSupportAreFound) {
   EXPECT_GE(m.mean_iou, 0.90);
   EXPECT_GE(m.support_iou, 0.90);
   // What the report calls a solid is one.
-  for (const ConvertObject& o : r.objects)
-    if (o.closed) EXPECT_EQ(o.model.summary().solids > 0 && o.model.summary().valid, o.valid);
+  for (const ConvertObject& o : r.objects) {
+    if (o.closed) {
+      EXPECT_EQ(o.model.summary().solids > 0 && o.model.summary().valid, o.valid);
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Mosd, RealScene,

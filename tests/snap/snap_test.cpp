@@ -194,5 +194,79 @@ TEST(Snap, ContradictedRelationIsDropped) {
   EXPECT_LE(r.rms_after[1], r.rms_before[1] + 1e-9);  // refitted, unconstrained
 }
 
+// Points on a cylinder of axis z through (x, 0, 0): heights 0 to `height`, noise sigma 0.01.
+std::vector<Vec3> cylinder_points(double x, double radius, double height, const Vec3& axis,
+                                  int count, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, 0.01);
+  std::uniform_real_distribution<double> u(0, 1);
+  const Vec3 a = axis.normalized(), e1 = a.unitOrthogonal(), e2 = a.cross(e1);
+  std::vector<Vec3> out;
+  for (int i = 0; i < count; ++i) {
+    const double t = 2 * 3.14159265358979 * u(rng), h = height * u(rng), r = radius + n(rng);
+    out.push_back(Vec3(x, 0, 0) + h * a + r * (std::cos(t) * e1 + std::sin(t) * e2));
+  }
+  return out;
+}
+
+bool related(const SnapResult& r, RelationKind k, int a, int b) {
+  for (const std::vector<Relation>* list : {&r.relations, &r.dropped})
+    for (const Relation& q : *list)
+      if (q.kind == k && ((q.a == a && q.b == b) || (q.a == b && q.b == a))) return true;
+  return false;
+}
+
+// Radii 0.7 and 1.4 tolerances above the largest face's: the middle one is near both, the last
+// near only the middle one. Grouped around the largest face, the last is not related to it,
+// as a union of near pairs would relate it.
+TEST(Snap, RadiiThatOnlyChainAreNotRelated) {
+  SnapOptions opt;
+  opt.noise = 0.01;
+  const double tol = opt.distance_sigmas * opt.noise;
+  std::vector<std::vector<Vec3>> points;
+  std::vector<SnapFace> in;
+  for (int i = 0; i < 3; ++i) {
+    const double r = 5 + 0.7 * tol * i;
+    points.push_back(cylinder_points(40.0 * i, r, 20, Vec3::UnitZ(), 3000 - 1000 * i, 11 + i));
+    in.push_back({Cylinder{Vec3(40.0 * i, 0, 0), Vec3::UnitZ(), r}, {}});
+  }
+  for (int i = 0; i < 3; ++i) in[i].points = points[i];  // SnapFace views its points
+  const SnapResult r = snap_relations(in, opt);
+  EXPECT_TRUE(related(r, RelationKind::kEqualRadius, 0, 1));
+  EXPECT_FALSE(related(r, RelationKind::kEqualRadius, 0, 2));
+  EXPECT_FALSE(related(r, RelationKind::kEqualRadius, 1, 2));
+  EXPECT_EQ(count(r, RelationKind::kParallel), 2);  // the axes are exactly parallel
+}
+
+// Two bores 16 mm apart whose axes lean 13 degrees apart in one plane cross 69 mm past their
+// 12 mm of points: no relation (a tee's axes cross where its faces are, see above).
+TEST(Snap, AxesCrossingFarFromTheFacesAreNoRelation) {
+  const double lean = 13 * 3.14159265358979 / 180;
+  const Vec3 b_axis(-std::sin(lean), 0, std::cos(lean));
+  SnapOptions opt;
+  opt.noise = 0.01;
+  const SnapResult r = snap_relations(
+      {{Cylinder{Vec3::Zero(), Vec3::UnitZ(), 4},
+        cylinder_points(0, 4, 12, Vec3::UnitZ(), 2000, 3)},
+       {Cylinder{Vec3(16, 0, 0), b_axis, 4}, cylinder_points(16, 4, 12, b_axis, 2000, 4)}},
+      opt);
+  EXPECT_FALSE(related(r, RelationKind::kIntersectingAxes, 0, 1));
+  EXPECT_TRUE(related(r, RelationKind::kEqualRadius, 0, 1));  // the pair is otherwise related
+}
+
+// A plate with 94 bores on a grid, 100 faces: every bore's radius is made equal to the others'
+// and its axis parallel to the plate's normal, at 300 points a face.
+TEST(Snap, HundredFacesKeepTheirRelations) {
+  const Case c = make_case("hole_plate_100", 0.002, 0.3, 0.5, 8);
+  const SnapResult r = run(c);
+  int bores = 0;
+  for (const Surface& s : c.truth) bores += std::holds_alternative<Cylinder>(s);
+  ASSERT_EQ(bores, 94);
+  EXPECT_EQ(count(r, RelationKind::kEqualRadius), bores - 1);
+  EXPECT_GE(count(r, RelationKind::kParallel), bores);
+  for (std::size_t i = 0; i < r.surfaces.size(); ++i)
+    EXPECT_LT(r.rms_after[i], std::sqrt(std::pow(r.rms_before[i], 2) + std::pow(0.5 * c.noise, 2)));
+}
+
 }  // namespace
 }  // namespace c2c
