@@ -55,6 +55,7 @@ std::string edge_kind_name(EdgeKind k) {
 namespace {
 
 using detail::Arrangement;
+using detail::Occurrence;
 using detail::PieceEvidence;
 using Vec3 = Eigen::Vector3d;
 // Unit normal of face (as oriented) at the middle of one of its edges.
@@ -99,6 +100,67 @@ int nearest_surface(const TopoDS_Face& face, const std::vector<SolidFace>& faces
     return best;
   }
   return -1;
+}
+
+// 3b. No voids: a range scan sees only a part's outside, so an outside cell that no path
+// through outside cells joins to the arrangement's exterior (a piece with one cell) is a void no
+// point can have shown (a misfit sphere inside a boss): it is inside.
+void fill_voids(const Arrangement& a, std::vector<bool>& inside) {
+  std::vector<std::vector<int>> next(a.cells);  // outside neighbours through a shared piece
+  std::vector<bool> open(a.cells, false);
+  for (const std::vector<Occurrence>& occ : a.occ) {
+    if (occ.size() == 1) open[occ.front().cell] = true;
+    for (const Occurrence& p : occ)
+      for (const Occurrence& q : occ)
+        if (p.cell != q.cell && !inside[p.cell] && !inside[q.cell]) next[p.cell].push_back(q.cell);
+  }
+  std::vector<int> stack;
+  for (int c = 0; c < a.cells; ++c)
+    if (open[c] && !inside[c]) stack.push_back(c);
+  while (!stack.empty()) {
+    const int c = stack.back();
+    stack.pop_back();
+    for (int d : next[c])
+      if (!open[d]) {
+        open[d] = true;
+        stack.push_back(d);
+      }
+  }
+  for (int c = 0; c < a.cells; ++c)
+    if (!inside[c] && !open[c]) inside[c] = true;
+}
+
+// 3c. One body: the inside cells joined through the pieces between two of them form bodies; a
+// part is the body whose boundary holds the most points, and the others (a fragment the
+// surfaces cut off beside the part, a ball of one misfit sphere) leave the inside. Returns how
+// many bodies left.
+int keep_one_body(const Arrangement& a, const std::vector<PieceEvidence>& ev,
+                  std::vector<bool>& inside) {
+  UnionFind body(a.cells);
+  std::vector<double> held(a.cells, 0);  // per body's root: the points on its boundary
+  for (const std::vector<Occurrence>& occ : a.occ) {
+    int first = -1;
+    for (const Occurrence& o : occ)
+      if (inside[o.cell] && first < 0)
+        first = o.cell;
+      else if (inside[o.cell])
+        body.join(first, o.cell);
+  }
+  for (std::size_t s = 0; s < a.occ.size(); ++s) {
+    int in = -1, n_in = 0;
+    for (const Occurrence& o : a.occ[s])
+      if (inside[o.cell]) ++n_in, in = o.cell;
+    if (n_in == 1) held[body.find(in)] += ev[s].points;
+  }
+  int main = -1, bodies = 0;
+  for (int c = 0; c < a.cells; ++c)
+    if (inside[c] && body.find(c) == c) {
+      ++bodies;
+      if (main < 0 || held[c] > held[main]) main = c;
+    }
+  for (int c = 0; c < a.cells; ++c)
+    if (inside[c] && body.find(c) != main) inside[c] = false;
+  return std::max(0, bodies - 1);
 }
 
 // 4. The boundary of the inside cells: the pieces with an inside cell on exactly one side, one
@@ -343,7 +405,9 @@ SolidResult build_solid_once(const std::vector<SolidFace>& faces, const SolidOpt
       return out;
     }
     const std::vector<PieceEvidence> ev = detail::gather_evidence(*a, faces, opt);
-    const std::vector<bool> inside = detail::label_cells(*a, ev, faces, out.flipped_faces);
+    std::vector<bool> inside = detail::label_cells(*a, ev, faces, out.flipped_faces);
+    fill_voids(*a, inside);
+    out.dropped_bodies = keep_one_body(*a, ev, inside);
     Boundary b;
     b.piece = boundary_pieces(*a, inside, b.faces);
     for (int c = 0; c < a->cells; ++c) out.inside_cells += inside[c];

@@ -70,8 +70,9 @@ struct SolidResult {
   std::string repair;  // what the repair changed, or why the construction is not valid; or empty
   std::string note;    // why no solid was made, when none was
   int cells = 0, inside_cells = 0;
-  double explained = 0;   // fraction of the faces' points that lie on the solid's boundary
-  int flipped_faces = 0;  // faces whose normals the labelling read reversed
+  double explained = 0;    // fraction of the faces' points that lie on the solid's boundary
+  int flipped_faces = 0;   // faces whose normals the labelling read reversed
+  int dropped_bodies = 0;  // bodies of inside cells apart from the part's (a part is one body)
   std::vector<SolidResultFace> faces;
   std::vector<SolidEdge> edges;
   MassProperties mass;
