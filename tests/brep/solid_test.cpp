@@ -161,5 +161,57 @@ TEST(ExactSolid, ReversedFaceIsReadBack) {
   EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
 }
 
+// A sphere face inside or beside the block, its points at the density of the block's.
+SolidFace sphere_face(const ExactInput& in, const Eigen::Vector3d& centre, double radius,
+                      double sense) {
+  SolidFace f{Sphere{centre, radius}, {}, {}};
+  const int n = static_cast<int>(in.options.density * 4 * 3.14159265358979 * radius * radius);
+  for (int k = 0; k < n; ++k) {  // a Fibonacci sphere: even, deterministic
+    const double z = 1 - (2 * k + 1.0) / n, rho = std::sqrt(1 - z * z), phi = 2.39996323 * k;
+    const Eigen::Vector3d u(rho * std::cos(phi), rho * std::sin(phi), z);
+    f.points.push_back(centre + radius * u);
+    f.normals.push_back(sense * u);
+  }
+  return f;
+}
+
+// The block's centre and its smallest half extent.
+std::pair<Eigen::Vector3d, double> middle(const ExactInput& in) {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (const SolidFace& f : in.faces)
+    for (const Eigen::Vector3d& p : f.points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return {(lo + hi) / 2, (hi - lo).minCoeff() / 2};
+}
+
+// A misfit sphere inside the block whose points face into it (a cavity's wall): a range scan
+// cannot see a void, so the solid is the block, one solid, without it.
+TEST(ExactSolid, EnclosedVoidIsFilled) {
+  ExactInput in = exact_input("block", 20000);
+  const auto [centre, half] = middle(in);
+  in.faces.push_back(sphere_face(in, centre, 0.4 * half, -1));
+  const SolidResult r = build_solid(in.faces, in.options);
+  ASSERT_FALSE(r.shape.is_null()) << r.note;
+  EXPECT_TRUE(r.valid && r.closed);
+  EXPECT_EQ(r.shape.summary().solids, 1);
+  EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
+}
+
+// A ball beside the block, apart from it: a part is one body, the one that holds most points.
+TEST(ExactSolid, BodyApartFromThePartIsDropped) {
+  ExactInput in = exact_input("block", 20000);
+  const auto [centre, half] = middle(in);
+  Eigen::Vector3d hi = centre;
+  for (const SolidFace& f : in.faces)
+    for (const Eigen::Vector3d& p : f.points) hi = hi.cwiseMax(p);
+  in.faces.push_back(
+      sphere_face(in, Eigen::Vector3d(hi.x() + half, centre.y(), centre.z()), 0.4 * half, 1));
+  const SolidResult r = build_solid(in.faces, in.options);
+  ASSERT_FALSE(r.shape.is_null()) << r.note;
+  EXPECT_TRUE(r.valid && r.closed);
+  EXPECT_EQ(r.shape.summary().solids, 1);
+  EXPECT_EQ(r.dropped_bodies, 1);
+  EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
+}
+
 }  // namespace
 }  // namespace c2c
