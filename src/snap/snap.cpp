@@ -85,9 +85,10 @@ class AloneCheck {
 
 // The joint fit honouring as many of the relations as the residual bounds allow. A face's
 // residual may grow to sqrt(rms_before^2 + (growth_sigmas noise)^2). First every relation that
-// fails alone goes; then, while a face outgrows its bound in the joint fit, the conflict is among
-// several relations: the last-detected active one on the worst face goes, and the fit is solved
-// again. `active` says which relations stand.
+// fails alone goes; then the conflicts are among several relations: while the joint fit cannot
+// make them all exact, the one it leaves furthest from exact goes; while a face outgrows its
+// bound, the last-detected active relation on the worst face goes; and the fit is solved again.
+// `active` says which relations stand.
 VectorXd honour(const Problem& pb, const snap_detail::Detected& found,
                 const std::vector<std::size_t>& points, const std::vector<double>& rms_before,
                 const SnapOptions& opt, std::vector<bool>& active) {
@@ -123,22 +124,19 @@ VectorXd honour(const Problem& pb, const snap_detail::Detected& found,
       }
     }
     if (converged && worst < 0) return x;
-    if (worst < 0) {  // no convergence: suspect the face the iteration moved most
-      for (int i = 0; i < nf; ++i) {
-        const double change = pb.rms(x, i) / std::max(rms_before[i], 1e-300);
-        const bool related = std::any_of(rel.begin(), rel.end(), [&](const Relation& q) {
-          return active[&q - rel.data()] && (q.a == i || q.b == i);
-        });
-        if (related && (worst < 0 || !(change <= excess))) {
-          excess = change;
-          worst = i;
-        }
-      }
-    }
-    // The last-detected active relation on the worst face (or any, when the solve failed).
     int drop = -1;
-    for (int k = static_cast<int>(rel.size()) - 1; k >= 0 && drop < 0; --k)
-      if (active[k] && (worst < 0 || rel[k].a == worst || rel[k].b == worst)) drop = k;
+    if (!converged) {  // the relations cannot all hold: the one left furthest from exact goes
+      double most = -1;
+      for (std::size_t k = 0; k < rel.size(); ++k)
+        if (active[k])
+          if (const double v = found.constraints[k].g(x).cwiseAbs().maxCoeff(); !(v <= most)) {
+            most = v;
+            drop = static_cast<int>(k);
+          }
+    } else {  // the last-detected active relation on the worst face
+      for (int k = static_cast<int>(rel.size()) - 1; k >= 0 && drop < 0; --k)
+        if (active[k] && (rel[k].a == worst || rel[k].b == worst)) drop = k;
+    }
     if (drop < 0) return x0;  // nothing left to drop: keep the unsnapped fits
     active[drop] = false;
   }
