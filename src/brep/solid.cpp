@@ -152,14 +152,14 @@ int keep_one_body(const Arrangement& a, const std::vector<PieceEvidence>& ev,
       if (inside[o.cell]) ++n_in, in = o.cell;
     if (n_in == 1) held[body.find(in)] += ev[s].points;
   }
-  int main = -1, bodies = 0;
+  int part = -1, bodies = 0;
   for (int c = 0; c < a.cells; ++c)
     if (inside[c] && body.find(c) == c) {
       ++bodies;
-      if (main < 0 || held[c] > held[main]) main = c;
+      if (part < 0 || held[c] > held[part]) part = c;
     }
   for (int c = 0; c < a.cells; ++c)
-    if (inside[c] && body.find(c) != main) inside[c] = false;
+    if (inside[c] && body.find(c) != part) inside[c] = false;
   return std::max(0, bodies - 1);
 }
 

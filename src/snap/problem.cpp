@@ -16,7 +16,7 @@ namespace {
 
 // The constraints' block of the KKT matrix gets -this times the data block's largest diagonal:
 // small against every constraint's scale, so that a constraint holds to about this relative
-// error after one step and exactly after the iteration converges.
+// error after one step; the projection steps after Gauss-Newton make it exact.
 constexpr double kKktRegularisation = 1e-10;
 
 int param_count(SurfaceKind k) {
@@ -319,11 +319,13 @@ VectorXd Problem::solve(const std::vector<Constraint>& cons, const std::vector<b
   for (const Constraint& c : cons)
     if (std::any_of(c.faces.begin(), c.faces.end(), [&lay](int i) { return lay.col[i] >= 0; }))
       lay.live.push_back(&c);
-  const auto violation = [&cons](const VectorXd& x) {
+  const auto violation = [&cons](const VectorXd& x) {  // NaN where any constraint is NaN
     double worst = 0;
-    for (const Constraint& c : cons) worst = std::max(worst, c.g(x).cwiseAbs().maxCoeff());
+    for (const Constraint& c : cons)
+      if (const double v = c.g(x).cwiseAbs().maxCoeff(); !(v <= worst)) worst = v;
     return worst;
   };
+  converged = false;
   VectorXd x = start, grad;
   const double exact = 1e-9 * (1 + x0_.cwiseAbs().maxCoeff());
   std::vector<Eigen::Triplet<double>> h;

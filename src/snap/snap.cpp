@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "c2c/core/deadline.h"
 #include "c2c/core/error.h"

@@ -194,7 +194,8 @@ TEST(Snap, ContradictedRelationIsDropped) {
   EXPECT_LE(r.rms_after[1], r.rms_before[1] + 1e-9);  // refitted, unconstrained
 }
 
-// Points on a cylinder of axis z through (x, 0, 0): heights 0 to `height`, noise sigma 0.01.
+// Points on a cylinder of the given axis through (x, 0, 0): heights 0 to `height` along it,
+// radial noise sigma 0.01.
 std::vector<Vec3> cylinder_points(double x, double radius, double height, const Vec3& axis,
                                   int count, unsigned seed) {
   std::mt19937 rng(seed);
@@ -263,9 +264,15 @@ TEST(Snap, HundredFacesKeepTheirRelations) {
   for (const Surface& s : c.truth) bores += std::holds_alternative<Cylinder>(s);
   ASSERT_EQ(bores, 94);
   EXPECT_EQ(count(r, RelationKind::kEqualRadius), bores - 1);
-  EXPECT_GE(count(r, RelationKind::kParallel), bores);
-  for (std::size_t i = 0; i < r.surfaces.size(); ++i)
-    EXPECT_LT(r.rms_after[i], std::sqrt(std::pow(r.rms_before[i], 2) + std::pow(0.5 * c.noise, 2)));
+  // The bores and the bottom on the top's normal, each side on its opposite side's.
+  EXPECT_EQ(count(r, RelationKind::kParallel), bores + 3);
+  std::vector<double> radii;
+  for (const Surface& s : r.surfaces)
+    if (const auto* cyl = std::get_if<Cylinder>(&s)) radii.push_back(cyl->radius);
+  for (double radius : radii) EXPECT_NEAR(radius, radii.front(), 1e-9);  // made equal exactly
+  // One radius fitted on 94 x 300 points at sigma 0.5 mm: an SE of ~0.003 mm, and the distance
+  // fit's bias of about sigma^2 / 2r = 0.03 mm outward.
+  EXPECT_NEAR(radii.front(), 4, 0.06);
 }
 
 }  // namespace
