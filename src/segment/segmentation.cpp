@@ -176,7 +176,7 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   auto tolerance_at = [&](double noise) {
     ScanStats at = current;
     at.noise = noise;
-    return derive_tolerances(cloud.size(), stats.spacing, graph_degree(graph), at, options).eps;
+    return tolerances(cloud.size(), graph, at, random_noise, options).eps;
   };
   double last_ratio = std::numeric_limits<double>::infinity();
   int passes = 0, doublings = 0;

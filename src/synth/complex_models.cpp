@@ -6,18 +6,14 @@
 #include <BRepPrimAPI_MakeBox.hxx>
 #include <BRepPrimAPI_MakeCone.hxx>
 #include <BRepPrimAPI_MakeCylinder.hxx>
-#include <BRep_Tool.hxx>
-#include <Geom_Curve.hxx>
-#include <TopExp_Explorer.hxx>
 #include <TopTools_ListOfShape.hxx>
-#include <TopoDS.hxx>
 #include <TopoDS_Edge.hxx>
 #include <cmath>
 #include <gp_Ax2.hxx>
 #include <utility>
 #include <vector>
 
-#include "free_form_models.h"
+#include "model_tools.h"
 
 namespace c2c::synth::detail {
 
@@ -51,8 +47,6 @@ TopoDS_Shape with_tools(const TopoDS_Shape& a, const std::vector<TopoDS_Shape>& 
   return op.Shape();
 }
 
-gp_Ax2 up(double x, double y, double z) { return gp_Ax2(gp_Pnt(x, y, z), gp_Dir(0, 0, 1)); }
-
 }  // namespace
 
 TopoDS_Shape hole_plate(int holes) {
@@ -60,7 +54,7 @@ TopoDS_Shape hole_plate(int holes) {
   const Grid g = grid(holes, kPitch);
   std::vector<TopoDS_Shape> tools;
   for (const auto& [x, y] : g.sites)
-    tools.push_back(BRepPrimAPI_MakeCylinder(up(x, y, -1), kRadius, kThick + 2).Shape());
+    tools.push_back(BRepPrimAPI_MakeCylinder(axis_z(x, y, -1), kRadius, kThick + 2).Shape());
   const TopoDS_Shape plate = BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), g.width, g.depth, kThick).Shape();
   return clean(with_tools<BRepAlgoAPI_Cut>(plate, tools));
 }
@@ -75,13 +69,7 @@ TopoDS_Shape pocket_plate(int pockets) {
                             kDeep + 1)
             .Shape();
     BRepFilletAPI_MakeFillet f(b);
-    for (TopExp_Explorer e(b, TopAbs_EDGE); e.More(); e.Next()) {
-      double first, last;
-      const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
-      const Handle(Geom_Curve) c = BRep_Tool::Curve(edge, first, last);
-      const gp_Vec d(c->Value(first), c->Value(last));
-      if (std::abs(d.Z()) > 0.5 * d.Magnitude()) f.Add(kCorner, edge);  // the vertical edges
-    }
+    for (const TopoDS_Edge& edge : straight_edges(b, gp_Dir(0, 0, 1))) f.Add(kCorner, edge);
     tools.push_back(f.Shape());
   }
   const TopoDS_Shape plate = BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), g.width, g.depth, kThick).Shape();
@@ -96,12 +84,12 @@ TopoDS_Shape boss_plate(int bosses) {
   for (const auto& [x, y] : g.sites) {
     // The boss sinks 1 mm into the plate so that the fuse meets it in a volume, not a face.
     const TopoDS_Shape side =
-        BRepPrimAPI_MakeCylinder(up(x, y, kThick - 1), kRadius, kHigh - kChamfer + 1).Shape();
-    const TopoDS_Shape chamfer = BRepPrimAPI_MakeCone(up(x, y, kThick + kHigh - kChamfer), kRadius,
-                                                      kRadius - kChamfer, kChamfer)
+        BRepPrimAPI_MakeCylinder(axis_z(x, y, kThick - 1), kRadius, kHigh - kChamfer + 1).Shape();
+    const TopoDS_Shape chamfer = BRepPrimAPI_MakeCone(axis_z(x, y, kThick + kHigh - kChamfer),
+                                                      kRadius, kRadius - kChamfer, kChamfer)
                                      .Shape();
     add.push_back(BRepAlgoAPI_Fuse(side, chamfer).Shape());
-    remove.push_back(BRepPrimAPI_MakeCylinder(up(x, y, kThick + kFloor), kBore, kHigh).Shape());
+    remove.push_back(BRepPrimAPI_MakeCylinder(axis_z(x, y, kThick + kFloor), kBore, kHigh).Shape());
   }
   const TopoDS_Shape plate = BRepPrimAPI_MakeBox(gp_Pnt(0, 0, 0), g.width, g.depth, kThick).Shape();
   const TopoDS_Shape fused = clean(with_tools<BRepAlgoAPI_Fuse>(plate, add));

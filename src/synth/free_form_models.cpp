@@ -29,6 +29,8 @@
 #include <gp_Circ.hxx>
 #include <numbers>
 
+#include "model_tools.h"
+
 namespace c2c::synth::detail {
 
 namespace {

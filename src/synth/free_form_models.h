@@ -7,9 +7,6 @@
 
 namespace c2c::synth::detail {
 
-// The faces of one surface merged (the booleans leave them split); in model_library.cpp.
-TopoDS_Shape clean(const TopoDS_Shape& s);
-
 TopoDS_Shape panel();           // 80 x 60 block under a swelling B-spline top
 TopoDS_Shape knob();            // cylinder r 15 under a B-spline cap
 TopoDS_Shape bottle();          // body, lofted (B-spline) shoulder, neck

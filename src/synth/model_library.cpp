@@ -23,17 +23,19 @@
 #include "c2c/export/write_shape.h"
 #include "complex_models.h"
 #include "free_form_models.h"
+#include "model_tools.h"
 #include "occt_shape.h"
 
 namespace c2c::synth {
 
 namespace {
 
+using detail::axis_z;
 using detail::clean;
+using detail::straight_edges;
 
 using Builder = std::function<TopoDS_Shape()>;
 
-gp_Ax2 axis_z(double x, double y, double z) { return gp_Ax2(gp_Pnt(x, y, z), gp_Dir(0, 0, 1)); }
 gp_Ax2 axis(double x, double y, double z, double dx, double dy, double dz) {
   return gp_Ax2(gp_Pnt(x, y, z), gp_Dir(dx, dy, dz));
 }
@@ -48,25 +50,6 @@ TopoDS_Shape cut(const TopoDS_Shape& a, const TopoDS_Shape& b) {
 }
 TopoDS_Shape fuse(const TopoDS_Shape& a, const TopoDS_Shape& b) {
   return BRepAlgoAPI_Fuse(a, b).Shape();
-}
-
-// Straight edges of s whose direction is parallel to d (|cos| > 0.999) and whose midpoint passes
-// `where` (all straight edges when where is empty).
-std::vector<TopoDS_Edge> straight_edges(const TopoDS_Shape& s, const gp_Dir& d,
-                                        std::function<bool(const gp_Pnt&)> where = {}) {
-  std::vector<TopoDS_Edge> out;
-  for (TopExp_Explorer e(s, TopAbs_EDGE); e.More(); e.Next()) {
-    const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
-    double f, l;
-    Handle(Geom_Curve) c = BRep_Tool::Curve(edge, f, l);
-    if (c.IsNull()) continue;
-    const gp_Pnt a = c->Value(f), b = c->Value(l), m = c->Value((f + l) / 2);
-    const gp_Vec v(a, b);
-    if (v.Magnitude() < 1e-9 || std::abs(gp_Dir(v).Dot(d)) < 0.999) continue;
-    if (gp_Vec(a, m).Crossed(gp_Vec(a, b)).Magnitude() > 1e-9) continue;  // not a line
-    if (!where || where(m)) out.push_back(edge);
-  }
-  return out;
 }
 
 TopoDS_Shape fillet(const TopoDS_Shape& s, double r, const std::vector<TopoDS_Edge>& edges) {
@@ -287,6 +270,27 @@ std::vector<std::filesystem::path> write_model_library(const std::filesystem::pa
   for (const ModelInfo& m : model_library()) {
     out.push_back(dir / (m.name + ".step"));
     write_shape(out.back(), build_model(m.name));
+  }
+  return out;
+}
+
+gp_Ax2 detail::axis_z(double x, double y, double z) {
+  return gp_Ax2(gp_Pnt(x, y, z), gp_Dir(0, 0, 1));
+}
+
+std::vector<TopoDS_Edge> detail::straight_edges(const TopoDS_Shape& s, const gp_Dir& d,
+                                                const std::function<bool(const gp_Pnt&)>& where) {
+  std::vector<TopoDS_Edge> out;
+  for (TopExp_Explorer e(s, TopAbs_EDGE); e.More(); e.Next()) {
+    const TopoDS_Edge& edge = TopoDS::Edge(e.Current());
+    double f, l;
+    Handle(Geom_Curve) c = BRep_Tool::Curve(edge, f, l);
+    if (c.IsNull()) continue;
+    const gp_Pnt a = c->Value(f), b = c->Value(l), m = c->Value((f + l) / 2);
+    const gp_Vec v(a, b);
+    if (v.Magnitude() < 1e-9 || std::abs(gp_Dir(v).Dot(d)) < 0.999) continue;
+    if (gp_Vec(a, m).Crossed(gp_Vec(a, b)).Magnitude() > 1e-9) continue;  // not a line
+    if (!where || where(m)) out.push_back(edge);
   }
   return out;
 }
