@@ -542,6 +542,7 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
   rep.solid.principal_moments = m.principal_moments;
   rep.solid.repair = r.solid.repair;
   rep.solid.note = r.note;
+  rep.solid.dropped_bodies = r.solid.dropped_bodies;
   rep.timings = r.timings;
   rep.model_faces = r.model_face_ids;
   if (r.scene) rep.support = report::SupportReport{r.scene->support, r.scene->plane};

@@ -38,6 +38,7 @@ nlohmann::json report_json(const ConversionReport& r) {
                           {"principal_moments", vector_json(r.solid.principal_moments)}};
   if (!r.solid.repair.empty()) solid["repair"] = r.solid.repair;
   if (!r.solid.note.empty()) solid["note"] = r.solid.note;
+  if (r.solid.dropped_bodies > 0) solid["dropped_bodies"] = r.solid.dropped_bodies;
   if (const auto& b = r.solid.read_back)
     solid["read_back"] = {
         {"solids", b->solids}, {"faces", b->faces}, {"valid", b->valid}, {"volume", b->volume}};
@@ -189,6 +190,8 @@ ConversionReport report_from_json(const nlohmann::json& doc, const std::string& 
     if (s.has("repair")) r.solid.repair = s.at("repair").text();
     if (s.has("note")) r.solid.note = s.at("note").text();
     if (s.has("solids")) r.solid.solids = static_cast<int>(count(s.at("solids")));
+    if (s.has("dropped_bodies"))
+      r.solid.dropped_bodies = static_cast<int>(count(s.at("dropped_bodies")));
     if (s.has("read_back")) {
       const JsonField b = s.at("read_back");
       r.solid.read_back =

@@ -29,7 +29,8 @@ ConversionReport example() {
              1,         785.4,
              471.2,     {0, 0, 5},
              {1, 2, 3}, "ShapeFix_Shape: valid after repair",
-             "",        ReadBack{1, 3, true, 785.39}};
+             "",        ReadBack{1, 3, true, 785.39},
+             2};
   r.timings = {{"normals", 0.25}, {"segmentation", 1.5}};
   r.rescan.push_back({"inferred", 3, {0, 0, -1}, 5.0, 0, "no point saw it"});
   r.files = {"/scans/a.ply", "/out/a.step", "/out/a.labels", "M", "given"};
@@ -57,6 +58,8 @@ TEST(ConversionReport, ReadsBackWhatItWrote) {
   EXPECT_EQ(back.files.unit_source, "given");
   EXPECT_EQ(back.model_faces, r.model_faces);
   EXPECT_EQ(back.timings.size(), 2u);  // "total" is the writer's sum, not a stage
+  EXPECT_EQ(back.solid.dropped_bodies, 2);
+  EXPECT_FALSE(report_json(ConversionReport{})["solid"].contains("dropped_bodies"));
 }
 
 std::string error_of(const nlohmann::json& doc) {

@@ -95,6 +95,7 @@ export function buildTables(report, scene, onPickFace, onPickHint) {
   ];
   if (s.repair) solidRows.push(['repair', s.repair]);
   if (s.note) solidRows.push(['why not closed', s.note]);
+  if (s.dropped_bodies) solidRows.push(['bodies left out', `${s.dropped_bodies} apart from the part`]);
   rows('solid-table', solidRows, (tr, [k, v]) => {
     cell(tr, k, 'muted');
     cell(tr, '').innerHTML = v;

@@ -46,6 +46,9 @@ struct SolidReport {
   std::string repair;                 // what ShapeFix changed after the exact construction
   std::string note;                   // why there is no closed solid, when there is none
   std::optional<ReadBack> read_back;  // of a closed solid's CAD file
+  // Bodies of inside cells apart from the part's that were left out (a part is one body):
+  // slivers beside it, balls of a misfit surface; written only when there were some.
+  int dropped_bodies = 0;
 };
 struct ReportRelation {
   std::string
