@@ -213,7 +213,8 @@ report as `cloud2cad convert` does.)")
           "The model's edges: {a, b, kind (exact, tangent, approximate), length}")
       .def_property_readonly(
           "solid", [](const Conversion& c) { return c.report["solid"]; },
-          "{closed, valid, volume, area, centroid, principal_moments, repair, note}")
+          "{closed, valid, solids, volume, area, centroid, principal_moments, repair, note, "
+          "dropped_bodies, read_back}")
       .def_property_readonly(
           "timings", [](const Conversion& c) { return c.report["timings"]; }, "Seconds per stage")
       .def_property_readonly(

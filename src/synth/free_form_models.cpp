@@ -60,7 +60,7 @@ TopoDS_Shape cut_by_height(const TopoDS_Shape& stock, const Height& h, double x0
 }
 
 TopoDS_Wire circle(double z, double r) {
-  const gp_Circ c(gp_Ax2(gp_Pnt(0, 0, z), gp_Dir(0, 0, 1)), r);
+  const gp_Circ c(axis_z(0, 0, z), r);
   return BRepBuilderAPI_MakeWire(BRepBuilderAPI_MakeEdge(c).Edge()).Wire();
 }
 
@@ -78,8 +78,7 @@ TopoDS_Shape knob() {
   const Height h = [](double x, double y) {
     return 25 + 9 * std::exp(-(x * x + y * y) / 120) + 0.05 * x;
   };
-  const TopoDS_Shape stock =
-      BRepPrimAPI_MakeCylinder(gp_Ax2(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), 15, 45).Shape();
+  const TopoDS_Shape stock = BRepPrimAPI_MakeCylinder(axis_z(0, 0, 0), 15, 45).Shape();
   return cut_by_height(stock, h, -20, 20, -20, 20, true);
 }
 
@@ -90,7 +89,7 @@ TopoDS_Shape bottle() {
   loft.AddWire(circle(64, 11));
   loft.AddWire(circle(70, 7));
   loft.Build();
-  const gp_Ax2 z0(gp_Pnt(0, 0, 0), gp_Dir(0, 0, 1)), z70(gp_Pnt(0, 0, 70), gp_Dir(0, 0, 1));
+  const gp_Ax2 z0 = axis_z(0, 0, 0), z70 = axis_z(0, 0, 70);
   TopoDS_Shape s = BRepAlgoAPI_Fuse(BRepPrimAPI_MakeCylinder(z0, 20, 50).Shape(), loft.Shape());
   s = BRepAlgoAPI_Fuse(s, BRepPrimAPI_MakeCylinder(z70, 7, 15).Shape());
   return clean(s);

@@ -114,6 +114,8 @@ TEST(ConversionReport, DamageIsAFormatErrorNamingTheField) {
       {[](nlohmann::json& j) { j["faces"][1]["kind_rule"] = 3; },
        "r.json.faces[1].kind_rule: is not a string"},
       {[](nlohmann::json& j) { j["points"] = -1; }, "r.json.points: -1 is not in"},
+      {[](nlohmann::json& j) { j["solid"]["dropped_bodies"] = -1; },
+       "r.json.solid.dropped_bodies: -1 is not in"},
       {[](nlohmann::json& j) { j["points"] = 18446744073709551615ull; },
        "r.json.points: 18446744073709551615 is over"},
       {[](nlohmann::json& j) { j["rescan"][0]["face"] = 4; }, "r.json.rescan[0].face"},
