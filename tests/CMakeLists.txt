@@ -45,8 +45,9 @@ c2c_test(neigh_test
 c2c_test(brep_test
   SOURCES brep/faceted_test.cpp brep/solid_test.cpp brep/tessellation_test.cpp brep/read_cad_test.cpp
           brep/guarded_occt_test.cpp brep/face_analysis_test.cpp brep/occt_geometry_test.cpp
+          brep/arrangement_test.cpp
   LIBS c2c::brep c2c::export c2c::neigh c2c::synth)
-# The guard of OCCT's calls is private to brep: its test reaches in.
+# The guard of OCCT's calls and the arrangement are private to brep: their tests reach in.
 target_include_directories(brep_test SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
 target_include_directories(brep_test PRIVATE ${PROJECT_SOURCE_DIR}/src/brep)
 c2c_test(export_test

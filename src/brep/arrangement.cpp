@@ -2,6 +2,7 @@
 
 #include <BOPAlgo_MakerVolume.hxx>
 #include <BRepBuilderAPI_MakeFace.hxx>
+#include <BRepClass3d_SolidClassifier.hxx>
 #include <BRepGProp.hxx>
 #include <BRepTools.hxx>
 #include <BRepTopAdaptor_FClass2d.hxx>
@@ -11,6 +12,7 @@
 #include <GProp_GProps.hxx>
 #include <Message_ProgressIndicator.hxx>
 #include <Message_ProgressScope.hxx>
+#include <Precision.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopTools_ListOfShape.hxx>
@@ -136,6 +138,12 @@ double cut_cells(const Arrangement& a, const std::vector<PieceEvidence>& ev,
 
 }  // namespace
 
+bool is_exterior(const TopoDS_Shape& solid) {
+  BRepClass3d_SolidClassifier outside(solid);
+  outside.PerformInfinitePoint(Precision::Confusion());
+  return outside.State() == TopAbs_IN;
+}
+
 std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const SolidOptions& opt,
                                    double fuzzy, double margin, const std::vector<Vec3>& corners,
                                    std::string& note) {
@@ -210,7 +218,11 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
     TopLoc_Location loc;
     a.origin_of_surface[BRep_Tool::Surface(TopoDS::Face(f), loc).get()] = face_of_arg[k];
   }
-  for (TopExp_Explorer c(volume->shape, TopAbs_SOLID); c.More(); c.Next(), ++a.cells)
+  for (TopExp_Explorer c(volume->shape, TopAbs_SOLID); c.More(); c.Next()) {
+    // The boolean can hand back the space outside the others as one more solid, bounded by the
+    // outer pieces read inside out (a pocket plate whose pocket wall went missing): that is the
+    // exterior, not a cell, and the pieces it shares bound one cell each.
+    if (is_exterior(c.Current())) continue;
     for (TopExp_Explorer e(c.Current(), TopAbs_FACE); e.More(); e.Next()) {
       const TopoDS_Face f = TopoDS::Face(e.Current());
       if (f.Orientation() != TopAbs_FORWARD && f.Orientation() != TopAbs_REVERSED) continue;
@@ -221,6 +233,8 @@ std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const So
       }
       a.occ[idx].push_back({a.cells, f});
     }
+    ++a.cells;
+  }
   return a;
 }
 

@@ -37,6 +37,9 @@ struct PieceEvidence {
   double area = 0;
 };
 
+// Whether a solid holds the point at infinity: a shell read inside out, the space outside it.
+bool is_exterior(const TopoDS_Shape& solid);
+
 // The arrangement of the faces' surfaces, each extended beyond its points by at most margin (and
 // over the box of `corners` with options.span_box), or none with `note` saying why the boolean gave
 // none. fuzzy > 0 lets the boolean treat entities that close as coincident.

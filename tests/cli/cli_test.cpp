@@ -510,15 +510,16 @@ TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
   EXPECT_EQ(faces, 9);
 }
 
-// A part whose solid OCCT's unify and repair cannot finish (185 pieces of one rounded block left
-// unmerged, still invalid after ShapeFix_Shape): the conversion still ends with a STEP, the report
-// says what the repair did, and what it calls the solid is what the STEP holds. (A crash or hang of
-// the repair itself is GuardedOcct's unit test: no input known today crashes OCCT 7.6's repair.)
+// A part whose solid OCCT's unify and repair cannot finish (a rounded block's faces left in pieces
+// on four surfaces, still invalid after ShapeFix_Shape): the conversion still ends with a STEP, the
+// report says what the repair did, and what it calls the solid is what the STEP holds. (A crash or
+// hang of the repair itself is GuardedOcct's unit test: no input known today crashes OCCT 7.6's
+// repair.)
 TEST(Cli, ConvertWhoseRepairFailsSaysSoAndWritesWhatItHas) {
   test::TempDir dir;
   const auto scan = dir / "rb.ply";
   CliRun r = run("synth rounded_block -o " + scan.string() +
-                     " --views 3 --resolution 288,288 --noise 0.002 --seed 9",
+                     " --views 3 --resolution 288,288 --noise 0.002 --seed 4",
                  dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto step = dir / "rb.step", report = dir / "rb.json";
