@@ -238,7 +238,7 @@ report as `cloud2cad convert` does.)")
             return c.report.contains("objects") ? py::object(c.report["objects"]) : py::list();
           },
           "A scene's objects: {id, faces, points, bbox, solid: {closed, valid, volume, area, "
-          "inferred_faces, note}}; empty for one part")
+          "inferred_faces, note, dropped_bodies}}; empty for one part")
       .def_property_readonly(
           "object_labels",
           [](py::object self) {

@@ -393,6 +393,7 @@ class Stages {
       out.closed = true;
       out.valid = c.solid.valid;
       out.mass = c.solid.mass;
+      out.dropped_bodies = c.solid.dropped_bodies;
       const std::size_t first = r.faces.size();
       out.model = solid_part(r, known, c.closing, c.solid, out.inferred_faces);
       for (std::size_t f = first; f < r.faces.size(); ++f) out.faces.push_back(int(f));
@@ -548,7 +549,8 @@ report::ConversionReport conversion_report(const ConvertResult& r) {
   if (r.scene) rep.support = report::SupportReport{r.scene->support, r.scene->plane};
   for (const ConvertObject& o : r.objects)
     rep.objects.push_back({o.faces, o.points.size(), o.bbox.min, o.bbox.max, o.closed, o.valid,
-                           o.closed ? o.mass.volume : 0, o.mass.area, o.inferred_faces, o.note});
+                           o.closed ? o.mass.volume : 0, o.mass.area, o.inferred_faces, o.note,
+                           o.dropped_bodies});
   return rep;
 }
 

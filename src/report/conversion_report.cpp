@@ -79,6 +79,7 @@ nlohmann::json report_json(const ConversionReport& r) {
                            {"area", o.area},
                            {"inferred_faces", o.inferred_faces}};
       if (!o.note.empty()) os["note"] = o.note;
+      if (o.dropped_bodies > 0) os["dropped_bodies"] = o.dropped_bodies;
       objects.push_back(
           {{"id", i},
            {"faces", o.faces},
@@ -131,6 +132,8 @@ ObjectReport object_from_json(const JsonField& o, std::size_t i, std::size_t fac
     if (s.has("area")) object.area = s.at("area").number(0);
     if (s.has("inferred_faces")) object.inferred_faces = ids(s.at("inferred_faces"));
     if (s.has("note")) object.note = s.at("note").text();
+    if (s.has("dropped_bodies"))
+      object.dropped_bodies = static_cast<int>(count(s.at("dropped_bodies")));
   }
   return object;
 }

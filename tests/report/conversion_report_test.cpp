@@ -62,6 +62,18 @@ TEST(ConversionReport, ReadsBackWhatItWrote) {
   EXPECT_FALSE(report_json(ConversionReport{})["solid"].contains("dropped_bodies"));
 }
 
+// A scene's object carries the bodies its own solid left out, written only when there were some.
+TEST(ConversionReport, ReadsBackAnObjectsDroppedBodies) {
+  ConversionReport r = example();
+  r.objects.push_back({{0, 1}, 900, {0, 0, 0}, {10, 10, 10}, true, true, 785.4, 471.2, {3}, "", 1});
+  const ConversionReport back = report_from_json(report_json(r), "r.json");
+  ASSERT_EQ(back.objects.size(), 1u);
+  EXPECT_EQ(back.objects[0].dropped_bodies, 1);
+  EXPECT_EQ(report_json(back), report_json(r));
+  r.objects[0].dropped_bodies = 0;
+  EXPECT_FALSE(report_json(r)["objects"][0]["solid"].contains("dropped_bodies"));
+}
+
 std::string error_of(const nlohmann::json& doc) {
   try {
     report_from_json(doc, "r.json");

@@ -56,6 +56,7 @@ struct ConvertObject {
   MassProperties mass;          // of its solid (zero when not closed)
   std::vector<int> inferred_faces;  // face ids of its solid's faces that no point of it supports
   std::string note;                 // why it is not a closed solid, when it is not
+  int dropped_bodies = 0;           // SolidResult::dropped_bodies of its solid
   Shape model;                      // its part of the model: its solid, or its trimmed faces
 };
 

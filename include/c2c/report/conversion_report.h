@@ -90,7 +90,8 @@ struct ObjectReport {
   double volume = 0;  // 0 when not closed
   double area = 0;
   std::vector<int> inferred_faces;
-  std::string note;  // why it is not a closed solid, when it is not
+  std::string note;        // why it is not a closed solid, when it is not
+  int dropped_bodies = 0;  // SolidReport::dropped_bodies of its solid
 };
 
 // Where the conversion's inputs and outputs are, so that `cloud2cad report` can rebuild views.
