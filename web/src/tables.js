@@ -108,9 +108,10 @@ export function buildTables(report, scene, onPickFace, onPickHint) {
       cell(tr, o.id, 'num');
       cell(tr, o.faces.join(', '));
       cell(tr, o.points.toLocaleString(), 'num');
-      cell(tr, '').innerHTML = o.solid.closed
+      const left = o.solid.dropped_bodies ? `; ${o.solid.dropped_bodies} bodies left out` : '';
+      cell(tr, '').innerHTML = (o.solid.closed
         ? status(o.solid.valid, 'closed, valid', 'closed, not valid')
-        : `<span class="bad">open faces</span>${o.solid.note ? `: ${o.solid.note}` : ''}`;
+        : `<span class="bad">open faces</span>${o.solid.note ? `: ${o.solid.note}` : ''}`) + left;
       cell(tr, o.solid.closed ? `${fmt(o.solid.volume)} ${scene.unit}\u00b3` : '\u2013', 'num');
       cell(tr, (o.solid.inferred_faces || []).join(', '));
     }, 'none: the support holds nothing');
