@@ -13,6 +13,7 @@
 #include <Message_ProgressIndicator.hxx>
 #include <Message_ProgressScope.hxx>
 #include <Precision.hxx>
+#include <Standard_Failure.hxx>
 #include <TopExp_Explorer.hxx>
 #include <TopTools_DataMapOfShapeInteger.hxx>
 #include <TopTools_ListOfShape.hxx>
@@ -138,10 +139,16 @@ double cut_cells(const Arrangement& a, const std::vector<PieceEvidence>& ev,
 
 }  // namespace
 
+// (OCCT 7.6 ignores the tolerance. When no ray from the infinite point gives an answer the state
+// is ON, and the solid stays a cell, as before; a classifier that throws leaves it a cell too.)
 bool is_exterior(const TopoDS_Shape& solid) {
-  BRepClass3d_SolidClassifier outside(solid);
-  outside.PerformInfinitePoint(Precision::Confusion());
-  return outside.State() == TopAbs_IN;
+  try {
+    BRepClass3d_SolidClassifier outside(solid);
+    outside.PerformInfinitePoint(Precision::Confusion());
+    return outside.State() == TopAbs_IN;
+  } catch (const Standard_Failure&) {
+    return false;
+  }
 }
 
 std::optional<Arrangement> arrange(const std::vector<SolidFace>& faces, const SolidOptions& opt,

@@ -389,11 +389,11 @@ class Stages {
       co.support = bottom;
       c = close_solid(solid_faces(r, known, pts_), at, co);
     }
+    out.dropped_bodies = c.solid.dropped_bodies;
     if (c.outcome == ClosureOutcome::kClosed) {
       out.closed = true;
       out.valid = c.solid.valid;
       out.mass = c.solid.mass;
-      out.dropped_bodies = c.solid.dropped_bodies;
       const std::size_t first = r.faces.size();
       out.model = solid_part(r, known, c.closing, c.solid, out.inferred_faces);
       for (std::size_t f = first; f < r.faces.size(); ++f) out.faces.push_back(int(f));

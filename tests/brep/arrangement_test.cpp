@@ -1,5 +1,6 @@
-// The arrangement's reading of the boolean's solids: a cell is finite; the space outside a shell
-// read inside out is the exterior, not a cell.
+// is_exterior, by which the arrangement tells the boolean's cells from the space outside them: a
+// cell is finite; a shell read inside out bounds the exterior. (That `arrange` skips such a solid
+// is seen end to end only: no small input is known that makes the boolean return one.)
 #include "arrangement.h"
 
 #include <gtest/gtest.h>

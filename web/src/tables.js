@@ -108,7 +108,8 @@ export function buildTables(report, scene, onPickFace, onPickHint) {
       cell(tr, o.id, 'num');
       cell(tr, o.faces.join(', '));
       cell(tr, o.points.toLocaleString(), 'num');
-      const left = o.solid.dropped_bodies ? `; ${o.solid.dropped_bodies} bodies left out` : '';
+      const n = o.solid.dropped_bodies || 0;
+      const left = n ? `; ${n} ${n === 1 ? 'body' : 'bodies'} left out` : '';
       cell(tr, '').innerHTML = (o.solid.closed
         ? status(o.solid.valid, 'closed, valid', 'closed, not valid')
         : `<span class="bad">open faces</span>${o.solid.note ? `: ${o.solid.note}` : ''}`) + left;
