@@ -140,6 +140,16 @@ TEST(ConversionReport, DamageIsAFormatErrorNamingTheField) {
   }
 }
 
+TEST(ConversionReport, AnObjectsDroppedBodiesAreACount) {
+  ConversionReport r = example();
+  r.objects.push_back({{0, 1}, 900, {0, 0, 0}, {10, 10, 10}, true, true, 785.4, 471.2, {3}, "", 1});
+  nlohmann::json doc = report_json(r);
+  doc["objects"][0]["solid"]["dropped_bodies"] = -1;
+  const std::string message = error_of(doc);
+  EXPECT_NE(message.find("r.json.objects[0].solid.dropped_bodies: -1 is not in"), std::string::npos)
+      << message;
+}
+
 TEST(ConversionReport, OnlyTheFacesAreRequired) {
   const ConversionReport r =
       report_from_json(nlohmann::json::parse(R"({"faces": [{"type": "unknown"}]})"), "r.json");
