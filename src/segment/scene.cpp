@@ -262,6 +262,56 @@ std::vector<int> piece_of_faces(const Segmentation& seg, const std::vector<int>&
   return out;
 }
 
+// A face whose points lie in several pieces (the sides of two parts in a row that one plane
+// passes through) becomes one face a piece: its largest part keeps it, every other part of at
+// least `min_face` points is a face of its own on the same surface, and smaller parts leave it
+// (`near` then gives them the nearest face of their piece). Left whole, the face went to one
+// piece with all its points: an L-bracket beside a block as wide lost both its end faces to the
+// block, and its plates, then joined only at their concave crease, came apart.
+void split_across_pieces(Segmentation& seg, const std::vector<int>& pieces,
+                         const std::vector<char>& in_support, std::size_t min_face) {
+  auto settle = [&seg](SegmentFace& face) {
+    double sum = 0;
+    face.max_error = 0;
+    for (PointId i : face.points) {
+      sum += seg.residuals[i] * seg.residuals[i];
+      face.max_error = std::max(face.max_error, std::abs(seg.residuals[i]));
+    }
+    face.rms = face.points.empty() ? 0 : std::sqrt(sum / double(face.points.size()));
+  };
+  const std::size_t nf = seg.faces.size();
+  for (std::size_t f = 0; f < nf; ++f) {
+    if (in_support[f]) continue;
+    std::map<int, std::vector<PointId>> parts;  // by piece root, ascending: deterministic
+    for (PointId i : seg.faces[f].points)
+      if (pieces[i] >= 0) parts[pieces[i]].push_back(i);
+    if (parts.size() < 2) continue;
+    const int keeps =
+        std::max_element(parts.begin(), parts.end(), [](const auto& a, const auto& b) {
+          return a.second.size() < b.second.size();
+        })->first;
+    for (auto& [piece, ids] : parts) {
+      if (piece == keeps) continue;
+      if (ids.size() < min_face) {
+        for (PointId i : ids) seg.labels[i] = -1, seg.residuals[i] = 0;
+        continue;
+      }
+      SegmentFace part;
+      part.surface = seg.faces[f].surface;
+      part.kind_rule = seg.faces[f].kind_rule;
+      part.points = std::move(ids);
+      settle(part);
+      for (PointId i : part.points) seg.labels[i] = static_cast<int>(seg.faces.size());
+      seg.faces.push_back(std::move(part));
+    }
+    std::vector<PointId>& own = seg.faces[f].points;
+    own.erase(std::remove_if(own.begin(), own.end(),
+                             [&](PointId i) { return seg.labels[i] != static_cast<int>(f); }),
+              own.end());
+    settle(seg.faces[f]);
+  }
+}
+
 // How the faces of the pieces meet: `near` gives each point above the support its face, or the
 // nearest face point's through the graph (-1: none); per pair of faces of one piece (by `near`),
 // the graph edges between them, and how many of those turn concave.
@@ -426,15 +476,18 @@ std::optional<Scene> find_scene(const std::vector<Eigen::Vector3d>& points,
                                 const std::vector<Eigen::Vector3d>& normals,
                                 const Neighborhoods& graph, Segmentation& seg,
                                 const ScanStats& stats, const SceneOptions& opt) {
-  const std::size_t n = points.size(), nf = seg.faces.size();
+  const std::size_t n = points.size();
   const std::size_t min_object =
       opt.min_object_points.value_or(std::max<std::size_t>(50, n / 1000));
   auto chosen = choose_support(points, normals, graph, seg, stats, opt, min_object);
   if (!chosen) return std::nullopt;
   const Candidate& c = chosen->first;
   const std::vector<int>& pieces = chosen->second;
-  std::vector<char> in_support(nf, 0);
+  std::vector<char> in_support(seg.faces.size(), 0);
   for (int g : c.faces) in_support[g] = 1;
+  split_across_pieces(seg, pieces, in_support, default_min_face_points(n));
+  const std::size_t nf = seg.faces.size();
+  in_support.resize(nf, 0);
   const std::vector<int> piece_of_face = piece_of_faces(seg, pieces, in_support);
   const Creases creases = find_creases(points, normals, graph, seg, pieces, piece_of_face);
   UnionFind groups = group_faces(creases, points, c, seg, piece_of_face, min_object);

@@ -139,6 +139,8 @@ Segmentation segment_once(const PointCloud& cloud, const Neighborhoods& graph,
 
 }  // namespace
 
+std::size_t default_min_face_points(std::size_t n) { return std::max<std::size_t>(30, n / 2000); }
+
 Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
                                 const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
                                 const SegmentOptions& options, const ProgressFn& progress) {

@@ -24,7 +24,7 @@ Tolerances derive_tolerances(std::size_t n, double spacing, double normal_neighb
       std::clamp(std::max(options.max_angle_deg * std::numbers::pi / 180, 3 * normal_noise), 0.0,
                  75 * std::numbers::pi / 180);
   t.cos_max = std::cos(angle);
-  t.min_face = options.min_face_points.value_or(std::max<std::size_t>(30, n / 2000));
+  t.min_face = options.min_face_points.value_or(default_min_face_points(n));
   t.noise = std::max(stats.noise, 0.05 * spacing);
   t.random_noise = t.noise;
   const double r = 5 * stats.noise / spacing;

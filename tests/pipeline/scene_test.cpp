@@ -85,6 +85,28 @@ TEST(Scene, PartsThatTouchAreSplitAtTheConcaveCrease) {
   EXPECT_GT(m.mean_iou, 0.9);
 }
 
+// Two parts in a row, as wide as each other: a plane passes through the sides of both, and the
+// segmentation makes them one face. Each object gets that face's points on it: the L-bracket's
+// end faces are what join its two plates (which meet at a concave crease) into one object.
+TEST(Scene, APlaneThroughTwoPartsInARowIsAFaceOfEach) {
+  const SceneScan s =
+      scan_scene({"l_bracket", "counterbore"}, 0.3, 3, synth::SensorModel::kIdeal, 7);
+  const ConvertResult r = convert_scan(positions_only(s.scan.cloud));
+  ASSERT_TRUE(r.scene);
+  const eval::SceneMetrics m = object_metrics(s, r);
+  EXPECT_EQ(m.found, 2);
+  EXPECT_GT(m.mean_iou, 0.95);
+  EXPECT_EQ(r.objects.size(), 2u);
+  for (const SegmentFace& f : r.segmentation.faces) {  // no face holds points of two objects
+    std::vector<int> objects;
+    for (PointId i : f.points)
+      if (r.scene->object_of[i] >= 0) objects.push_back(r.scene->object_of[i]);
+    std::sort(objects.begin(), objects.end());
+    EXPECT_EQ(std::unique(objects.begin(), objects.end()) - objects.begin(),
+              objects.empty() ? 0 : 1);
+  }
+}
+
 // Three turntable views of two parts on a table: each object closes on the table's plane (its
 // bottom, inferred) into a valid solid within 5% of the part's volume.
 TEST(Scene, EachObjectClosesOnTheSupport) {

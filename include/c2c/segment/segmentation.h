@@ -62,8 +62,8 @@ struct SegmentOptions {
   std::optional<int> normal_neighbours;
   // Points in a seed patch; default max(30, pi (5 noise / spacing)^2): wide against the noise.
   std::optional<int> seed_size;
-  // Smallest face kept; default max(30, 0.05% of the points): a 4-mm chamfer's corner triangle
-  // on a 50-mm block holds 0.16% of a scan of the whole part.
+  // Smallest face kept; default default_min_face_points (max(30, 0.05% of the points)): a 4-mm
+  // chamfer's corner triangle on a 50-mm block holds 0.16% of a scan of the whole part.
   std::optional<std::size_t> min_face_points;
   double time_limit_s = 0;  // 0: none; past it, remaining points stay unassigned
   // Scans of more than twice this many points are segmented on an even subsample of about this
@@ -77,6 +77,9 @@ struct SegmentOptions {
   bool use_color = false;
   double color_edge = 40;
 };
+
+// SegmentOptions::min_face_points' default for a scan of n points.
+std::size_t default_min_face_points(std::size_t n);
 
 Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,
                                 const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
