@@ -22,9 +22,15 @@ class Refused {
   std::set<std::pair<int, int>> pairs_;
 };
 
+bool analytic_curved(const Surface& s) {
+  const SurfaceKind k = kind_of(s);
+  return k != SurfaceKind::kPlane && k != SurfaceKind::kBSpline;
+}
+
 }  // namespace
 
-bool Segmenter::merge_if_explained(int a, int b, const Surface& start, std::string rule) {
+bool Segmenter::merge_if_explained(int a, int b, const Surface& start, std::string rule,
+                                   Explains explains) {
   SegmentFace& fa = faces_[a];
   SegmentFace& fb = faces_[b];
   if (colours_differ(fa.points, fb.points)) return false;
@@ -46,6 +52,7 @@ bool Segmenter::merge_if_explained(int a, int b, const Surface& start, std::stri
   const double own_a = sum_squares(*fa.surface, fa.points),
                own_b = sum_squares(*fb.surface, fb.points);
   const double pooled2 = (own_a + own_b) / n;
+  if (explains == Explains::kWithinNoise && rms(*s, both) > noise_) return false;
   const bool as_well = rms(*s, both) <= kClearlyWorse * std::max(std::sqrt(pooled2), noise_);
   double allowed = 0;
   if (!as_well) {
@@ -132,9 +139,7 @@ void Segmenter::merge_fragments() {
     std::vector<std::pair<std::size_t, std::pair<int, int>>> pairs;
     for (const auto& [ab, c] : cross) {
       const std::size_t na = faces_[ab.first].points.size(), nb = faces_[ab.second].points.size();
-      if (c.first < 5 || std::min(na, nb) > small ||
-          c.second / c.first < std::cos(20 * 3.14159265358979 / 180))
-        continue;
+      if (c.first < 5 || c.second / c.first < std::cos(20 * 3.14159265358979 / 180)) continue;
       pairs.push_back({std::min(na, nb), ab});
     }
     std::sort(pairs.begin(), pairs.end());
@@ -144,16 +149,31 @@ void Segmenter::merge_fragments() {
       if (fa.points.empty() || fb.points.empty() || refused.has(ab.first, ab.second)) continue;
       // A large face's kind is settled: a fragment joins it as that kind (a sliver of a
       // tangent sphere turns no cylinder into a torus); fragments among themselves may be any.
+      // Two large faces of curved analytic kinds become one where a surface explains them
+      // within the noise (an elbow seen as two tori of different radii, each fitted below the
+      // noise on its own points: one torus misses them by 1.34 mm, the noise 1.47). Not within
+      // their systematic error, nor where one is a plane: a depth camera's warp bends a table's
+      // pieces into a cylinder or a cone that explains them about as well as their own planes,
+      // and their error is then read as the scan's noise. Nor merely as well as their own
+      // surfaces: a bottle's lofted shoulder is two cones that one cone explains as well, both
+      // over the noise, which one B-spline face explains.
       const SegmentFace& larger = fa.points.size() >= fb.points.size() ? fa : fb;
-      std::optional<Surface> start = larger.surface;
-      std::string rule = larger.kind_rule;
-      if (larger.points.size() <= small) {
+      const bool fragments = larger.points.size() <= small, large = size > small;
+      if (large && (!analytic_curved(*fa.surface) || !analytic_curved(*fb.surface))) continue;
+      const Explains explains = large ? Explains::kWithinNoise : Explains::kWithinSystematic;
+      bool joined = !fragments && merge_if_explained(ab.first, ab.second, *larger.surface,
+                                                     larger.kind_rule, explains);
+      if (!joined && (fragments || large)) {
         std::vector<PointId> both = fa.points;
         both.insert(both.end(), fb.points.begin(), fb.points.end());
-        start = select(both);
-        rule = "the lowest score over two fragments joined";
+        const std::optional<Surface> start = select(both);
+        joined =
+            start && merge_if_explained(ab.first, ab.second, *start,
+                                        fragments ? "the lowest score over two fragments joined"
+                                                  : "the lowest score over two faces joined",
+                                        explains);
       }
-      if (start && merge_if_explained(ab.first, ab.second, *start, std::move(rule))) {
+      if (joined) {
         refused.merged(ab.first, ab.second);
         merged = true;
         break;

@@ -249,9 +249,15 @@ class Segmenter {
 
   std::optional<SegmentFace> grow_from(PointId seed, std::vector<char>& tried);
 
+  // How well one surface must explain two faces to join them: about as well as their own
+  // surfaces or within their systematic error; with kWithinNoise, also within the noise.
+  enum class Explains { kWithinSystematic, kWithinNoise };
+
   // Faces a and b become face a when one surface, refined from `start` over both, accepts 95%
-  // of their points ...; face a then says `rule` gave it its kind.
-  bool merge_if_explained(int a, int b, const Surface& start, std::string rule);
+  // of their points and explains them as `explains` asks; face a then says `rule` gave it its
+  // kind.
+  bool merge_if_explained(int a, int b, const Surface& start, std::string rule,
+                          Explains explains = Explains::kWithinSystematic);
 
   // Faces that one surface explains (adjacent or not) become one face.
   void merge_faces();
@@ -260,10 +266,11 @@ class Segmenter {
   // surfaces' normals across those edges (the points' own normals blur across any edge).
   std::map<std::pair<int, int>, std::pair<int, double>> boundary_smoothness() const;
 
-  // Fragments of one small curved face, each fitted on too few points to recognise the others
-  // (a fillet cut into pieces with different radii): adjacent faces that meet smoothly and
-  // (their fitted normals agree across the boundary) and whose union one surface explains
-  // become one face. Smallest pairs first.
+  // Fragments of one curved face, each fitted on too few points to recognise the others (a
+  // fillet cut into pieces with different radii) or each on a strip too narrow to show the
+  // curvature (a pipe as two planes): adjacent faces that meet smoothly (their fitted normals
+  // agree across the boundary) and whose union one surface explains become one face. Smallest
+  // pairs first.
   void merge_fragments();
 
   // Free-form regions: a smooth surface no analytic kind explains comes out of growth as many
