@@ -53,6 +53,28 @@ TEST(RealScene, OneSideSeenWithoutAScannerPosition) {
   EXPECT_GE(large, 3);
 }
 
+// The same scan's curved objects (issue 18): the elbow is one torus and the ball one sphere, and
+// at most ten faces hold 0.5% of the points or more. Its elbow came out as two tori of different
+// radii (7.6% and 3.7% of the points, measured 2026-12-25), each fitted below the noise on its own
+// points, until two large curved faces that one surface explains within the noise became one.
+TEST(RealScene, CurvedObjectsAreOneFaceEach) {
+  C2C_REQUIRE_SHARED("real/curvsurf/sample.xyz");
+  const PointCloud cloud = io::read_scan(shared_file);
+  const ConvertResult r = convert_scan(cloud);
+  int tori = 0, spheres = 0, large = 0;
+  for (const SegmentFace& f : r.segmentation.faces) {
+    if (f.points.size() * 200 < cloud.size()) continue;
+    ++large;
+    if (!f.surface || f.points.size() * 100 < cloud.size()) continue;
+    tori += kind_of(*f.surface) == SurfaceKind::kTorus;
+    spheres += kind_of(*f.surface) == SurfaceKind::kSphere;
+    if (kind_of(*f.surface) == SurfaceKind::kTorus) EXPECT_GT(f.points.size() * 10, cloud.size());
+  }
+  EXPECT_EQ(tori, 1);
+  EXPECT_EQ(spheres, 1);
+  EXPECT_LE(large, 10);
+}
+
 // One cardboard box (../shared/data/real/pyransac3d-boxes/caixa.ply, a single RGB-D view of its
 // top and two sides): what a person sees is three planes. Its sides are dented and the camera's
 // error is shared over whole faces, so fragments of a side follow that error with curved kinds
