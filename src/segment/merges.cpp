@@ -47,7 +47,9 @@ bool Segmenter::merge_if_explained(int a, int b, const Surface& start, std::stri
   // widened by as much: each fragment of a surface a depth camera warped follows its own part of
   // the warp, and one surface over both misses each by that much more (a pipe in two cylinders 5 mm
   // apart in radius, a table top in two planes a degree apart). Each fragment on its own points, so
-  // that a fillet's misfit is not averaged away over the large plane beside it.
+  // that a fillet's misfit is not averaged away over the large plane beside it. With kWithinNoise
+  // the surface must also miss them by no more than the noise, so it explains them as well and
+  // the systematic allowance is never used.
   const double n = double(both.size());
   const double own_a = sum_squares(*fa.surface, fa.points),
                own_b = sum_squares(*fb.surface, fb.points);
@@ -140,6 +142,9 @@ void Segmenter::merge_fragments() {
     for (const auto& [ab, c] : cross) {
       const std::size_t na = faces_[ab.first].points.size(), nb = faces_[ab.second].points.size();
       if (c.first < 5 || c.second / c.first < std::cos(20 * 3.14159265358979 / 180)) continue;
+      if (std::min(na, nb) > small && (!analytic_curved(*faces_[ab.first].surface) ||
+                                       !analytic_curved(*faces_[ab.second].surface)))
+        continue;  // two large faces: curved analytic kinds only (below)
       pairs.push_back({std::min(na, nb), ab});
     }
     std::sort(pairs.begin(), pairs.end());
@@ -159,7 +164,6 @@ void Segmenter::merge_fragments() {
       // over the noise, which one B-spline face explains.
       const SegmentFace& larger = fa.points.size() >= fb.points.size() ? fa : fb;
       const bool fragments = larger.points.size() <= small, large = size > small;
-      if (large && (!analytic_curved(*fa.surface) || !analytic_curved(*fb.surface))) continue;
       const Explains explains = large ? Explains::kWithinNoise : Explains::kWithinSystematic;
       bool joined = !fragments && merge_if_explained(ab.first, ab.second, *larger.surface,
                                                      larger.kind_rule, explains);

@@ -194,18 +194,14 @@ std::vector<int> merge_support(Segmentation& seg, const Candidate& c,
   }
   const int s = id[c.faces.front()];
   for (int g : c.faces) id[g] = s;
-  double sum = 0;
   for (std::size_t i = 0; i < seg.labels.size(); ++i) {
     if (seg.labels[i] < 0) continue;
     seg.labels[i] = id[seg.labels[i]];
     if (seg.labels[i] != s) continue;
     support.points.push_back(static_cast<PointId>(i));
-    const double d = c.plane.normal.dot(points[i] - c.plane.point);
-    seg.residuals[i] = d;
-    sum += d * d;
-    support.max_error = std::max(support.max_error, std::abs(d));
+    seg.residuals[i] = c.plane.normal.dot(points[i] - c.plane.point);
   }
-  support.rms = support.points.empty() ? 0 : std::sqrt(sum / double(support.points.size()));
+  set_face_errors(support, seg.residuals);
   faces[s] = std::move(support);
   seg.faces = std::move(faces);
   return id;
@@ -263,22 +259,19 @@ std::vector<int> piece_of_faces(const Segmentation& seg, const std::vector<int>&
 }
 
 // A face whose points lie in several pieces (the sides of two parts in a row that one plane
-// passes through) becomes one face a piece: its largest part keeps it, every other part of at
-// least `min_face` points is a face of its own on the same surface, and smaller parts leave it
-// (`near` then gives them the nearest face of their piece). Left whole, the face went to one
-// piece with all its points: an L-bracket beside a block as wide lost both its end faces to the
-// block, and its plates, then joined only at their concave crease, came apart.
+// passes through) becomes one face a piece where the piece is an object without it (at least
+// `min_object` points of other faces or of none): its largest part keeps the face, every other
+// such part of at least `min_face` points is a face of its own on the same surface, and smaller
+// ones leave it (`near` then gives them the nearest face of their piece). Left whole, the face
+// went to one piece with all its points: an L-bracket beside a block as wide lost both its end
+// faces to the block, and its plates, then joined only at their concave crease, came apart. A
+// part that is all its piece holds (a face seen on both sides of something in front of it) stays.
 void split_across_pieces(Segmentation& seg, const std::vector<int>& pieces,
-                         const std::vector<char>& in_support, std::size_t min_face) {
-  auto settle = [&seg](SegmentFace& face) {
-    double sum = 0;
-    face.max_error = 0;
-    for (PointId i : face.points) {
-      sum += seg.residuals[i] * seg.residuals[i];
-      face.max_error = std::max(face.max_error, std::abs(seg.residuals[i]));
-    }
-    face.rms = face.points.empty() ? 0 : std::sqrt(sum / double(face.points.size()));
-  };
+                         const std::vector<char>& in_support, std::size_t min_object,
+                         std::size_t min_face) {
+  std::map<int, std::size_t> piece_size;
+  for (int p : pieces)
+    if (p >= 0) ++piece_size[p];
   const std::size_t nf = seg.faces.size();
   for (std::size_t f = 0; f < nf; ++f) {
     if (in_support[f]) continue;
@@ -290,25 +283,24 @@ void split_across_pieces(Segmentation& seg, const std::vector<int>& pieces,
         std::max_element(parts.begin(), parts.end(), [](const auto& a, const auto& b) {
           return a.second.size() < b.second.size();
         })->first;
+    bool split = false;
     for (auto& [piece, ids] : parts) {
-      if (piece == keeps) continue;
+      if (piece == keeps || piece_size[piece] < min_object + ids.size()) continue;
+      split = true;
       if (ids.size() < min_face) {
         for (PointId i : ids) seg.labels[i] = -1, seg.residuals[i] = 0;
         continue;
       }
-      SegmentFace part;
-      part.surface = seg.faces[f].surface;
-      part.kind_rule = seg.faces[f].kind_rule;
+      SegmentFace part = seg.faces[f];
       part.points = std::move(ids);
-      settle(part);
       for (PointId i : part.points) seg.labels[i] = static_cast<int>(seg.faces.size());
+      if (part.surface) set_face_errors(part, seg.residuals);  // unknown: no residuals
       seg.faces.push_back(std::move(part));
     }
+    if (!split) continue;
     std::vector<PointId>& own = seg.faces[f].points;
-    own.erase(std::remove_if(own.begin(), own.end(),
-                             [&](PointId i) { return seg.labels[i] != static_cast<int>(f); }),
-              own.end());
-    settle(seg.faces[f]);
+    std::erase_if(own, [&](PointId i) { return seg.labels[i] != static_cast<int>(f); });
+    if (seg.faces[f].surface) set_face_errors(seg.faces[f], seg.residuals);
   }
 }
 
@@ -485,19 +477,22 @@ std::optional<Scene> find_scene(const std::vector<Eigen::Vector3d>& points,
   const std::vector<int>& pieces = chosen->second;
   std::vector<char> in_support(seg.faces.size(), 0);
   for (int g : c.faces) in_support[g] = 1;
-  split_across_pieces(seg, pieces, in_support, default_min_face_points(n));
-  const std::size_t nf = seg.faces.size();
+  // Split on a copy: the segmentation is the scene's only when one is found.
+  Segmentation split = seg;
+  split_across_pieces(split, pieces, in_support, min_object,
+                      opt.min_face_points.value_or(default_min_face_points(n)));
+  const std::size_t nf = split.faces.size();
   in_support.resize(nf, 0);
-  const std::vector<int> piece_of_face = piece_of_faces(seg, pieces, in_support);
-  const Creases creases = find_creases(points, normals, graph, seg, pieces, piece_of_face);
-  UnionFind groups = group_faces(creases, points, c, seg, piece_of_face, min_object);
+  const std::vector<int> piece_of_face = piece_of_faces(split, pieces, in_support);
+  const Creases creases = find_creases(points, normals, graph, split, pieces, piece_of_face);
+  UnionFind groups = group_faces(creases, points, c, split, piece_of_face, min_object);
   // Objects by key: a face group's root face id, or nf + the piece of points no face reaches;
   // the largest first, those of at least min_object points.
   std::vector<int> key(n, -1);
   for (std::size_t i = 0; i < n; ++i)
     if (creases.near[i] >= 0)
       key[i] = groups.find(creases.near[i]);
-    else if (seg.labels[i] < 0 && pieces[i] >= 0)
+    else if (split.labels[i] < 0 && pieces[i] >= 0)
       key[i] = static_cast<int>(nf) + pieces[i];
   std::vector<std::size_t> size(nf + n, 0);
   for (int k : key)
@@ -514,13 +509,14 @@ std::optional<Scene> find_scene(const std::vector<Eigen::Vector3d>& points,
   scene.objects.resize(roots.size());
   scene.object_of.assign(n, -2);
   for (std::size_t i = 0; i < n; ++i) {
-    if (seg.labels[i] >= 0 && in_support[seg.labels[i]]) {
+    if (split.labels[i] >= 0 && in_support[split.labels[i]]) {
       scene.object_of[i] = -1;
     } else if (key[i] >= 0 && object_of_key[key[i]] >= 0) {
       scene.object_of[i] = object_of_key[key[i]];
       scene.objects[scene.object_of[i]].points.push_back(static_cast<PointId>(i));
     }
   }
+  seg = std::move(split);
   const std::vector<int> id = merge_support(seg, c, points);
   scene.support = id[c.faces.front()];
   for (std::size_t f = 0; f < nf; ++f)

@@ -139,6 +139,16 @@ Segmentation segment_once(const PointCloud& cloud, const Neighborhoods& graph,
 
 }  // namespace
 
+void set_face_errors(SegmentFace& face, const std::vector<double>& residuals) {
+  double sum = 0;
+  face.max_error = 0;
+  for (PointId i : face.points) {
+    sum += residuals[i] * residuals[i];
+    face.max_error = std::max(face.max_error, std::abs(residuals[i]));
+  }
+  face.rms = face.points.empty() ? 0 : std::sqrt(sum / double(face.points.size()));
+}
+
 std::size_t default_min_face_points(std::size_t n) { return std::max<std::size_t>(30, n / 2000); }
 
 Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& graph,

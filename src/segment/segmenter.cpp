@@ -214,14 +214,8 @@ Segmentation Segmenter::finish() {
     if (label_[i] >= 0) out.labels[i] = remap[label_[i]];
   for (SegmentFace& f : out.faces) {
     if (!f.surface) continue;  // unknown: no residuals
-    double sum = 0;
-    for (PointId i : f.points) {
-      const double d = signed_distance(*f.surface, pts_[i]);
-      out.residuals[i] = d;
-      sum += d * d;
-      f.max_error = std::max(f.max_error, std::abs(d));
-    }
-    f.rms = std::sqrt(sum / double(f.points.size()));
+    for (PointId i : f.points) out.residuals[i] = signed_distance(*f.surface, pts_[i]);
+    set_face_errors(f, out.residuals);
   }
   return out;
 }

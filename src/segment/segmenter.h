@@ -267,10 +267,10 @@ class Segmenter {
   std::map<std::pair<int, int>, std::pair<int, double>> boundary_smoothness() const;
 
   // Fragments of one curved face, each fitted on too few points to recognise the others (a
-  // fillet cut into pieces with different radii) or each on a strip too narrow to show the
-  // curvature (a pipe as two planes): adjacent faces that meet smoothly (their fitted normals
-  // agree across the boundary) and whose union one surface explains become one face. Smallest
-  // pairs first.
+  // fillet cut into pieces with different radii), or two large curved faces fitted with
+  // different parameters (an elbow as two tori): adjacent faces that meet smoothly (their fitted
+  // normals agree across the boundary) and whose union one surface explains become one face.
+  // Smallest pairs first.
   void merge_fragments();
 
   // Free-form regions: a smooth surface no analytic kind explains comes out of growth as many

@@ -33,6 +33,9 @@ struct SceneOptions {
   double max_covered_share = 0.2;
   // Smallest object, in points; default max(50, 0.1% of the points).
   std::optional<std::size_t> min_object_points;
+  // Smallest face: a face on several objects keeps a part of at least this many points on each
+  // as a face of its own; default the segmenter's (default_min_face_points).
+  std::optional<std::size_t> min_face_points;
 };
 
 struct SceneObject {
@@ -48,9 +51,11 @@ struct Scene {
 };
 
 // `normals` per point, oriented out of the material. The support and the objects on it, or nullopt
-// when the scan shows no support with something on it (a single part on its own). The support's
-// fragments become one face of `seg` with one plane fitted to all their points (the faces after
-// each merged fragment move down an id).
+// when the scan shows no support with something on it (a single part on its own; `seg` is then
+// unchanged). With a scene, a face on several objects becomes a face of each (the new faces after
+// the others; parts under `min_face_points` unassigned), and the support's fragments become one
+// face of `seg` with one plane fitted to all their points (the faces after each merged fragment
+// move down an id).
 std::optional<Scene> find_scene(const std::vector<Eigen::Vector3d>& points,
                                 const std::vector<Eigen::Vector3d>& normals,
                                 const Neighborhoods& graph, Segmentation& seg,

@@ -78,6 +78,9 @@ struct SegmentOptions {
   double color_edge = 40;
 };
 
+// A face's rms and largest absolute residual, from the per-point `residuals` of its points.
+void set_face_errors(SegmentFace& face, const std::vector<double>& residuals);
+
 // SegmentOptions::min_face_points' default for a scan of n points.
 std::size_t default_min_face_points(std::size_t n);
 
