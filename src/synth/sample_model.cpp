@@ -16,6 +16,7 @@
 #include <TopoDS.hxx>
 #include <TopoDS_Face.hxx>
 #include <algorithm>
+#include <memory>
 #include <random>
 
 #include "c2c/core/draws.h"
@@ -34,22 +35,30 @@ struct Tri {
 
 Eigen::Vector3d vec(const gp_Pnt& p) { return {p.X(), p.Y(), p.Z()}; }
 
-// The exact foot point and outward normal on face f of the sample p (near the face).
-std::pair<Eigen::Vector3d, Eigen::Vector3d> on_face(const FaceInfo& info, const TopoDS_Face& f,
-                                                    const Eigen::Vector3d& p,
-                                                    const Eigen::Vector3d& outward) {
+// The exact foot point and outward normal on face f of the sample p (near the face). A face of
+// no analytic kind is projected with `proj`, set up on its surface once: building the projector's
+// sample grid for every point took 60% of a B-spline part's sampling.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> on_face(
+    const FaceInfo& info, const TopoDS_Face& f, std::unique_ptr<GeomAPI_ProjectPointOnSurf>& proj,
+    const Eigen::Vector3d& p, const Eigen::Vector3d& outward) {
   Eigen::Vector3d q = p, n = outward;
   if (info.surface) {
     q = project(*info.surface, p);
     n = surface_normal(*info.surface, q);
   } else {
     Handle(Geom_Surface) s = BRep_Tool::Surface(f);
-    GeomAPI_ProjectPointOnSurf proj(gp_Pnt(p.x(), p.y(), p.z()), s);
-    if (proj.NbPoints() > 0) {
+    if (!proj) {
+      double u0, u1, v0, v1;
+      s->Bounds(u0, u1, v0, v1);
+      proj = std::make_unique<GeomAPI_ProjectPointOnSurf>();
+      proj->Init(s, u0, u1, v0, v1);
+    }
+    proj->Perform(gp_Pnt(p.x(), p.y(), p.z()));
+    if (proj->IsDone() && proj->NbPoints() > 0) {
       double u, v;
-      proj.LowerDistanceParameters(u, v);
+      proj->LowerDistanceParameters(u, v);
       GeomLProp_SLProps props(s, u, v, 1, 1e-9);
-      q = vec(proj.NearestPoint());
+      q = vec(proj->NearestPoint());
       if (props.IsNormalDefined())
         n = Eigen::Vector3d(props.Normal().X(), props.Normal().Y(), props.Normal().Z());
     }
@@ -111,6 +120,7 @@ ModelScan sample_model(const Shape& model, const ModelSampleOptions& options) {
     cloud.normals.reserve(options.points);
     std::vector<std::unique_ptr<ShapeAnalysis_Surface>> uv_of(faces.Extent());
     std::vector<std::unique_ptr<BRepTopAdaptor_FClass2d>> classifier(faces.Extent());
+    std::vector<std::unique_ptr<GeomAPI_ProjectPointOnSurf>> projector(faces.Extent());
     const double tol = 1e-7 * gt.diagonal;
     auto inside_face = [&](int f, const Eigen::Vector3d& q) {
       if (!uv_of[f]) {
@@ -134,7 +144,8 @@ ModelScan sample_model(const Shape& model, const ModelSampleOptions& options) {
       }
       const Eigen::Vector3d p = t.a + r1 * (t.b - t.a) + r2 * (t.c - t.a);
       const Eigen::Vector3d outward = (t.b - t.a).cross(t.c - t.a).normalized();
-      const auto [q, n] = on_face(gt.faces[t.face], TopoDS::Face(faces(t.face + 1)), p, outward);
+      const auto [q, n] =
+          on_face(gt.faces[t.face], TopoDS::Face(faces(t.face + 1)), projector[t.face], p, outward);
       if (!inside_face(t.face, q)) continue;
       ++s;
       const Eigen::Vector3d noise = sigma * draw_vector(g, rng);
