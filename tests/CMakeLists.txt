@@ -80,7 +80,7 @@ c2c_test(pipeline_test
   LIBS c2c::pipeline c2c::synth c2c::eval c2c::export)
 c2c_test(real_scenes_test
   SOURCES pipeline/real_scenes_test.cpp
-  LIBS c2c::pipeline c2c::io c2c::eval
+  LIBS c2c::pipeline c2c::io c2c::eval c2c::export
   LABEL integration)
 c2c_test(report_test
   SOURCES report/scan_hints_test.cpp report/html_report_test.cpp report/conversion_report_test.cpp

@@ -486,8 +486,9 @@ ConvertResult convert_scan(const PointCloud& input, const ConvertOptions& opt,
   }
   r.timings.emplace_back("segmentation", clock.lap());
   if (opt.scene) {
-    r.scene = find_scene(cloud.positions, r.normals, graph, r.segmentation, r.stats,
-                         {.min_face_points = opt.segment.min_face_points});
+    SceneOptions scene;
+    scene.min_face_points = opt.segment.min_face_points;
+    r.scene = find_scene(cloud.positions, r.normals, graph, r.segmentation, r.stats, scene);
     r.timings.emplace_back("scene", clock.lap());
   }
   // Stages after segmentation share what is left of the time limit (else their own defaults).

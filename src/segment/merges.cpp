@@ -81,7 +81,7 @@ void Segmenter::merge_faces() {
   sync_points();
   Refused refused;
   bool merged = true;
-  while (merged) {
+  while (merged && !deadline_.passed()) {  // past the time limit the faces stay as they are
     merged = false;
     for (std::size_t a = 0; a < faces_.size() && !merged; ++a)
       for (std::size_t b = a + 1; b < faces_.size() && !merged; ++b) {
@@ -135,7 +135,7 @@ void Segmenter::merge_fragments() {
   sync_points();
   const std::size_t small = std::max<std::size_t>(min_face_, pts_.size() / 50);
   Refused refused;
-  for (bool merged = true; merged;) {
+  for (bool merged = true; merged && !deadline_.passed();) {
     merged = false;
     const auto cross = boundary_smoothness();
     std::vector<std::pair<std::size_t, std::pair<int, int>>> pairs;

@@ -92,6 +92,7 @@ TEST(ExactSolid, TeeOfEqualCylindersIsRight) {
   ASSERT_FALSE(r.shape.is_null()) << r.note;
   EXPECT_TRUE(r.valid);
   EXPECT_TRUE(r.closed);
+  EXPECT_TRUE(r.repair.empty()) << r.repair;  // valid as merged, without ShapeFix
   // Regression floors as in ClosedValidWithTheModelsVolume.
   EXPECT_NEAR(r.mass.volume, in.truth.volume, 1e-3 * in.truth.volume);
   EXPECT_NEAR(r.mass.area, in.truth.area, 2e-3 * in.truth.area);

@@ -510,11 +510,11 @@ TEST(Cli, ConvertMakesAClosedSolidThatFreeCadOpens) {
   EXPECT_EQ(faces, 9);
 }
 
-// A part whose solid OCCT's unify and repair cannot finish (a rounded block's faces left in pieces
-// on four surfaces, still invalid after ShapeFix_Shape): the conversion still ends with a STEP, the
-// report says what the repair did, and what it calls the solid is what the STEP holds. (A crash or
-// hang of the repair itself is GuardedOcct's unit test: no input known today crashes OCCT 7.6's
-// repair.)
+// A part whose solid the repair cannot finish (a rounded block's faces left in pieces on four
+// surfaces, still invalid after ShapeFix_Shape): the conversion still ends with a STEP, the report
+// says what the repair did, and it calls nothing a solid: an invalid solid is never closed, so the
+// model is the open faces, and the STEP holds no solid either. (A crash or hang of the repair
+// itself is GuardedOcct's unit test: no input known today crashes OCCT 7.6's repair.)
 TEST(Cli, ConvertWhoseRepairFailsSaysSoAndWritesWhatItHas) {
   test::TempDir dir;
   const auto scan = dir / "rb.ply";
@@ -533,13 +533,10 @@ TEST(Cli, ConvertWhoseRepairFailsSaysSoAndWritesWhatItHas) {
   const ShapeSummary s = read_cad(step).summary();
   EXPECT_GT(s.faces, 0);
   EXPECT_EQ(s.valid, solid["valid"].get<bool>()) << solid.dump();
-  if (solid["closed"].get<bool>()) {  // (whether it closes depends on where the time budgets cut
-                                      // the solid stage)
-    EXPECT_EQ(s.solids, 1);
-    // BRepGProp's default Gauss integration over the curved faces of the reread solid agrees with
-    // the one over the solid in memory to about 1e-5, not to the digits of the file.
-    EXPECT_NEAR(s.volume, solid["volume"].get<double>(), 1e-4 * std::abs(s.volume));
-  }
+  EXPECT_FALSE(solid["closed"].get<bool>()) << solid.dump();
+  EXPECT_EQ(solid["solids"].get<int>(), 0) << solid.dump();
+  EXPECT_EQ(s.solids, 0);
+  EXPECT_FALSE(solid.value("note", "").empty()) << solid.dump();
 }
 
 }  // namespace

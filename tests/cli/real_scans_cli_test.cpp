@@ -71,8 +71,10 @@ TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
     solids = 1;
     volume = rep["solid"]["volume"].get<double>();
   }
+  // As many solids in the file as the report counts (none for open faces) and describes.
+  EXPECT_EQ(s.solids, rep["solid"]["solids"].get<int>()) << rep["solid"].dump();
+  EXPECT_EQ(s.solids, solids) << "the report's closed valid solids";
   if (solids > 0) {
-    EXPECT_EQ(s.solids, solids) << "the report's closed valid solids";
     EXPECT_TRUE(s.valid);
     // The report's volume is the written shape's; 1e-6 relative covers the reals as STEP prints
     // them (the 1e-12 is for a solid of zero volume).

@@ -3,7 +3,9 @@
 // object of 500 points or more is found, with a mean object IoU of at least 0.90 (issue 19).
 #include <gtest/gtest.h>
 
+#include "c2c/brep/shape.h"
 #include "c2c/eval/scene_metrics.h"
+#include "c2c/export/write_shape.h"
 #include "c2c/io/read_scan.h"
 #include "c2c/pipeline/convert.h"
 #include "test_util.h"
@@ -26,11 +28,19 @@ TEST_P(RealScene, ObjectsAndSupportAreFound) {
   EXPECT_EQ(m.found, m.objects);
   EXPECT_GE(m.mean_iou, 0.90);
   EXPECT_GE(m.support_iou, 0.90);
-  // What the report calls a solid is one.
-  for (const ConvertObject& o : r.objects) {
-    if (o.closed) {
-      EXPECT_EQ(o.model.summary().solids > 0 && o.model.summary().valid, o.valid);
-    }
+  // What the conversion calls an object's solid is one, as a CAD program reading it finds it: one
+  // valid closed solid of the volume reported. (test31 and test38 have closed objects.)
+  test::TempDir dir;
+  for (std::size_t k = 0; k < r.objects.size(); ++k) {
+    const ConvertObject& o = r.objects[k];
+    if (!o.closed) continue;
+    const auto path = dir / ("object-" + std::to_string(k) + ".step");
+    write_shape(path, o.model);
+    const ShapeSummary s = read_cad_summary(path);
+    EXPECT_EQ(s.solids, 1) << "object " << k;
+    EXPECT_TRUE(s.valid && s.closed) << "object " << k;
+    EXPECT_GT(o.mass.volume, 0) << "object " << k;
+    EXPECT_NEAR(s.volume, o.mass.volume, 1e-4 * o.mass.volume) << "object " << k;
   }
 }
 
@@ -68,7 +78,9 @@ TEST(RealScene, CurvedObjectsAreOneFaceEach) {
     if (!f.surface || f.points.size() * 100 < cloud.size()) continue;
     tori += kind_of(*f.surface) == SurfaceKind::kTorus;
     spheres += kind_of(*f.surface) == SurfaceKind::kSphere;
-    if (kind_of(*f.surface) == SurfaceKind::kTorus) EXPECT_GT(f.points.size() * 10, cloud.size());
+    if (kind_of(*f.surface) == SurfaceKind::kTorus) {
+      EXPECT_GT(f.points.size() * 10, cloud.size());
+    }
   }
   EXPECT_EQ(tori, 1);
   EXPECT_EQ(spheres, 1);
@@ -94,9 +106,8 @@ TEST(RealScan, CardboardBoxIsItsThreeVisiblePlanes) {
     ASSERT_TRUE(f.surface);
     EXPECT_EQ(kind_of(*f.surface), SurfaceKind::kPlane) << f.points.size() << " points";
   }
-  EXPECT_GE(large, 3u);
-  EXPECT_LE(large, 8u);
-  EXPECT_GT(on_large, cloud.size() * 8 / 10);
+  EXPECT_EQ(large, 3u);
+  EXPECT_GT(on_large, cloud.size() * 95 / 100);
 }
 
 }  // namespace

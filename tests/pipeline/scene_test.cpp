@@ -96,7 +96,7 @@ TEST(Scene, APlaneThroughTwoPartsInARowIsAFaceOfEach) {
   const eval::SceneMetrics m = object_metrics(s, r);
   EXPECT_EQ(m.found, 2);
   EXPECT_GT(m.mean_iou, 0.95);
-  EXPECT_EQ(r.objects.size(), 2u);
+  ASSERT_EQ(r.objects.size(), 2u);
   // Each part in one object: the L-bracket's end faces with its plates.
   for (std::size_t part = 0; part < s.scene.parts.size(); ++part) {
     std::vector<std::size_t> votes(r.objects.size(), 0);

@@ -105,6 +105,9 @@ TEST(Segmentation, LargeScansSegmentOnASubsampleWithTheWholeScansQuality) {
   SegmentOptions whole;
   whole.coarse_points = 0;
   const SegRun w = segment_model("counterbore", 60000, 0.001, whole);
+  // The subsample's route ran: labels carried from an eighth of the points and settled at the
+  // boundaries are not the whole scan's.
+  EXPECT_NE(r.seg.labels, w.seg.labels);
   EXPECT_GE(r.metrics.mean_iou, 0.9);
   EXPECT_GE(r.metrics.mean_iou, w.metrics.mean_iou - 0.02);
   EXPECT_EQ(r.metrics.type_accuracy, 1.0);
@@ -312,6 +315,15 @@ TEST(Segmentation, RoundedEdgesGetTheirWholeArcs) {
   // A quarter arc of r = 5 under 0.14 mm noise over ~1,700 points: a radius SE of ~0.7% of r
   // (by its sagitta); 3% is four of those and far under the 20% of a 4-mm fillet.
   EXPECT_LT(r.metrics.radius_error, 0.03);
+  // Every fillet, not their median: one cylinder a rounded edge, of its radius.
+  int fillets = 0;
+  for (const SegmentFace& f : r.seg.faces) {
+    const auto* c = f.surface ? std::get_if<Cylinder>(&*f.surface) : nullptr;
+    if (!c || f.points.size() < 800) continue;
+    ++fillets;
+    EXPECT_NEAR(c->radius, 5.0, 0.15) << f.points.size() << " points";
+  }
+  EXPECT_EQ(fillets, 12);
 }
 
 // Noise of 1% of the diagonal (0.7 mm on a 50-mm block, a third of the depth of its 4-mm
