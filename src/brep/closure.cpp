@@ -3,7 +3,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
+#include <optional>
 
 #include "c2c/core/deadline.h"
 #include "c2c/core/point_cloud.h"
@@ -20,13 +22,52 @@ std::string too_partial(double inferred, double allowed) {
          std::to_string(std::lround(100 * allowed)) + "% allowed)";
 }
 
+// Where a face's points end along `n`: not at the outermost point, which the noise carries past
+// the edge (about 3 sigma out: 0.27 mm under a 3-view panel's bottom, 1.1% of its volume), but
+// at the edge of the points' blurred density. Points spread evenly up to an edge t0 and scattered
+// by Gaussian noise sigma leave rho sigma / sqrt(2 pi) of them beyond it, with rho their count per
+// unit of t, measured between 9 and 6 sigma inside the outermost point (where the edge no longer
+// thins them); the edge is where that many lie beyond. One face at a time: a face's points spread
+// evenly up to where it meets the plane (a side ending at an unseen bottom), while a face parallel
+// to it nearby would read as a density the edge does not have. Where too few points reach the
+// extreme to tell (a cylinder's tangent line, a sphere's pole, a face parallel to the plane), the
+// outermost point stays.
+double edge_along(std::span<const Eigen::Vector3d> points, const Eigen::Vector3d& n, double noise) {
+  double far = -1e300;
+  for (const auto& p : points) far = std::max(far, n.dot(p));
+  if (!(noise > 0)) return far;
+  std::vector<double> near;  // the projections within 9 sigma of the outermost, descending
+  for (const auto& p : points)
+    if (const double t = n.dot(p); t >= far - 9 * noise) near.push_back(t);
+  std::sort(near.begin(), near.end(), std::greater<>());
+  const auto inside =
+      std::count_if(near.begin(), near.end(), [&](double t) { return t < far - 6 * noise; });
+  const double beyond = static_cast<double>(inside) / (3 * std::sqrt(2 * std::numbers::pi));
+  const auto k = static_cast<std::size_t>(std::lround(beyond));
+  return k < near.size() ? near[k] : far;
+}
+
+// Where the scan ends along `n`: the farthest of the seen faces' edges, moved in from the
+// outermost point of the scan by no more than the 3 sigma the noise carries that point out (the
+// faces' edges may lie further in where other points reach beyond them: a region no surface
+// explains, which the closing planes still enclose; and a face seen densely in its middle and
+// sparsely near its end would read an edge too far in).
+double extent_along(const std::vector<SolidFace>& faces, std::span<const Eigen::Vector3d> points,
+                    const Eigen::Vector3d& n, double noise) {
+  const double far = edge_along(points, n, 0);
+  std::optional<double> edge;
+  for (const SolidFace& f : faces)
+    if (!f.points.empty()) edge = std::max(edge.value_or(-1e300), edge_along(f.points, n, noise));
+  return edge ? std::clamp(*edge, far - 3 * noise, far) : far;
+}
+
 // Candidate faces for what the scan did not see: the six planes that bound the points in the
 // part's own frame (the support's normal, else its largest plane's; the direction most
 // perpendicular to it among the other planes and axes, and their cross product), where no plane
 // of `faces` already bounds.
 std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
                                   std::span<const Eigen::Vector3d> points,
-                                  const std::optional<Plane>& support) {
+                                  const std::optional<Plane>& support, double noise) {
   constexpr double kNearDeg = 5;         // a direction within it is the same direction
   constexpr double kBoundedFrac = 0.02;  // of the diagonal: a fitted plane that near bounds
   const double near = kNearDeg * std::numbers::pi / 180;
@@ -65,8 +106,7 @@ std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
   for (const Eigen::Vector3d& axis : {d1, d2, d3})
     for (double sense : {1.0, -1.0}) {
       const Eigen::Vector3d n = sense * axis;
-      double far = -1e300;
-      for (const auto& p : points) far = std::max(far, n.dot(p));
+      const double far = extent_along(faces, points, n, noise);
       bool bounded = false;
       for (const SolidFace& f : faces)
         if (const auto* p = std::get_if<Plane>(&f.surface))
@@ -108,7 +148,7 @@ Closure close_solid(std::vector<SolidFace> faces, std::span<const Eigen::Vector3
   if (one_side && !usable(c.solid) && c.solid.note.empty())
     c.solid.note = "a single range image shows one side of the part: no closed solid is supported";
   if (!one_side && (!usable(c.solid) || c.solid.explained < opt.well_explained)) {
-    const std::vector<Plane> closing = closing_planes(faces, scan, opt.support);
+    const std::vector<Plane> closing = closing_planes(faces, scan, opt.support, opt.noise);
     for (const Plane& p : closing) faces.push_back({p, {}, {}});
     SolidOptions again = opt.solid;
     again.span_box = faces.size() <= opt.max_faces_spanning_box;

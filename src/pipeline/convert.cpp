@@ -275,7 +275,8 @@ class Stages {
         opt_(opt),
         seg_(r.segmentation),
         deadline_(deadline),
-        spacing_(r.stats.spacing) {
+        spacing_(r.stats.spacing),
+        noise_(r.stats.noise) {
     pts_.resize(seg_.faces.size());
     for (std::size_t f = 0; f < seg_.faces.size(); ++f)
       for (PointId i : seg_.faces[f].points) pts_[f].push_back(cloud.positions[i]);
@@ -422,6 +423,7 @@ class Stages {
     // Points per unit area for Poisson-like sampling at the measured median spacing.
     co.solid.density = std::log(2.0) / (std::numbers::pi * spacing_ * spacing_);
     co.one_view = static_cast<bool>(cloud_.grid);
+    co.noise = noise_;
     return co;
   }
 
@@ -430,6 +432,7 @@ class Stages {
   const Segmentation& seg_;
   Deadline deadline_;
   double spacing_;
+  double noise_;  // the scan's random error (the local estimate: what carries points past edges)
   std::vector<std::vector<Eigen::Vector3d>> pts_;
   std::vector<std::pair<int, int>> adjacency_;
 };

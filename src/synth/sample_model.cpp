@@ -8,6 +8,7 @@
 #include <GeomAPI_ProjectPointOnSurf.hxx>
 #include <GeomLProp_SLProps.hxx>
 #include <Poly_Triangulation.hxx>
+#include <Precision.hxx>
 #include <ShapeAnalysis_Surface.hxx>
 #include <Standard_Failure.hxx>
 #include <TopExp.hxx>
@@ -51,7 +52,7 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> on_face(
       double u0, u1, v0, v1;
       s->Bounds(u0, u1, v0, v1);
       proj = std::make_unique<GeomAPI_ProjectPointOnSurf>();
-      proj->Init(s, u0, u1, v0, v1);
+      proj->Init(s, u0, u1, v0, v1, Precision::Confusion());  // as the one-point constructor
     }
     proj->Perform(gp_Pnt(p.x(), p.y(), p.z()));
     if (proj->IsDone() && proj->NbPoints() > 0) {

@@ -43,7 +43,11 @@ TEST(Convert, TurntableScanClosesWithTheUnseenBottomInferred) {
   ASSERT_TRUE(r.faces.back().surface);
   // The closing plane takes a fitted plane's normal (the top's) or the cross product of two
   // (brep/closure.cpp), off by far less than the 2.6 degrees 0.999 allows.
-  EXPECT_GT(std::abs(std::get<Plane>(*r.faces.back().surface).normal.z()), 0.999);
+  const Plane& bottom = std::get<Plane>(*r.faces.back().surface);
+  EXPECT_GT(std::abs(bottom.normal.z()), 0.999);
+  // It lies where the sides' points end, z = 0, not at their lowest point, which the noise
+  // (sigma 0.002 x 75 = 0.15 mm along the rays) carries about 0.25 mm below it (brep/closure.cpp).
+  EXPECT_NEAR(bottom.point.z(), 0.0, 0.1);
   EXPECT_TRUE(r.faces.back().inferred);
   // One face-id space: the model's faces, its edges and the relations all name faces with a
   // surface, the closing plane among them.
@@ -60,9 +64,8 @@ TEST(Convert, TurntableScanClosesWithTheUnseenBottomInferred) {
   for (const Relation& x : r.relations) EXPECT_TRUE(names_a_surface(x.a) && names_a_surface(x.b));
   EXPECT_TRUE(r.solid.edges.empty());  // they are the model's edges now, not a second copy
   const eval::SolidMetrics m = eval::compare_solids(model, r.model, 20000);
-  // Sigma is 0.002 x 75 = 0.15 mm; the inferred bottom sits at the lowest point, and each 0.15 mm
-  // it is off changes the volume (44,000 mm^3, 2,200 mm^2 of bottom) by 0.75%: 3% is ~4 sigma.
-  EXPECT_LT(m.volume_error, 0.03);
+  // Each 0.1 mm the bottom is off changes the volume (44,000 mm^3, 2,200 mm^2 of bottom) by 0.5%.
+  EXPECT_LT(m.volume_error, 0.01);
   EXPECT_EQ(m.faces, m.model_faces);
   ASSERT_FALSE(r.edges.empty());
   for (const SolidEdge& e : r.edges) EXPECT_NE(e.kind, EdgeKind::kApproximate);

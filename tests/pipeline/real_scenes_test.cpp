@@ -3,6 +3,9 @@
 // object of 500 points or more is found, with a mean object IoU of at least 0.90 (issue 19).
 #include <gtest/gtest.h>
 
+#include <ostream>
+#include <string>
+
 #include "c2c/brep/shape.h"
 #include "c2c/eval/scene_metrics.h"
 #include "c2c/export/write_shape.h"
@@ -13,10 +16,19 @@
 namespace c2c {
 namespace {
 
-class RealScene : public ::testing::TestWithParam<std::string> {};
+// A scene and how many of its objects close today (2026-12-25: every object of test31 and test38,
+// four of learn33's five; test2's two boxes stay open, see BENCHMARKS.md): fewer is a regression.
+struct MosdScene {
+  std::string name;
+  std::size_t closed = 0;
+};
+
+void PrintTo(const MosdScene& s, std::ostream* os) { *os << s.name; }
+
+class RealScene : public ::testing::TestWithParam<MosdScene> {};
 
 TEST_P(RealScene, ObjectsAndSupportAreFound) {
-  C2C_REQUIRE_SHARED("real/mosd/" + GetParam() + ".pcd");
+  C2C_REQUIRE_SHARED("real/mosd/" + GetParam().name + ".pcd");
   const PointCloud cloud = io::read_scan(shared_file);
   const std::vector<double>& label = cloud.attributes.at("label");
   std::vector<int> truth;
@@ -29,11 +41,13 @@ TEST_P(RealScene, ObjectsAndSupportAreFound) {
   EXPECT_GE(m.mean_iou, 0.90);
   EXPECT_GE(m.support_iou, 0.90);
   // What the conversion calls an object's solid is one, as a CAD program reading it finds it: one
-  // valid closed solid of the volume reported. (test31 and test38 have closed objects.)
+  // valid closed solid of the volume reported.
   test::TempDir dir;
+  std::size_t closed = 0;
   for (std::size_t k = 0; k < r.objects.size(); ++k) {
     const ConvertObject& o = r.objects[k];
     if (!o.closed) continue;
+    ++closed;
     const auto path = dir / ("object-" + std::to_string(k) + ".step");
     write_shape(path, o.model);
     const ShapeSummary s = read_cad_summary(path);
@@ -42,10 +56,13 @@ TEST_P(RealScene, ObjectsAndSupportAreFound) {
     EXPECT_GT(o.mass.volume, 0) << "object " << k;
     EXPECT_NEAR(s.volume, o.mass.volume, 1e-4 * o.mass.volume) << "object " << k;
   }
+  EXPECT_GE(closed, GetParam().closed);
 }
 
 INSTANTIATE_TEST_SUITE_P(Mosd, RealScene,
-                         ::testing::Values("learn33", "test2", "test31", "test38"));
+                         ::testing::Values(MosdScene{"learn33", 4}, MosdScene{"test2", 0},
+                                           MosdScene{"test31", 3}, MosdScene{"test38", 3}),
+                         [](const auto& info) { return info.param.name; });
 
 // CurvSurf's sample (../shared/data/real/curvsurf/sample.xyz: a table with a pipe, a paper cone,
 // a ball and an elbow on it), positions only, one side seen: nothing in the file says which way is

@@ -26,6 +26,9 @@ struct ClosureOptions {
   // face counts as seen where the inferred share of the area is judged, since points (the
   // support's) place it.
   std::optional<Plane> support;
+  // The scan's random noise sigma: a closing plane lies where the points' blurred edge is, not
+  // at the outermost point (0: there).
+  double noise = 0;
   // A solid closed by faces the scan did not see is kept while those cover at most this much of
   // its area; beyond, the scan is too partial for a solid.
   double max_inferred_area = 0.45;
