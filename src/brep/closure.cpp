@@ -25,26 +25,30 @@ std::string too_partial(double inferred, double allowed) {
 // Where a face's points end along `n`: not at the outermost point, which the noise carries past
 // the edge (about 3 sigma out: 0.27 mm under a 3-view panel's bottom, 1.1% of its volume), but
 // at the edge of the points' blurred density. Points spread evenly up to an edge t0 and scattered
-// by Gaussian noise sigma leave rho sigma / sqrt(2 pi) of them beyond it, with rho their count per
-// unit of t, measured between 9 and 6 sigma inside the outermost point (where the edge no longer
-// thins them); the edge is where that many lie beyond. One face at a time: a face's points spread
-// evenly up to where it meets the plane (a side ending at an unseen bottom), while a face parallel
-// to it nearby would read as a density the edge does not have. Where too few points reach the
-// extreme to tell (a cylinder's tangent line, a sphere's pole, a face parallel to the plane), the
-// outermost point stays.
+// by Gaussian noise sigma along n leave rho sigma / sqrt(2 pi) of them beyond it, with rho their
+// count per unit of t, measured between 9 and 6 sigma inside the outermost point (where the edge
+// no longer thins them); the edge is where that many lie beyond. The scan's sigma stands for the
+// noise along n, which a scanner's noise along its rays makes smaller on a side face: then the
+// edge reads up to 0.4 sigma too far in. One face at a time: a face's points spread evenly up to
+// where it meets the plane (a side ending at an unseen bottom), while a face parallel to it
+// nearby would read as a density the edge does not have. Where few points reach the extreme (a
+// cylinder's tangent line), the outermost point stays.
 double edge_along(std::span<const Eigen::Vector3d> points, const Eigen::Vector3d& n, double noise) {
   double far = -1e300;
   for (const auto& p : points) far = std::max(far, n.dot(p));
   if (!(noise > 0)) return far;
-  std::vector<double> near;  // the projections within 9 sigma of the outermost, descending
+  std::vector<double> top;  // the projections within 9 sigma of the outermost
+  std::size_t inside = 0;   // of them, those over 6 sigma in
   for (const auto& p : points)
-    if (const double t = n.dot(p); t >= far - 9 * noise) near.push_back(t);
-  std::sort(near.begin(), near.end(), std::greater<>());
-  const auto inside =
-      std::count_if(near.begin(), near.end(), [&](double t) { return t < far - 6 * noise; });
+    if (const double t = n.dot(p); t >= far - 9 * noise) {
+      top.push_back(t);
+      inside += t < far - 6 * noise;
+    }
   const double beyond = static_cast<double>(inside) / (3 * std::sqrt(2 * std::numbers::pi));
   const auto k = static_cast<std::size_t>(std::lround(beyond));
-  return k < near.size() ? near[k] : far;
+  if (k >= top.size()) return far;
+  std::nth_element(top.begin(), top.begin() + std::ptrdiff_t(k), top.end(), std::greater<>());
+  return top[k];
 }
 
 // Where the scan ends along `n`: the farthest of the seen faces' edges, moved in from the
@@ -55,16 +59,17 @@ double edge_along(std::span<const Eigen::Vector3d> points, const Eigen::Vector3d
 double extent_along(const std::vector<SolidFace>& faces, std::span<const Eigen::Vector3d> points,
                     const Eigen::Vector3d& n, double noise) {
   const double far = edge_along(points, n, 0);
+  if (!(noise > 0)) return far;
   std::optional<double> edge;
   for (const SolidFace& f : faces)
     if (!f.points.empty()) edge = std::max(edge.value_or(-1e300), edge_along(f.points, n, noise));
   return edge ? std::clamp(*edge, far - 3 * noise, far) : far;
 }
 
-// Candidate faces for what the scan did not see: the six planes that bound the points in the
-// part's own frame (the support's normal, else its largest plane's; the direction most
-// perpendicular to it among the other planes and axes, and their cross product), where no plane
-// of `faces` already bounds.
+// Candidate faces for what the scan did not see: the six planes that bound the scan in the part's
+// own frame, where its faces end (extent_along) (the support's normal, else its largest plane's;
+// the direction most perpendicular to it among the other planes and axes, and their cross product),
+// where no plane of `faces` already bounds.
 std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
                                   std::span<const Eigen::Vector3d> points,
                                   const std::optional<Plane>& support, double noise) {
@@ -106,13 +111,13 @@ std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
   for (const Eigen::Vector3d& axis : {d1, d2, d3})
     for (double sense : {1.0, -1.0}) {
       const Eigen::Vector3d n = sense * axis;
-      const double far = extent_along(faces, points, n, noise);
+      const double extent = extent_along(faces, points, n, noise);
       bool bounded = false;
       for (const SolidFace& f : faces)
         if (const auto* p = std::get_if<Plane>(&f.surface))
           bounded = bounded || (std::abs(p->normal.dot(n)) > std::cos(near) &&
-                                std::abs(n.dot(p->point) - far) < kBoundedFrac * diagonal);
-      if (!bounded) out.push_back({c + (far - n.dot(c)) * n, n});
+                                std::abs(n.dot(p->point) - extent) < kBoundedFrac * diagonal);
+      if (!bounded) out.push_back({c + (extent - n.dot(c)) * n, n});
     }
   return out;
 }

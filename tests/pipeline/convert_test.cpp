@@ -46,7 +46,7 @@ TEST(Convert, TurntableScanClosesWithTheUnseenBottomInferred) {
   const Plane& bottom = std::get<Plane>(*r.faces.back().surface);
   EXPECT_GT(std::abs(bottom.normal.z()), 0.999);
   // It lies where the sides' points end, z = 0, not at their lowest point, which the noise
-  // (sigma 0.002 x 75 = 0.15 mm along the rays) carries about 0.25 mm below it (brep/closure.cpp).
+  // (sigma 0.002 x 75 = 0.15 mm along the rays) carries below it (there it sat at -0.17 mm).
   EXPECT_NEAR(bottom.point.z(), 0.0, 0.1);
   EXPECT_TRUE(r.faces.back().inferred);
   // One face-id space: the model's faces, its edges and the relations all name faces with a

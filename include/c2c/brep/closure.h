@@ -1,9 +1,9 @@
 // Which closed solid a scan supports: the policy around build_solid. The seen faces' solid first;
 // where it fails or leaves seen points off its boundary, again with closing planes the scan did
-// not see (the planes that bound the points in the part's frame), kept when they explain more
-// of the scan and cover a minor part of the solid's area. A single range image shows one side of
-// the part: nothing behind it is inferred. A solid most of the faces' points are not on is the
-// wrong model and is not kept.
+// not see (the planes that bound the scan in the part's frame, where its faces end), kept when they
+// explain more of the scan and cover a minor part of the solid's area. A single range image shows
+// one side of the part: nothing behind it is inferred. A solid most of the faces' points are not on
+// is the wrong model and is not kept.
 #pragma once
 #include <Eigen/Core>
 #include <optional>
