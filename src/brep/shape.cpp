@@ -79,11 +79,11 @@ ShapeSummary Shape::summary() const {
   try {
     s.valid = BRepCheck_Analyzer(sh).IsValid();
     GProp_GProps area;
-    BRepGProp::SurfaceProperties(sh, area);
+    BRepGProp::SurfaceProperties(sh, area, kMassPrecision);
     s.area = area.Mass();
     if (s.solids > 0) {
       GProp_GProps vol;
-      BRepGProp::VolumeProperties(solids_of(sh), vol);
+      BRepGProp::VolumeProperties(solids_of(sh), vol, kMassPrecision);
       s.volume = vol.Mass();
     }
   } catch (const Standard_Failure& f) {

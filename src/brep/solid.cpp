@@ -451,11 +451,11 @@ MassProperties mass_properties(const Shape& shape) {
   if (shape.is_null()) return m;
   const TopoDS_Shape& s = shape.impl().shape;
   GProp_GProps area;
-  BRepGProp::SurfaceProperties(s, area);
+  BRepGProp::SurfaceProperties(s, area, kMassPrecision);
   m.area = area.Mass();
   if (TopExp_Explorer(s, TopAbs_SOLID).More()) {
     GProp_GProps vol;
-    BRepGProp::VolumeProperties(solids_of(s), vol);
+    BRepGProp::VolumeProperties(solids_of(s), vol, kMassPrecision);
     m.volume = vol.Mass();
     const gp_Pnt c = vol.CentreOfMass();
     m.centroid = {c.X(), c.Y(), c.Z()};

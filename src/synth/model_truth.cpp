@@ -22,8 +22,8 @@ GroundTruth model_truth(const Shape& model, Bnd_Box& box) {
                          /*useShapeTolerance=*/Standard_False);
   gt.diagonal = std::sqrt(box.SquareExtent());
   GProp_GProps vol, area;
-  BRepGProp::VolumeProperties(shape, vol);
-  BRepGProp::SurfaceProperties(shape, area);
+  BRepGProp::VolumeProperties(shape, vol, kMassPrecision);
+  BRepGProp::SurfaceProperties(shape, area, kMassPrecision);
   gt.volume = vol.Mass();
   gt.area = area.Mass();
   return gt;
