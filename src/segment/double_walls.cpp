@@ -61,6 +61,22 @@ void Segmenter::split_double_walls() {
     if (nb < min_face_ || ids.size() - nb < min_face_) continue;
     const Clusters c = two_means(residuals(*a));
     if (!(c.hi - c.lo > 0.5 * eps_) || !c.valley) continue;
+    // Two walls face away from each other, the material between them (a tube's outer and inner
+    // walls); two layers that face the same way are one surface seen twice, each view shifted
+    // by its own warp (a pipe's top seen 0.55 mm apart from two views of a depth camera under
+    // 0.37-mm noise), and stay one face. Which way a point faces is read on `whole`'s normal
+    // field, the same for both layers.
+    double facing[2] = {0, 0};
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      const double d = surface_normal(whole, pts_[ids[k]]).dot(normals_[ids[k]]);
+      facing[in_b[k]] += d > 0 ? 1 : -1;
+    }
+    facing[0] /= double(ids.size() - nb);
+    facing[1] /= double(nb);
+    constexpr double kFacing = 0.5;  // most of a layer's normals on one side
+    if ((facing[0] > kFacing && facing[1] > kFacing) ||
+        (facing[0] < -kFacing && facing[1] < -kFacing))
+      continue;
     const int other = static_cast<int>(faces_.size());
     faces_.push_back(SegmentFace{b, {}, 0.0, 0.0, faces_[f].kind_rule});
     faces_[f].surface = a;
