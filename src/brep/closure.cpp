@@ -183,8 +183,10 @@ Closure close_solid(std::vector<SolidFace> faces, std::span<const Eigen::Vector3
   }
   if (usable(c.solid)) {
     c.outcome = ClosureOutcome::kClosed;
-  } else {
+  } else {  // no solid: none is closed or valid or has mass (its note and evidence stay)
     c.solid.shape = Shape();
+    c.solid.closed = c.solid.valid = false;
+    c.solid.mass = {};
     c.closing.clear();
   }
   return c;

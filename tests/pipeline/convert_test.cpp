@@ -75,6 +75,30 @@ TEST(Convert, TurntableScanClosesWithTheUnseenBottomInferred) {
   EXPECT_EQ(rep.faces.back().points, 0u);
 }
 
+// Three depth-camera views, each shifted by its own warp, see a washer's top as layers up to a
+// few tenths of a millimetre apart. Layers that face the same way are one face (two walls face
+// apart): split into two, the top had two planes and the solid did not close (was 5 faces for
+// 4, open).
+TEST(Convert, WarpedViewsOfOneFaceGiveOneFace) {
+  const Shape model = synth::build_model("washer");
+  const auto scan = synth::scan_model(model, synth::turntable_views(3),
+                                      {.width = 288,
+                                       .height = 288,
+                                       .range_noise = 0.002,
+                                       .sensor = synth::SensorModel::kDepthCamera,
+                                       .seed = 22});
+  const ConvertResult r = convert_scan(positions_only(scan));
+  ASSERT_TRUE(r.solid.valid && r.solid.closed) << r.note;
+  const eval::SolidMetrics m = eval::compare_solids(model, r.model, 20000);
+  EXPECT_EQ(m.faces, m.model_faces)
+      << "DEBUG closed " << r.solid.closed << " valid " << r.solid.valid << " scene "
+      << bool(r.scene) << " objects " << r.objects.size() << " m.closed " << m.closed << " m.valid "
+      << m.valid << " summary solids " << r.model.summary().solids << " closed "
+      << r.model.summary().closed << " vol " << r.model.summary().volume << " mass "
+      << r.solid.mass.volume;
+  EXPECT_LT(m.volume_error, 0.02);  // 0.86% measured
+}
+
 // One range image shows one side: no solid, faces bounded by the scan, edges approximate, and
 // the report says why.
 TEST(Convert, SingleViewGivesOpenFacesWithApproximateEdges) {
