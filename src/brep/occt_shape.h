@@ -18,10 +18,10 @@ Shape make_shape(const TopoDS_Shape& s);
 // open objects have, bound none; BRepGProp would count their signed volume).
 TopoDS_Compound solids_of(const TopoDS_Shape& s);
 
-// Relative accuracy of the areas and volumes reported (BRepGProp's adaptive integration, which
-// takes 0.01-0.2 s on the scans' solids). Its default fixed-order Gauss rule missed a real
-// scene's solid with a torus face by 1.6e-4 of its volume, and the same solid read back from
-// STEP by another amount: the report and the file disagreed.
+// The relative accuracy asked of each face's integral in the areas and volumes reported
+// (BRepGProp's adaptive integration, which takes 0.01-0.16 s on the scans' solids). Its default
+// fixed-order Gauss rule missed a real scene's solid with a torus face by 1.6e-4 of its volume, and
+// the same solid read back from STEP by another amount: the report and the file disagreed.
 constexpr double kMassPrecision = 1e-7;
 
 // OCCT's translators print statistics to stdout; cloud2cad's output is its own. Keeps only

@@ -320,7 +320,10 @@ class Stages {
   }
 
   // Each object of the scene on its own, the support's plane its bottom; the objects share the
-  // stages' time in turn. The model holds one part per object, then the support when kept.
+  // stages' time in turn, each by its share of the faces still to convert (what the snapping and
+  // the arrangement cost grows with: an even share gave learn33's 9-face first object 2 of 12 s,
+  // which it ran past under load). The model holds one part per object, then the support when
+  // kept.
   void convert_objects(ConvertResult& r, Stopwatch& clock) const {
     const Scene& scene = *r.scene;
     r.faces[scene.support].surface = seg_.faces[scene.support].surface;
@@ -331,8 +334,14 @@ class Stages {
     double snapping = 0, solid = 0;
     std::vector<Shape> parts;
     std::vector<std::string> open;
+    auto weight = [&](std::size_t o) {
+      return std::max<std::size_t>(1, scene.objects[o].faces.size());
+    };
+    std::size_t left = 0;  // the weights of the objects still to convert
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) left += weight(o);
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
-      const double share = 1.0 / static_cast<double>(scene.objects.size() - o);
+      const double share = double(weight(o)) / double(left);
+      left -= weight(o);
       Stopwatch watch;
       r.objects.push_back(convert_object(r, scene.objects[o], snap_time.option_left(0.1) * share,
                                          solid_time.option_left(0.1) * share, watch, snapping,

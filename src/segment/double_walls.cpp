@@ -68,12 +68,12 @@ void Segmenter::split_double_walls() {
     // field, the same for both layers.
     double facing[2] = {0, 0};
     for (std::size_t k = 0; k < ids.size(); ++k) {
-      const double d = surface_normal(whole, pts_[ids[k]]).dot(normals_[ids[k]]);
-      facing[in_b[k]] += d > 0 ? 1 : -1;
+      const double along = surface_normal(whole, pts_[ids[k]]).dot(normals_[ids[k]]);
+      facing[in_b[k] ? 1 : 0] += along > 0 ? 1 : -1;
     }
     facing[0] /= double(ids.size() - nb);
     facing[1] /= double(nb);
-    constexpr double kFacing = 0.5;  // most of a layer's normals on one side
+    constexpr double kFacing = 0.5;  // three quarters of a layer's normals on one side
     if ((facing[0] > kFacing && facing[1] > kFacing) ||
         (facing[0] < -kFacing && facing[1] < -kFacing))
       continue;

@@ -342,7 +342,9 @@ class Segmenter {
   // two clusters (1-D 2-means) divide, each part's surface refined on it and every point given
   // to the nearer, three rounds; the split stands when the residuals about one of the two
   // surfaces fall into two clusters with a valley between them (one surface's residuals,
-  // split so, stay one cluster however the halves are refitted) and each part is a face.
+  // split so, stay one cluster however the halves are refitted), each part is a face, and the
+  // two do not face the same way (two layers that do are one surface seen twice by warped
+  // views).
   void split_double_walls();
 
   // What no engineering surface explains (an organic shape, foliage, a random walk) is kept as

@@ -88,14 +88,11 @@ TEST(Convert, WarpedViewsOfOneFaceGiveOneFace) {
                                        .sensor = synth::SensorModel::kDepthCamera,
                                        .seed = 22});
   const ConvertResult r = convert_scan(positions_only(scan));
-  ASSERT_TRUE(r.solid.valid && r.solid.closed) << r.note;
+  ASSERT_TRUE(r.note.empty()) << r.note;
+  EXPECT_TRUE(r.solid.valid && r.solid.closed);
   const eval::SolidMetrics m = eval::compare_solids(model, r.model, 20000);
-  EXPECT_EQ(m.faces, m.model_faces)
-      << "DEBUG closed " << r.solid.closed << " valid " << r.solid.valid << " scene "
-      << bool(r.scene) << " objects " << r.objects.size() << " m.closed " << m.closed << " m.valid "
-      << m.valid << " summary solids " << r.model.summary().solids << " closed "
-      << r.model.summary().closed << " vol " << r.model.summary().volume << " mass "
-      << r.solid.mass.volume;
+  EXPECT_TRUE(m.valid && m.closed);
+  EXPECT_EQ(m.faces, m.model_faces);
   EXPECT_LT(m.volume_error, 0.02);  // 0.86% measured
 }
 
