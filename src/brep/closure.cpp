@@ -67,9 +67,9 @@ double extent_along(const std::vector<SolidFace>& faces, std::span<const Eigen::
 }
 
 // Candidate faces for what the scan did not see: the six planes that bound the scan in the part's
-// own frame, where its faces end (extent_along) (the support's normal, else its largest plane's;
-// the direction most perpendicular to it among the other planes and axes, and their cross product),
-// where no plane of `faces` already bounds.
+// own frame where its faces end (extent_along), where no plane of `faces` already bounds. The
+// frame: the support's normal, else its largest plane's; the direction most perpendicular to it
+// among the other planes and axes; and their cross product.
 std::vector<Plane> closing_planes(const std::vector<SolidFace>& faces,
                                   std::span<const Eigen::Vector3d> points,
                                   const std::optional<Plane>& support, double noise) {

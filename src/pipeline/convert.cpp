@@ -321,9 +321,9 @@ class Stages {
 
   // Each object of the scene on its own, the support's plane its bottom; the objects share the
   // stages' time in turn, each by its share of the faces still to convert (what the snapping and
-  // the arrangement cost grows with: an even share gave learn33's 9-face first object 2 of 12 s,
-  // which it ran past under load). The model holds one part per object, then the support when
-  // kept.
+  // the arrangement cost grows with: an even share gave each of learn33's six objects about 2 of
+  // the 12 s at its turn, and under load one of them no longer closed). The model holds one part
+  // per object, then the support when kept.
   void convert_objects(ConvertResult& r, Stopwatch& clock) const {
     const Scene& scene = *r.scene;
     r.faces[scene.support].surface = seg_.faces[scene.support].surface;

@@ -57,8 +57,7 @@ enum class ClosureOutcome {
 struct Closure {
   ClosureOutcome outcome = ClosureOutcome::kNoSolid;
   // The solid (shape null, not closed nor valid, no mass, unless kClosed) and its note: why there
-  // is none. Its faces' and edges'
-  // ids name the faces given, then `closing`.
+  // is none. Its faces' and edges' ids name the faces given, then `closing`.
   SolidResult solid;
   // The closing planes the solid was built with (empty: none); the support first, when given.
   std::vector<Plane> closing;
