@@ -18,6 +18,9 @@ Shape make_shape(const TopoDS_Shape& s);
 // open objects have, bound none; BRepGProp would count their signed volume).
 TopoDS_Compound solids_of(const TopoDS_Shape& s);
 
+// The largest tolerance of s's edges and vertices: its faces meet, and it is exact, to this.
+double largest_tolerance(const TopoDS_Shape& s);
+
 // The relative accuracy asked of each face's integral in the areas and volumes reported
 // (BRepGProp's adaptive integration, which takes 0.01-0.16 s on the scans' solids). Its default
 // fixed-order Gauss rule missed a real scene's solid with a torus face by 1.6e-4 of its volume, and

@@ -18,6 +18,7 @@
 #include <TopTools_IndexedMapOfShape.hxx>
 #include <TopoDS.hxx>
 #include <TopoDS_Compound.hxx>
+#include <algorithm>
 #include <cstdlib>
 #include <gp_Trsf.hxx>
 #include <iomanip>
@@ -73,6 +74,7 @@ ShapeSummary Shape::summary() const {
   s.faces = count(TopAbs_FACE);
   s.edges = count(TopAbs_EDGE);
   s.vertices = count(TopAbs_VERTEX);
+  s.tolerance = largest_tolerance(sh);
   s.closed = s.shells > 0;
   for (TopExp_Explorer e(sh, TopAbs_SHELL); e.More(); e.Next())
     s.closed = s.closed && BRep_Tool::IsClosed(e.Current());
@@ -102,6 +104,15 @@ Shape scaled_shape(const Shape& shape, double factor) {
     throw Error(ErrorCode::kInternal,
                 std::string("scaling a shape failed: ") + f.GetMessageString());
   }
+}
+
+double largest_tolerance(const TopoDS_Shape& s) {
+  double worst = 0;
+  for (TopExp_Explorer e(s, TopAbs_VERTEX); e.More(); e.Next())
+    worst = std::max(worst, BRep_Tool::Tolerance(TopoDS::Vertex(e.Current())));
+  for (TopExp_Explorer e(s, TopAbs_EDGE); e.More(); e.Next())
+    worst = std::max(worst, BRep_Tool::Tolerance(TopoDS::Edge(e.Current())));
+  return worst;
 }
 
 TopoDS_Compound solids_of(const TopoDS_Shape& s) {

@@ -283,11 +283,7 @@ Merged merge_and_repair(const Boundary& b, const SolidOptions& opt, SolidResult&
 // it back as a different one (FreeCAD's STEP import: 3% more volume): it is not called valid.
 void hold_tolerances(const TopoDS_Shape& shape, const SolidOptions& opt, SolidResult& out) {
   if (!out.valid) return;
-  double worst = 0;
-  for (TopExp_Explorer e(shape, TopAbs_VERTEX); e.More(); e.Next())
-    worst = std::max(worst, BRep_Tool::Tolerance(TopoDS::Vertex(e.Current())));
-  for (TopExp_Explorer e(shape, TopAbs_EDGE); e.More(); e.Next())
-    worst = std::max(worst, BRep_Tool::Tolerance(TopoDS::Edge(e.Current())));
+  const double worst = largest_tolerance(shape);
   const double spacing = 1 / std::sqrt(opt.density);  // the spacing the density implies
   if (worst <= spacing) return;
   out.valid = false;

@@ -36,9 +36,18 @@ struct Candidate {
   Plane plane;
   double tolerance = 0;
   std::vector<double> height;  // per point, along plane.normal
+  Eigen::Vector3d u, v;        // the plane's frame: flat() gives a point's place in it
+  std::vector<Eigen::Vector2d> sample, outline;  // a subsample of its points, their convex hull
+  // Of the other points whose footprint lies within its outline (to the tolerance): how many are
+  // above it and below it.
   std::size_t points = 0, above = 0, below = 0;
   // Share of its points whose normal (out of the material) turns up, toward what is above it.
   double facing_up = 0;
+
+  Eigen::Vector2d flat(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d d = p - plane.point;
+    return {d.dot(u), d.dot(v)};
+  }
 };
 
 double median_abs_distance(const Plane& plane, const std::vector<Eigen::Vector3d>& points,
@@ -74,14 +83,19 @@ std::optional<Candidate> candidate(int f, const std::vector<Eigen::Vector3d>& po
   if (!fit) return std::nullopt;
   c.plane = std::get<Plane>(fit->surface);
   c.points = on.size();
+  orthonormal_frame(c.plane.normal, c.u, c.v);
+  const std::size_t step = std::max<std::size_t>(1, on.size() / 5000);
+  for (std::size_t k = 0; k < on.size(); k += step) c.sample.push_back(c.flat(on[k]));
+  c.outline = convex_hull(c.sample);
   std::vector<char> member(seg.faces.size(), 0);
   for (int g : c.faces) member[g] = 1;
   c.height.resize(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     c.height[i] = c.plane.normal.dot(points[i] - c.plane.point);
-    if (seg.labels[i] >= 0 && member[seg.labels[i]]) continue;
-    c.above += c.height[i] > c.tolerance;
-    c.below += c.height[i] < -c.tolerance;
+    if ((seg.labels[i] >= 0 && member[seg.labels[i]]) || std::abs(c.height[i]) <= c.tolerance ||
+        !inside_hull(c.outline, c.flat(points[i]), -c.tolerance))
+      continue;
+    ++(c.height[i] > 0 ? c.above : c.below);
   }
   if (c.below > c.above) {
     c.plane.normal = -c.plane.normal;
@@ -136,28 +150,15 @@ std::vector<int> pieces_above(const Candidate& c, const std::vector<Eigen::Vecto
 // where a part's own face lies inside the part's footprint (its bottom under its top, its top
 // within the outline of its sides).
 double standing_on(const Candidate& c, const std::vector<Eigen::Vector3d>& points,
-                   const Segmentation& seg, std::vector<int>& piece, std::size_t min_piece) {
-  Eigen::Vector3d u, v;
-  orthonormal_frame(c.plane.normal, u, v);
-  auto flat = [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d d = p - c.plane.point;
-    return Eigen::Vector2d(d.dot(u), d.dot(v));
-  };
-  std::vector<Eigen::Vector2d> support;  // a subsample of the support's points
-  for (int f : c.faces) {
-    const std::vector<PointId>& ids = seg.faces[f].points;
-    const std::size_t step = std::max<std::size_t>(1, ids.size() / 5000);
-    for (std::size_t k = 0; k < ids.size(); k += step) support.push_back(flat(points[ids[k]]));
-  }
-  const std::vector<Eigen::Vector2d> outline = convex_hull(support);
+                   std::vector<int>& piece, std::size_t min_piece) {
   std::map<int, std::vector<Eigen::Vector2d>> footprint;
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (piece[i] >= 0) footprint[piece[i]].push_back(flat(points[i]));
+    if (piece[i] >= 0) footprint[piece[i]].push_back(c.flat(points[i]));
   std::vector<std::vector<Eigen::Vector2d>> hulls;
   std::vector<char> off(points.size(), 0);
   for (auto& [root, at] : footprint) {
     const auto inside = std::count_if(
-        at.begin(), at.end(), [&](const Eigen::Vector2d& q) { return inside_hull(outline, q); });
+        at.begin(), at.end(), [&](const Eigen::Vector2d& q) { return inside_hull(c.outline, q); });
     if (2 * static_cast<std::size_t>(inside) < at.size())
       off[root] = 1;
     else if (at.size() >= min_piece)
@@ -166,10 +167,10 @@ double standing_on(const Candidate& c, const std::vector<Eigen::Vector3d>& point
   for (int& p : piece)
     if (p >= 0 && off[p]) p = -1;
   std::size_t under = 0;
-  for (const Eigen::Vector2d& q : support)
+  for (const Eigen::Vector2d& q : c.sample)
     under += std::any_of(hulls.begin(), hulls.end(),
                          [&](const auto& h) { return inside_hull(h, q, c.tolerance); });
-  return support.empty() ? 1 : static_cast<double>(under) / static_cast<double>(support.size());
+  return c.sample.empty() ? 1 : double(under) / double(c.sample.size());
 }
 
 // The support's fragments made one face (where the first of them was), fitted with its plane;
@@ -230,7 +231,7 @@ std::optional<std::pair<Candidate, std::vector<int>>> choose_support(
         double(c->below) > opt.max_below_share * double(c->above + c->below))
       continue;
     std::vector<int> pieces = pieces_above(*c, points, graph, seg, kReachSpacings * stats.spacing);
-    if (standing_on(*c, points, seg, pieces, min_object) <= opt.max_covered_share)
+    if (standing_on(*c, points, pieces, min_object) <= opt.max_covered_share)
       return std::make_pair(std::move(*c), std::move(pieces));
   }
   return std::nullopt;

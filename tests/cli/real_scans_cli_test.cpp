@@ -76,9 +76,10 @@ TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
   EXPECT_EQ(s.solids, solids) << "the report's closed valid solids";
   if (solids > 0) {
     EXPECT_TRUE(s.valid);
-    // The report's volume is the written shape's; 1e-6 relative covers the reals as STEP prints
-    // them (the 1e-12 is for a solid of zero volume).
-    EXPECT_NEAR(s.volume, volume, 1e-6 * std::abs(s.volume) + 1e-12);
+    // The report's volume is the written shape's: 1e-6 relative covers the reals as STEP prints
+    // them, and the shape's area times its tolerance where the reader rebuilds its edges' curves
+    // on the faces within that tolerance (the mug scene's solid: 9e-6 relative, the bound 9e-4).
+    EXPECT_NEAR(s.volume, volume, 1e-6 * std::abs(s.volume) + s.area * s.tolerance);
   }
   // One label per point read (missing returns have none); one object label per point, or per
   // pixel of a range image (missing returns included).

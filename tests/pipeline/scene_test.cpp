@@ -108,6 +108,47 @@ TEST(Scene, APlaneThroughTwoPartsInARowIsAFaceOfEach) {
   }
 }
 
+// One view of two parts on a table, and the floor below the table beyond its far edge with more
+// points than the parts: what lies beyond the table's outline is neither under nor on it. Counted
+// against the table's plane as a whole, the floor made the table's far side "up" and most of the
+// other points "below" it: no support.
+TEST(Scene, TheFloorBeyondTheTableIsNotUnderIt) {
+  const SceneScan s = scan_scene({"block", "cylinder"}, 0.3, 1, synth::SensorModel::kIdeal, 8);
+  PointCloud cloud = positions_only(s.scan.cloud);
+  cloud.grid.reset();
+  std::vector<int> object = s.object;
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  std::size_t table = 0;
+  for (std::size_t i = 0; i < object.size(); ++i)
+    if (object[i] == -1) {
+      lo = lo.cwiseMin(cloud.positions[i].head<2>()),
+      hi = hi.cwiseMax(cloud.positions[i].head<2>());
+      ++table;
+    }
+  const std::size_t parts =
+      std::count_if(object.begin(), object.end(), [](int o) { return o >= 0; });
+  const Eigen::Vector2d size = hi - lo;
+  const double step = std::sqrt(size.x() * size.y() / double(table));
+  std::size_t floor = 0;
+  for (double x = hi.x() + 0.1 * size.x(); x < hi.x() + size.x(); x += step)
+    for (double y = lo.y(); y < hi.y(); y += step, ++floor) {
+      cloud.positions.emplace_back(x, y, -0.5 * size.x());
+      object.push_back(-2);
+    }
+  ASSERT_GT(floor, parts);
+  const ConvertResult r = convert_scan(cloud);
+  ASSERT_TRUE(r.scene);
+  EXPECT_GT(r.scene->plane.normal.z(), 0.999);
+  const eval::SceneMetrics m = eval::evaluate_scene(object, r.scene->object_of, 200);
+  EXPECT_EQ(m.found, 2);
+  EXPECT_GT(m.mean_iou, 0.95);
+  EXPECT_GT(m.support_iou, 0.95);
+  std::size_t on_nothing = 0;
+  for (std::size_t i = object.size() - floor; i < object.size(); ++i)
+    on_nothing += r.scene->object_of[i] == -2;
+  EXPECT_EQ(on_nothing, floor);
+}
+
 // Three turntable views of two parts on a table: each object closes on the table's plane (its
 // bottom, inferred) into a valid solid within 5% of the part's volume.
 TEST(Scene, EachObjectClosesOnTheSupport) {

@@ -19,6 +19,8 @@ struct ShapeSummary {
   bool valid = false;   // BRepCheck_Analyzer accepts it
   double area = 0;
   double volume = 0;  // of the solids (0 for open shells)
+  // The largest edge or vertex tolerance: the faces meet, and the shape is exact, only to this.
+  double tolerance = 0;
 };
 
 class Shape {
