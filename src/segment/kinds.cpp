@@ -98,6 +98,24 @@ bool Segmenter::bends_beyond_systematic(const std::vector<double>& simpler,
   return bend > kSystematicMargin * left;
 }
 
+std::optional<Surface> Segmenter::unbent(const Selection& sel, const std::vector<PointId>& ids,
+                                         const std::vector<Vec3>& p,
+                                         const FitResult& curved) const {
+  // A cylinder follows a torus's tube only where the spine turns by under a radian over the
+  // face (the major radius over its extent): a groove round a shaft seen over 60 degrees of its
+  // 10-mm spine is a torus however noisy.
+  const Torus* torus = std::get_if<Torus>(&curved.surface);
+  if (torus && torus->major_radius <= extent_of(ids)) return std::nullopt;
+  for (const FitResult& c : sel.candidates) {
+    if (kind_of(c.surface) != SurfaceKind::kCylinder) continue;
+    const std::optional<Surface> r = refine(c.surface, ids);
+    if (r && !degenerate_for(*r, extent_of(ids)) &&
+        !bends_beyond_systematic(make_result(*r, p).residuals, curved.residuals))
+      return r;
+  }
+  return std::nullopt;
+}
+
 void Segmenter::settle_kinds() {
   std::vector<std::vector<PointId>> members = face_members();
   for (std::size_t f = 0; f < faces_.size(); ++f) {
@@ -163,6 +181,35 @@ void Segmenter::settle_kinds() {
       if (!within(*s, i)) label_[i] = -1;
   }
   join_free_points();
+}
+
+void Segmenter::unbend(Segmentation& seg) const {
+  for (SegmentFace& face : seg.faces) {
+    const std::vector<PointId>& ids = face.points;
+    const SurfaceKind kind = face.surface ? kind_of(*face.surface) : SurfaceKind::kPlane;
+    if (ids.size() < min_face_ || (kind != SurfaceKind::kCone && kind != SurfaceKind::kTorus))
+      continue;
+    const auto sel = selection(ids, false);
+    if (!sel) continue;
+    const std::vector<Vec3> p = subset(ids, false);
+    const FitResult curved = make_result(*face.surface, p);
+    const std::optional<Surface> lower = unbent(*sel, ids, p, curved);
+    if (!lower) continue;
+    std::vector<PointId> kept;
+    for (PointId i : ids)
+      if (within(*lower, i)) kept.push_back(i);
+    if (kept.size() < most_of(ids.size())) continue;
+    face.kind_rule = "a " + kind_name(kind_of(curved.surface)) + " bends from the " +
+                     kind_name(kind_of(*lower)) + " by under " +
+                     std::to_string(int(kSystematicMargin)) +
+                     " times the systematic error it leaves";
+    for (PointId i : ids) seg.residuals[i] = 0, seg.labels[i] = -1;
+    const int id = static_cast<int>(&face - seg.faces.data());
+    for (PointId i : kept) seg.residuals[i] = signed_distance(*lower, pts_[i]), seg.labels[i] = id;
+    face.surface = lower;
+    face.points = std::move(kept);
+    set_face_errors(face, seg.residuals);
+  }
 }
 
 }  // namespace c2c::segment_detail

@@ -240,6 +240,8 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
     current.noise = doubled;
     ++doublings;
   }
+  Segmenter(cloud, graph, normals, tolerances(n, graph, current, random_noise, options), options)
+      .unbend(s);
   auto times = [&](double x) {
     std::ostringstream o;
     o << std::setprecision(3) << x << " times the local estimate";

@@ -86,6 +86,11 @@ class Segmenter {
   // unknown region takes all of its cells' points); then the boundaries are settled at full
   // resolution, and what no face reaches is unknown or unassigned as before.
   Segmentation refine_from(const Segmentation& coarse, const std::vector<PointId>& cell);
+  // A segmentation's cone and torus faces made cylinders where `unbent` finds one that takes
+  // most of the face's points (the others are left unassigned): once, on the passes' result,
+  // whose noise these tolerances are at (within the passes, a kind changed so changes the noise
+  // the faces show, and with it every later pass: the mug scene's body then came apart).
+  void unbend(Segmentation& seg) const;
 
  private:
   // Regions grown from the free points that have not yet failed as seeds, smoothest first.
@@ -335,6 +340,13 @@ class Segmenter {
   // same points) by more than kSystematicMargin times the systematic error the curved one leaves.
   bool bends_beyond_systematic(const std::vector<double>& simpler,
                                const std::vector<double>& curved) const;
+  // The cylinder `sel` fitted, refined on `ids`, from which `curved` (a cone or a torus, on `p`,
+  // their subset) does not bend beyond the systematic error: a torus that a warp bent out of a
+  // cylinder (a mug's body as a torus of 0.7-m major radius), a cone of a few degrees. The
+  // cylinder is the limit of both (half-angle to zero, major radius to infinity: a torus whose
+  // major radius is under the face's extent is not tried). nullopt when it is clearly worse.
+  std::optional<Surface> unbent(const Selection& sel, const std::vector<PointId>& ids,
+                                const std::vector<Vec3>& p, const FitResult& curved) const;
 
   // Two walls a few noise sigmas apart (a thin tube's inner and outer wall under noise that the
   // local fits, straddling both, read as twice what it is) grow into one face whose surface runs

@@ -3,6 +3,8 @@
 // object of 500 points or more is found, with a mean object IoU of at least 0.90 (issue 19).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <ostream>
 #include <string>
 
@@ -16,8 +18,10 @@
 namespace c2c {
 namespace {
 
-// A scene and how many of its objects close today (2026-12-25: every object of test31 and test38,
-// four of learn33's five; test2's two boxes stay open, see BENCHMARKS.md): fewer is a regression.
+// A scene and how many of its objects close today (2026-12-25: every object of test31, two of
+// test38's three, five of learn33's six; test2's two boxes stay open, see BENCHMARKS.md): fewer
+// is a regression. (test38's round tub closed as a torus-sided solid until its side became the
+// cylinder it is; closed on the table, 46% of that solid's area is inferred, over the 45% allowed.)
 struct MosdScene {
   std::string name;
   std::size_t closed = 0;
@@ -60,8 +64,8 @@ TEST_P(RealScene, ObjectsAndSupportAreFound) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Mosd, RealScene,
-                         ::testing::Values(MosdScene{"learn33", 4}, MosdScene{"test2", 0},
-                                           MosdScene{"test31", 3}, MosdScene{"test38", 3}),
+                         ::testing::Values(MosdScene{"learn33", 5}, MosdScene{"test2", 0},
+                                           MosdScene{"test31", 3}, MosdScene{"test38", 2}),
                          [](const auto& info) { return info.param.name; });
 
 // CurvSurf's sample (../shared/data/real/curvsurf/sample.xyz: a table with a pipe, a paper cone,
@@ -125,6 +129,30 @@ TEST(RealScan, CardboardBoxIsItsThreeVisiblePlanes) {
   }
   EXPECT_EQ(large, 3u);
   EXPECT_GT(on_large, cloud.size() * 95 / 100);
+}
+
+// PCL's mug scene (../shared/data/real/pcl-mug: a stereo camera's view of a mug on a table, the
+// floor beyond the table's edge): a scene whose support is the table, and the mug's body one
+// cylinder standing on it, of the 0.039-m radius PCL's cylinder tutorial finds, within 3 mm
+// (issue 18). Measured 2026-12-25: 38.4 mm over 9,534 points. The floor (70k points, below the
+// table's plane but outside its outline) had made the table's far side its top and failed the
+// support; then the body was a torus of 0.8-m major radius, a cylinder the stereo error bent.
+TEST(RealScan, MugBodyIsOneCylinderOnTheTable) {
+  C2C_REQUIRE_SHARED("real/pcl-mug/table_scene_mug_stereo_textured.pcd");
+  const PointCloud cloud = io::read_scan(shared_file);
+  const ConvertResult r = convert_scan(cloud);
+  ASSERT_TRUE(r.scene) << r.note;
+  const Plane& table = r.scene->plane;
+  const SegmentFace* body = nullptr;
+  for (const SegmentFace& f : r.segmentation.faces)
+    if (f.surface && std::holds_alternative<Cylinder>(*f.surface) &&
+        (!body || f.points.size() > body->points.size()))
+      body = &f;
+  ASSERT_TRUE(body);
+  EXPECT_GT(body->points.size() * 25, cloud.size());  // over 4% of the points
+  const Cylinder& c = std::get<Cylinder>(*body->surface);
+  EXPECT_NEAR(c.radius, 0.039, 0.003);
+  EXPECT_GT(std::abs(c.axis_dir.dot(table.normal)), std::cos(5 * std::numbers::pi / 180));
 }
 
 }  // namespace
