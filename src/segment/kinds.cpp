@@ -1,4 +1,5 @@
-// Kinds: bands the neighbours explain dissolved, each face's kind settled on all its points.
+// Kinds: bands the neighbours explain dissolved, each face's kind settled on all its points, and
+// after the passes the cones and tori a cylinder explains within the systematic error unbent.
 #include "segmenter.h"
 
 namespace c2c::segment_detail {

@@ -227,8 +227,7 @@ std::optional<std::pair<Candidate, std::vector<int>>> choose_support(
   for (int f : planes) {
     std::optional<Candidate> c = candidate(f, points, normals, seg, stats);
     if (!c || double(c->points) < opt.min_support_share * double(n) || c->above < min_object ||
-        c->facing_up < opt.min_facing_share ||
-        double(c->below) > opt.max_below_share * double(c->above + c->below))
+        c->facing_up < opt.min_facing_share)
       continue;
     std::vector<int> pieces = pieces_above(*c, points, graph, seg, kReachSpacings * stats.spacing);
     if (standing_on(*c, points, pieces, min_object) <= opt.max_covered_share)
@@ -414,16 +413,13 @@ UnionFind group_faces(const Creases& cr, const std::vector<Eigen::Vector3d>& poi
     else
       concave.push_back(ab);
   }
-  Eigen::Vector3d u, v;
-  orthonormal_frame(c.plane.normal, u, v);
   std::vector<Footprint> flat(nf);
   for (std::size_t f = 0; f < nf; ++f) {
     if (piece_of_face[f] < 0) continue;
     const std::vector<PointId>& ids = seg.faces[f].points;
     const std::size_t step = std::max<std::size_t>(1, ids.size() / 1000);
     for (std::size_t k = 0; k < ids.size(); k += step) {
-      const Eigen::Vector3d d = points[ids[k]] - c.plane.point;
-      flat[f].at.emplace_back(d.dot(u), d.dot(v));
+      flat[f].at.push_back(c.flat(points[ids[k]]));
       flat[f].height.push_back(c.height[ids[k]]);
     }
   }

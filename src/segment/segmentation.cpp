@@ -137,6 +137,16 @@ Segmentation segment_once(const PointCloud& cloud, const Neighborhoods& graph,
   return Segmenter(cloud, graph, normals, fine, options).refine_from(sub.seg, sub.coarse.cell);
 }
 
+// The cone and torus faces of `s`, segmented at `stats`' noise, that a cylinder explains within
+// the systematic error made cylinders (Segmenter::unbend).
+void unbend(Segmentation& s, const PointCloud& cloud, const Neighborhoods& graph,
+            const std::vector<Eigen::Vector3d>& normals, const ScanStats& stats,
+            double random_noise, SegmentOptions options) {
+  options.use_color = false;  // it reads no colour: none to smooth
+  const Tolerances t = tolerances(cloud.size(), graph, stats, random_noise, options);
+  Segmenter(cloud, graph, normals, t, options).unbend(s);
+}
+
 }  // namespace
 
 void set_face_errors(SegmentFace& face, const std::vector<double>& residuals) {
@@ -162,6 +172,7 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
   s.noise_rule = "the local estimate: a quadratic's residuals over each point's neighbours";
   if (options.tolerance) {
     s.noise_rule += " (the distance tolerance was given: no more passes)";
+    unbend(s, cloud, graph, normals, stats, random_noise, options);
     return s;
   }
   // Errors that neighbouring points share (a depth camera matches blocks of pixels, and its
@@ -240,8 +251,7 @@ Segmentation segment_by_fitting(const PointCloud& cloud, const Neighborhoods& gr
     current.noise = doubled;
     ++doublings;
   }
-  Segmenter(cloud, graph, normals, tolerances(n, graph, current, random_noise, options), options)
-      .unbend(s);
+  unbend(s, cloud, graph, normals, current, random_noise, options);
   auto times = [&](double x) {
     std::ostringstream o;
     o << std::setprecision(3) << x << " times the local estimate";

@@ -342,9 +342,10 @@ class Segmenter {
                                const std::vector<double>& curved) const;
   // The cylinder `sel` fitted, refined on `ids`, from which `curved` (a cone or a torus, on `p`,
   // their subset) does not bend beyond the systematic error: a torus that a warp bent out of a
-  // cylinder (a mug's body as a torus of 0.7-m major radius), a cone of a few degrees. The
+  // cylinder (a mug's body as a torus of 0.8-m major radius), a cone of a few degrees. The
   // cylinder is the limit of both (half-angle to zero, major radius to infinity: a torus whose
-  // major radius is under the face's extent is not tried). nullopt when it is clearly worse.
+  // major radius is under the face's extent is not tried). nullopt when the curved surface bends
+  // beyond that, or no cylinder refines into one no designer would draw for the points.
   std::optional<Surface> unbent(const Selection& sel, const std::vector<PointId>& ids,
                                 const std::vector<Vec3>& p, const FitResult& curved) const;
 

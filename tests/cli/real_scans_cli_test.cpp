@@ -77,8 +77,9 @@ TEST_P(RealScanConverts, ToAStepFileThatReadsBackAsTheReportSays) {
   if (solids > 0) {
     EXPECT_TRUE(s.valid);
     // The report's volume is the written shape's: 1e-6 relative covers the reals as STEP prints
-    // them, and the shape's area times its tolerance where the reader rebuilds its edges' curves
-    // on the faces within that tolerance (the mug scene's solid: 9e-6 relative, the bound 9e-4).
+    // them, and the shape's area times its tolerance the most its faces may move where the reader
+    // rebuilds its edges' curves on them within that tolerance (an upper bound: the mug scene's
+    // solid is 9e-6 apart, the bound 9e-4; the other scans' shapes are exact to 1e-7 m or mm).
     EXPECT_NEAR(s.volume, volume, 1e-6 * std::abs(s.volume) + s.area * s.tolerance);
   }
   // One label per point read (missing returns have none); one object label per point, or per

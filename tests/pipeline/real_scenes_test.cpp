@@ -134,25 +134,36 @@ TEST(RealScan, CardboardBoxIsItsThreeVisiblePlanes) {
 // PCL's mug scene (../shared/data/real/pcl-mug: a stereo camera's view of a mug on a table, the
 // floor beyond the table's edge): a scene whose support is the table, and the mug's body one
 // cylinder standing on it, of the 0.039-m radius PCL's cylinder tutorial finds, within 3 mm
-// (issue 18). Measured 2026-12-25: 38.4 mm over 9,534 points. The floor (70k points, below the
-// table's plane but outside its outline) had made the table's far side its top and failed the
-// support; then the body was a torus of 0.8-m major radius, a cylinder the stereo error bent.
+// (issue 18): the largest face of the largest object, no other face of that object a cylinder of
+// that radius. Measured 2026-12-25: 38.4 mm over 9,534 of the object's 15,448 points. The floor
+// (70k points, below the table's plane but outside its outline) had made the table's far side its
+// top and failed the support; then the body was a torus of 0.8-m major radius, a cylinder the
+// stereo error bent.
 TEST(RealScan, MugBodyIsOneCylinderOnTheTable) {
   C2C_REQUIRE_SHARED("real/pcl-mug/table_scene_mug_stereo_textured.pcd");
   const PointCloud cloud = io::read_scan(shared_file);
   const ConvertResult r = convert_scan(cloud);
   ASSERT_TRUE(r.scene) << r.note;
-  const Plane& table = r.scene->plane;
-  const SegmentFace* body = nullptr;
-  for (const SegmentFace& f : r.segmentation.faces)
-    if (f.surface && std::holds_alternative<Cylinder>(*f.surface) &&
-        (!body || f.points.size() > body->points.size()))
-      body = &f;
-  ASSERT_TRUE(body);
-  EXPECT_GT(body->points.size() * 25, cloud.size());  // over 4% of the points
-  const Cylinder& c = std::get<Cylinder>(*body->surface);
+  // The table: the largest face, a plane of half the points.
+  const SegmentFace& support = r.segmentation.faces[r.scene->support];
+  EXPECT_GT(support.points.size() * 2, cloud.size());
+  ASSERT_FALSE(r.scene->objects.empty());
+  const SceneObject& mug = r.scene->objects.front();
+  int body = -1, mug_radius = 0;
+  for (int f : mug.faces) {
+    const SegmentFace& face = r.segmentation.faces[f];
+    if (body < 0 || face.points.size() > r.segmentation.faces[body].points.size()) body = f;
+    const Cylinder* c = face.surface ? std::get_if<Cylinder>(&*face.surface) : nullptr;
+    mug_radius += c && std::abs(c->radius - 0.039) < 0.003;
+  }
+  ASSERT_GE(body, 0);
+  const SegmentFace& face = r.segmentation.faces[body];
+  ASSERT_TRUE(face.surface && std::holds_alternative<Cylinder>(*face.surface));
+  EXPECT_GT(face.points.size() * 2, mug.points.size());
+  const Cylinder& c = std::get<Cylinder>(*face.surface);
   EXPECT_NEAR(c.radius, 0.039, 0.003);
-  EXPECT_GT(std::abs(c.axis_dir.dot(table.normal)), std::cos(5 * std::numbers::pi / 180));
+  EXPECT_GT(std::abs(c.axis_dir.dot(r.scene->plane.normal)), std::cos(5 * std::numbers::pi / 180));
+  EXPECT_EQ(mug_radius, 1);
 }
 
 }  // namespace

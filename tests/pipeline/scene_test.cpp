@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "c2c/eval/scene_metrics.h"
 #include "c2c/eval/solid_metrics.h"
@@ -121,7 +122,7 @@ TEST(Scene, TheFloorBeyondTheTableIsNotUnderIt) {
   std::size_t table = 0;
   for (std::size_t i = 0; i < object.size(); ++i)
     if (object[i] == -1) {
-      lo = lo.cwiseMin(cloud.positions[i].head<2>()),
+      lo = lo.cwiseMin(cloud.positions[i].head<2>());
       hi = hi.cwiseMax(cloud.positions[i].head<2>());
       ++table;
     }

@@ -1,7 +1,8 @@
 // Scenes: the support that objects stand on (a table, a floor, a turntable) and the objects on
 // it, found in a segmentation, after the seed's two-cinderblock example. The support is a large
 // plane (its fragments, which objects in front of it cut apart, taken together) with most other
-// points on the side it is seen from, seen around what stands on it and not under it: that tells
+// points within its outline on the side it is seen from (a floor beyond a table's edge is
+// neither above nor below it), seen around what stands on it and not under it: that tells
 // a table from a part's own face, which looks away from the part and lies inside its footprint. The
 // objects are the connected surfaces above it and inside its outline (through the adjacency graph,
 // whose breaks at depth jumps separate what only looks adjacent in a range image), split further
@@ -23,9 +24,6 @@ namespace c2c {
 struct SceneOptions {
   // The support, its fragments together, holds at least this share of the points ...
   double min_support_share = 0.15;
-  // ... has at most this share of the other points within its outline below it (the table's
-  // legs; the rest above: a floor seen beyond the table's edge is neither) ...
-  double max_below_share = 0.5;
   // ... is seen from above: at least this share of its points' normals (out of the material)
   // turn toward what stands on it (a part's own face looks away from the part's body) ...
   double min_facing_share = 0.8;
